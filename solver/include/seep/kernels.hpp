@@ -1,0 +1,83 @@
+// SPH smoothing kernels with support radius 2h and exact normalisation in 1D, 2D and 3D.
+#pragma once
+
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace seep {
+
+enum class KernelType { cubic_spline, wendland_c2 };
+
+inline KernelType kernel_type_from_name(const std::string& name) {
+  if (name == "cubic_spline") return KernelType::cubic_spline;
+  if (name == "wendland_c2") return KernelType::wendland_c2;
+  throw std::invalid_argument("unknown kernel '" + name + "' (cubic_spline | wendland_c2)");
+}
+
+/// W(r, h) and dW/dr for one kernel; the kind is chosen at run time (a scene value).
+template <int Dim> class Kernel {
+public:
+  Kernel(KernelType type, double h) : type_(type), h_(h), sigma_(normalisation(type, h)) {}
+
+  double h() const { return h_; }
+  double support() const { return 2.0 * h_; }
+  KernelType type() const { return type_; }
+
+  double value(double r) const {
+    const double q = r / h_;
+    if (q >= 2.0) return 0.0;
+    if (type_ == KernelType::cubic_spline) {
+      // Monaghan & Lattanzio (1985) cubic B-spline.
+      if (q < 1.0) return sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+      const double t = 2.0 - q;
+      return sigma_ * 0.25 * t * t * t;
+    }
+    const double t = 1.0 - 0.5 * q; // Wendland (1995) C2
+    if constexpr (Dim == 1)
+      return sigma_ * t * t * t * (1.5 * q + 1.0);
+    else
+      return sigma_ * t * t * t * t * (2.0 * q + 1.0);
+  }
+
+  /// dW/dr (<= 0); the gradient is (x_i - x_j)/r * dW/dr.
+  double derivative(double r) const {
+    const double q = r / h_;
+    if (q >= 2.0) return 0.0;
+    if (type_ == KernelType::cubic_spline) {
+      if (q < 1.0) return sigma_ / h_ * (-3.0 * q + 2.25 * q * q);
+      const double t = 2.0 - q;
+      return sigma_ / h_ * (-0.75 * t * t);
+    }
+    const double t = 1.0 - 0.5 * q;
+    if constexpr (Dim == 1)
+      return sigma_ / h_ * (-3.0 * q * t * t);
+    else
+      return sigma_ / h_ * (-5.0 * q * t * t * t);
+  }
+
+private:
+  static double normalisation(KernelType type, double h) {
+    constexpr double pi = std::numbers::pi;
+    if (type == KernelType::cubic_spline) {
+      if constexpr (Dim == 1)
+        return 2.0 / (3.0 * h);
+      else if constexpr (Dim == 2)
+        return 10.0 / (7.0 * pi * h * h);
+      else
+        return 1.0 / (pi * h * h * h);
+    }
+    if constexpr (Dim == 1)
+      return 5.0 / (8.0 * h);
+    else if constexpr (Dim == 2)
+      return 7.0 / (4.0 * pi * h * h);
+    else
+      return 21.0 / (16.0 * pi * h * h * h);
+  }
+
+  KernelType type_;
+  double h_;
+  double sigma_;
+};
+
+} // namespace seep

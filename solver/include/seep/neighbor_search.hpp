@@ -1,0 +1,198 @@
+// Cell-linked-list neighbor search producing compact (CSR) neighbor lists, OpenMP-parallel,
+// with optional periodic directions (minimum-image convention).
+#pragma once
+
+#include "seep/particles.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+namespace seep {
+
+/// Periodic box: directions with periodic[d] wrap at [lo[d], hi[d]).
+template <int Dim> struct PeriodicBox {
+  std::array<bool, Dim> periodic{};
+  Vec<Dim> lo = Vec<Dim>::Zero();
+  Vec<Dim> hi = Vec<Dim>::Zero();
+
+  /// x_i - x_j under the minimum-image convention.
+  Vec<Dim> separation(const Vec<Dim>& xi, const Vec<Dim>& xj) const {
+    Vec<Dim> r = xi - xj;
+    for (int d = 0; d < Dim; ++d)
+      if (periodic[d]) {
+        const double len = hi[d] - lo[d];
+        r[d] -= len * std::round(r[d] / len);
+      }
+    return r;
+  }
+
+  /// Wraps a position back into the box along periodic directions.
+  void wrap(Vec<Dim>& x) const {
+    for (int d = 0; d < Dim; ++d)
+      if (periodic[d]) {
+        const double len = hi[d] - lo[d];
+        x[d] -= len * std::floor((x[d] - lo[d]) / len);
+      }
+  }
+};
+
+/// Neighbors of particle i are index[offset[i] .. offset[i+1]), i itself excluded, all j with
+/// |x_i - x_j| < radius.
+struct NeighborList {
+  std::vector<std::int64_t> offset;
+  std::vector<std::int32_t> index;
+
+  std::size_t size() const { return offset.empty() ? 0 : offset.size() - 1; }
+  std::int64_t begin(std::size_t i) const { return offset[i]; }
+  std::int64_t end(std::size_t i) const { return offset[i + 1]; }
+};
+
+template <int Dim> class CellListSearch {
+public:
+  CellListSearch(double radius, PeriodicBox<Dim> box) : radius_(radius), box_(box) {
+    if (!(radius > 0)) throw std::invalid_argument("neighbor search radius must be > 0");
+    for (int d = 0; d < Dim; ++d)
+      if (box_.periodic[d] && (box_.hi[d] - box_.lo[d]) < 3.0 * radius)
+        throw std::invalid_argument("periodic length must be at least 3 search radii");
+  }
+
+  /// Builds the neighbor lists of all points (every point is also a query point).
+  NeighborList build(const std::vector<Vec<Dim>>& x) {
+    bin(x);
+    const std::size_t n = x.size();
+    NeighborList list;
+    list.offset.assign(n + 1, 0);
+    std::vector<std::int32_t> counts(n, 0);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
+      counts[i] = for_each_candidate(x, i, [](std::int32_t) {});
+    for (std::size_t i = 0; i < n; ++i)
+      list.offset[i + 1] = list.offset[i] + counts[i];
+    list.index.resize(static_cast<std::size_t>(list.offset[n]));
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      std::int64_t k = list.offset[i];
+      for_each_candidate(x, i, [&](std::int32_t j) { list.index[k++] = j; });
+      // Sorted neighbors give a deterministic order for sums (repeatable results).
+      std::sort(list.index.begin() + list.offset[i], list.index.begin() + k);
+    }
+    return list;
+  }
+
+  double radius() const {
+    return radius_;
+  }
+  const PeriodicBox<Dim>& box() const {
+    return box_;
+  }
+
+private:
+  using CellIndex = std::array<std::int64_t, Dim>;
+
+  void bin(const std::vector<Vec<Dim>>& x) {
+    const std::size_t n = x.size();
+    origin_ = Vec<Dim>::Zero();
+    for (int d = 0; d < Dim; ++d) {
+      if (box_.periodic[d]) {
+        origin_[d] = box_.lo[d];
+        ncell_[d] = std::max<std::int64_t>(
+            3, static_cast<std::int64_t>(std::floor((box_.hi[d] - box_.lo[d]) / radius_)));
+        cell_size_[d] = (box_.hi[d] - box_.lo[d]) / static_cast<double>(ncell_[d]);
+      } else {
+        double lo = n ? x[0][d] : 0.0, hi = lo;
+        for (const auto& p : x) {
+          lo = std::min(lo, p[d]);
+          hi = std::max(hi, p[d]);
+        }
+        origin_[d] = lo;
+        cell_size_[d] = radius_;
+        ncell_[d] = static_cast<std::int64_t>(std::floor((hi - lo) / radius_)) + 1;
+      }
+    }
+    std::int64_t total = 1;
+    for (int d = 0; d < Dim; ++d)
+      total *= ncell_[d];
+    cell_start_.assign(static_cast<std::size_t>(total + 1), 0);
+    cell_of_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      cell_of_[i] = linear(cell_coords(x[i]));
+      ++cell_start_[cell_of_[i] + 1];
+    }
+    for (std::int64_t c = 0; c < total; ++c)
+      cell_start_[c + 1] += cell_start_[c];
+    sorted_.resize(n);
+    std::vector<std::int64_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      sorted_[fill[cell_of_[i]]++] = static_cast<std::int32_t>(i);
+  }
+
+  CellIndex cell_coords(const Vec<Dim>& p) const {
+    CellIndex c;
+    for (int d = 0; d < Dim; ++d) {
+      auto k = static_cast<std::int64_t>(std::floor((p[d] - origin_[d]) / cell_size_[d]));
+      if (box_.periodic[d]) k = ((k % ncell_[d]) + ncell_[d]) % ncell_[d];
+      c[d] = std::clamp<std::int64_t>(k, 0, ncell_[d] - 1);
+    }
+    return c;
+  }
+
+  std::int64_t linear(const CellIndex& c) const {
+    std::int64_t l = 0;
+    for (int d = Dim - 1; d >= 0; --d)
+      l = l * ncell_[d] + c[d];
+    return l;
+  }
+
+  /// Calls f(j) for every neighbor j of i; returns the count.
+  template <class F>
+  std::int32_t for_each_candidate(const std::vector<Vec<Dim>>& x, std::int64_t i, F&& f) const {
+    const CellIndex ci = cell_coords(x[i]);
+    const double r2 = radius_ * radius_;
+    std::int32_t count = 0;
+    std::array<int, Dim> off;
+    off.fill(-1);
+    while (true) {
+      CellIndex cj;
+      bool inside = true;
+      for (int d = 0; d < Dim; ++d) {
+        std::int64_t k = ci[d] + off[d];
+        if (box_.periodic[d])
+          k = (k + ncell_[d]) % ncell_[d];
+        else if (k < 0 || k >= ncell_[d])
+          inside = false;
+        cj[d] = k;
+      }
+      if (inside) {
+        const std::int64_t c = linear(cj);
+        for (std::int64_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
+          const std::int32_t j = sorted_[s];
+          if (j == i) continue;
+          if (box_.separation(x[i], x[j]).squaredNorm() < r2) {
+            f(j);
+            ++count;
+          }
+        }
+      }
+      int d = 0;
+      while (d < Dim && ++off[d] > 1)
+        off[d++] = -1;
+      if (d == Dim) break;
+    }
+    return count;
+  }
+
+  double radius_;
+  PeriodicBox<Dim> box_;
+  Vec<Dim> origin_;
+  std::array<double, Dim> cell_size_{};
+  std::array<std::int64_t, Dim> ncell_{};
+  std::vector<std::int64_t> cell_start_;
+  std::vector<std::int64_t> cell_of_;
+  std::vector<std::int32_t> sorted_;
+};
+
+} // namespace seep

@@ -1,0 +1,62 @@
+// ParticleStore: structure of arrays, one array per field, dimension a template parameter.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace seep {
+
+template <int Dim> using Vec = Eigen::Matrix<double, Dim, 1>;
+template <int Dim> using Mat = Eigen::Matrix<double, Dim, Dim>;
+
+/// What a particle is. Wall: first boundary layer; dummy: further layers completing the kernel
+/// support. Both carry pressure in the PPE (extrapolation rows, see docs/method.md).
+enum class ParticleType : std::int8_t { fluid = 0, wall = 1, dummy = 2 };
+
+inline bool is_boundary(ParticleType t) {
+  return t != ParticleType::fluid;
+}
+
+template <int Dim> struct ParticleStore {
+  std::vector<Vec<Dim>> position;
+  std::vector<Vec<Dim>> velocity; // Darcy velocity v_D (equals v in open water)
+  std::vector<double> pressure;
+  std::vector<double> density; // summation density <rho_i>
+  std::vector<double> mass;
+  std::vector<double> porosity; // eps, 1 in open water
+  std::vector<ParticleType> type;
+
+  std::size_t size() const { return position.size(); }
+
+  void add(const Vec<Dim>& x, ParticleType t, double m, double eps = 1.0) {
+    position.push_back(x);
+    velocity.push_back(Vec<Dim>::Zero());
+    pressure.push_back(0.0);
+    density.push_back(0.0);
+    mass.push_back(m);
+    porosity.push_back(eps);
+    type.push_back(t);
+  }
+
+  void reserve(std::size_t n) {
+    position.reserve(n);
+    velocity.reserve(n);
+    pressure.reserve(n);
+    density.reserve(n);
+    mass.reserve(n);
+    porosity.reserve(n);
+    type.reserve(n);
+  }
+
+  std::size_t count(ParticleType t) const {
+    std::size_t c = 0;
+    for (auto ti : type)
+      c += (ti == t);
+    return c;
+  }
+};
+
+} // namespace seep

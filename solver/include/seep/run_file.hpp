@@ -1,0 +1,74 @@
+// RunFile: one HDF5 file per run (particle snapshots, probe time series, metadata) plus an XDMF
+// file beside it for ParaView. Written under a temporary name and renamed when complete, so a
+// crash never leaves a file that looks whole.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace seep {
+
+/// One particle snapshot, as flat arrays (n particles; vectors stored n x dim, row-major).
+struct SnapshotView {
+  int step = 0;
+  double time = 0.0;
+  int dim = 2;
+  std::span<const double> position;  // n * dim
+  std::span<const double> velocity;  // n * dim
+  std::span<const double> pressure;  // n
+  std::span<const double> density;   // n
+  std::span<const std::int8_t> type; // n (0 fluid, 1 wall, 2 dummy)
+};
+
+/// Time series of all probes: times[k], and per probe the sampled fields at times[k].
+struct ProbeSeries {
+  int dim = 2;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> positions; // per probe, size dim
+  std::vector<double> times;
+  std::vector<std::vector<double>> pressure; // [probe][k]
+  std::vector<std::vector<double>> head;     // [probe][k] piezometric head
+  std::vector<std::vector<double>> velocity; // [probe][k*dim + d]
+};
+
+/// Run metadata stored as attributes and datasets under /metadata.
+struct RunMetadata {
+  std::string scene_text;
+  std::string scene_path;
+  std::string version;
+  std::string git_commit;
+  std::string status;  // ok | diverged | failed
+  std::string message; // empty when ok
+  int steps = 0;
+  double t_end = 0.0;
+  double wall_seconds = 0.0;
+  // Named timings in seconds (e.g. "neighbors", "ppe_assembly", "ppe_solve").
+  std::vector<std::pair<std::string, double>> timings;
+};
+
+class RunFile {
+public:
+  /// Opens `<path>.partial` for writing; `path` must end in ".h5".
+  RunFile(std::filesystem::path path, int dim);
+  ~RunFile(); // removes the partial file if finish() was not called
+  RunFile(const RunFile&) = delete;
+  RunFile& operator=(const RunFile&) = delete;
+
+  void write_snapshot(const SnapshotView& snapshot);
+  /// Writes probes and metadata, closes the file, writes the XDMF beside it, then renames
+  /// `<path>.partial` to `path` (atomic on one file system).
+  void finish(const ProbeSeries& probes, const RunMetadata& metadata);
+
+  const std::filesystem::path& path() const { return path_; }
+
+private:
+  struct Impl;
+  std::filesystem::path path_;
+  std::unique_ptr<Impl> impl_;
+};
+
+} // namespace seep

@@ -1,0 +1,104 @@
+// Scene: the complete, validated description of one run, as read from a TOML scene file.
+// Every field here has a key in the schema (scene_schema.hpp); docs/scenes.md is generated from it.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace seep {
+
+/// Bad input: the message names the file, the key path, the value and what is allowed.
+class SceneError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A region of space: an axis-aligned box (any dimension) or a polygon (2D only).
+struct Region {
+  enum class Shape { box, polygon };
+  Shape shape = Shape::box;
+  std::vector<double> lo, hi;                  // box corners, size dim
+  std::vector<std::array<double, 2>> vertices; // polygon, counter-clockwise or not
+};
+
+/// A point that records pressure, velocity and piezometric head over time.
+struct Probe {
+  std::string name;
+  std::vector<double> position; // size dim
+};
+
+struct Scene {
+  std::string source_path; // file it came from ("<string>" when parsed from text)
+  std::string text;        // the scene text verbatim, stored in the run file
+
+  std::string name;  // [scene] name
+  std::string title; // [scene] title, free text
+  int dim = 2;       // [scene] dimension: 2 or 3
+
+  // [domain]: the tank; walls sit outside it, fluid inside.
+  std::vector<double> domain_lo, domain_hi; // size dim
+  std::vector<bool> periodic;               // size dim: periodic directions have no walls
+
+  // [discretisation]
+  double dx = 0.01;                    // particle spacing (m)
+  double h_over_dx = 1.2;              // smoothing length / dx
+  std::string kernel = "cubic_spline"; // cubic_spline | wendland_c2
+
+  // [[fluid]]: regions initially filled with water particles on a lattice.
+  std::vector<Region> fluid;
+
+  // [walls]: which domain faces are solid walls ("x-", "x+", "y-", "y+", "z-", "z+").
+  std::vector<std::string> wall_faces;
+  int wall_layers = 0; // 0: enough layers to complete the kernel support
+
+  // [physics]
+  std::vector<double> gravity; // size dim (m/s^2)
+  double rho = 1000.0;         // water density (kg/m^3)
+  double nu = 1.0e-6;          // kinematic viscosity (m^2/s)
+
+  // [solver]
+  double alpha = 0.01; // density-invariance relaxation (Asai 2012), in [0, 1]
+  double beta = 0.95;  // free-surface threshold on n_i/n_0, in (0, 1)
+  std::string pressure_gradient = "corrected"; // corrected | symmetric
+  std::string eddy_viscosity = "none";         // none | smagorinsky
+  double smagorinsky_cs = 0.12;
+  std::string shifting = "none";     // none | fickian (Lind et al. 2012)
+  double shifting_coefficient = 0.5; // D = coefficient * h^2 (dimensionless prefactor)
+
+  // [ppe]
+  std::string ppe_backend = "cholmod"; // cholmod | cg_jacobi | cg_ichol
+  double ppe_tolerance = 1e-8;         // relative residual for iterative backends
+  int ppe_max_iterations = 5000;
+
+  // [time]
+  double t_end = 1.0;
+  std::optional<double> dt; // fixed dt; when unset, dt from CFL/viscous/force limits
+  double cfl = 0.2;
+  double viscous_number = 0.125;
+  double force_number = 0.25;
+  std::optional<double> velocity_scale; // m/s; unset: sqrt(2|g|H), H the fluid height
+  long max_steps = 10'000'000;
+
+  // [output]
+  double output_interval = 0.1;   // s between particle snapshots (0: first and last only)
+  double probe_interval = 0.0;    // s between probe samples (0: every step)
+  double head_datum = 0.0;        // z of the datum for piezometric head
+  long max_particles = 5'000'000; // refuse larger scenes before allocating
+
+  std::vector<Probe> probes; // [[probes]]
+};
+
+/// Parse and validate scene text. Throws SceneError naming file, key path, value and allowed range.
+Scene parse_scene(const std::string& text, const std::string& source_path = "<string>");
+
+/// Read, parse and validate a scene file. Throws SceneError (also for a missing file).
+Scene load_scene(const std::string& path);
+
+/// Apply command-line overrides "key.path=value" (value in TOML syntax) to scene text, then
+/// parse. The returned scene's text holds the overrides, so it stays a complete record of the run.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides);
+
+} // namespace seep

@@ -1,0 +1,127 @@
+// Builds the particle set of a scene: fluid on a lattice of spacing dx inside the fluid regions,
+// and wall/dummy layers outside each wall face of the domain.
+#pragma once
+
+#include "seep/kernels.hpp"
+#include "seep/neighbor_search.hpp"
+#include "seep/particles.hpp"
+#include "seep/scene.hpp"
+
+#include <cmath>
+#include <vector>
+
+namespace seep {
+
+/// Whether point x lies in region r (boxes: closed; polygons: crossing-number test, 2D).
+template <int Dim> bool region_contains(const Region& r, const Vec<Dim>& x) {
+  if (r.shape == Region::Shape::box) {
+    for (int d = 0; d < Dim; ++d)
+      if (x[d] < r.lo[d] || x[d] > r.hi[d]) return false;
+    return true;
+  }
+  bool inside = false;
+  const auto& v = r.vertices;
+  for (std::size_t a = 0, b = v.size() - 1; a < v.size(); b = a++) {
+    if ((v[a][1] > x[1]) != (v[b][1] > x[1]) &&
+        x[0] < (v[b][0] - v[a][0]) * (x[1] - v[a][1]) / (v[b][1] - v[a][1]) + v[a][0])
+      inside = !inside;
+  }
+  return inside;
+}
+
+/// Number density of a full, regular lattice of spacing dx: the reference n_0 against which
+/// densities and the free-surface threshold are measured (so still water has <rho> = rho_0
+/// exactly, not a lattice-dependent 1-3% off).
+template <int Dim> double lattice_number_density(const Kernel<Dim>& kernel, double dx) {
+  const int m = static_cast<int>(std::ceil(kernel.support() / dx)) + 1;
+  double n = 0.0;
+  std::array<int, Dim> k;
+  k.fill(-m);
+  while (true) {
+    Vec<Dim> r;
+    for (int d = 0; d < Dim; ++d)
+      r[d] = k[d] * dx;
+    n += kernel.value(r.norm());
+    int d = 0;
+    while (d < Dim && ++k[d] > m)
+      k[d++] = -m;
+    if (d == Dim) break;
+  }
+  return n;
+}
+
+/// Number of boundary layers that completes the kernel support of fluid at the wall.
+inline int wall_layer_count(const Scene& s) {
+  return s.wall_layers > 0 ? s.wall_layers : static_cast<int>(std::ceil(2.0 * s.h_over_dx));
+}
+
+template <int Dim> PeriodicBox<Dim> periodic_box(const Scene& s) {
+  PeriodicBox<Dim> box;
+  for (int d = 0; d < Dim; ++d) {
+    box.periodic[d] = s.periodic[d];
+    box.lo[d] = s.domain_lo[d];
+    box.hi[d] = s.domain_hi[d];
+  }
+  return box;
+}
+
+/// Fills the store: fluid first, then boundary particles. Every particle gets mass m = rho/n_0.
+template <int Dim> ParticleStore<Dim> build_particles(const Scene& s, double n0) {
+  const double dx = s.dx;
+  const int layers = wall_layer_count(s);
+  const double mass = s.rho / n0;
+  auto has_face = [&](int d, bool upper) {
+    const char* axes = "xyz";
+    const std::string face = std::string(1, axes[d]) + (upper ? "+" : "-");
+    for (const auto& f : s.wall_faces)
+      if (f == face) return true;
+    return false;
+  };
+
+  // Per direction: lattice coordinates with their layer depth (-1 inside the domain).
+  std::array<std::vector<std::pair<double, int>>, Dim> coords;
+  for (int d = 0; d < Dim; ++d) {
+    const double lo = s.domain_lo[d], hi = s.domain_hi[d];
+    if (has_face(d, false))
+      for (int k = layers - 1; k >= 0; --k)
+        coords[d].push_back({lo - (k + 0.5) * dx, k});
+    const auto cells = static_cast<long>(std::floor((hi - lo) / dx + 1e-9));
+    for (long i = 0; i < cells; ++i)
+      coords[d].push_back({lo + (i + 0.5) * dx, -1});
+    if (has_face(d, true))
+      for (int k = 0; k < layers; ++k)
+        coords[d].push_back({hi + (k + 0.5) * dx, k});
+  }
+
+  ParticleStore<Dim> fluid, boundary;
+  std::array<std::size_t, Dim> idx{};
+  while (true) {
+    Vec<Dim> x;
+    int depth = -1;
+    for (int d = 0; d < Dim; ++d) {
+      x[d] = coords[d][idx[d]].first;
+      depth = std::max(depth, coords[d][idx[d]].second);
+    }
+    if (depth < 0) {
+      for (const auto& r : s.fluid)
+        if (region_contains<Dim>(r, x)) {
+          fluid.add(x, ParticleType::fluid, mass);
+          break;
+        }
+    } else {
+      boundary.add(x, depth == 0 ? ParticleType::wall : ParticleType::dummy, mass);
+    }
+    int d = 0;
+    while (d < Dim && ++idx[d] >= coords[d].size())
+      idx[d++] = 0;
+    if (d == Dim) break;
+  }
+
+  ParticleStore<Dim> all = std::move(fluid);
+  all.reserve(all.size() + boundary.size());
+  for (std::size_t i = 0; i < boundary.size(); ++i)
+    all.add(boundary.position[i], boundary.type[i], mass);
+  return all;
+}
+
+} // namespace seep

@@ -1,0 +1,73 @@
+// Simulation: a scene built into particles and advanced by the stabilized ISPH step to t_end,
+// with time-step control, divergence detection, probes and the HDF5 run file.
+#pragma once
+
+#include "seep/particles.hpp"
+#include "seep/run_file.hpp"
+#include "seep/scene.hpp"
+#include "seep/stabilized_isph.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace seep {
+
+enum class RunStatus { ok, diverged, failed };
+const char* to_string(RunStatus s);
+
+struct RunOptions {
+  std::optional<std::filesystem::path> run_file; // HDF5 run file to write (none: no output)
+  bool progress = false;                         // print progress to stderr
+};
+
+struct RunSummary {
+  RunStatus status = RunStatus::ok;
+  std::string message; // why it diverged or failed
+  long steps = 0;
+  double time = 0.0;
+  double wall_seconds = 0.0;
+  double max_speed = 0.0; // largest fluid speed over the whole run
+  double dt_min = 0.0, dt_max = 0.0;
+  long ppe_iterations = 0; // summed over steps
+  double ppe_residual_max = 0.0;
+  std::size_t particles = 0, fluid_particles = 0;
+  StepTimings timings;
+};
+
+template <int Dim> class Simulation {
+public:
+  explicit Simulation(const Scene& scene);
+  ~Simulation();
+
+  /// Runs to t_end (or until divergence). Never throws for a diverged run: the summary says so.
+  RunSummary run(const RunOptions& options = {});
+
+  /// One step of size dt outside run(): for tests and studies that drive the stepper.
+  StepReport advance(double dt) { return stepper_->step(particles_, dt); }
+
+  const Scene& scene() const { return scene_; }
+  const ParticleStore<Dim>& particles() const { return particles_; }
+  const StabilizedIsph<Dim>& stepper() const { return *stepper_; }
+  double lattice_number_density() const { return n0_; }
+  /// Time step the limits allow for the current state (fixed dt if the scene sets one).
+  double stable_dt() const;
+  /// Speed scale for the CFL limit and blow-up detection: the scene's or sqrt(2|g|H).
+  double velocity_scale() const { return velocity_scale_; }
+
+private:
+  std::string check_state(long step, double t) const;
+
+  Scene scene_;
+  double n0_ = 0.0;
+  double velocity_scale_ = 0.0;
+  ParticleStore<Dim> particles_;
+  std::unique_ptr<StabilizedIsph<Dim>> stepper_;
+};
+
+/// Runs a scene of either dimension; used by the CLI.
+RunSummary run_scene(const Scene& scene, const RunOptions& options);
+
+} // namespace seep

@@ -1,0 +1,152 @@
+// SPH operators of docs/method.md section 2 on precomputed pair data: summation density,
+// difference and symmetric gradients (with optional kernel-gradient correction), divergence,
+// and the Morris (1997) Laplacian.
+#pragma once
+
+#include "seep/kernels.hpp"
+#include "seep/neighbor_search.hpp"
+#include "seep/particles.hpp"
+
+#include <Eigen/LU>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace seep {
+
+/// Kernel data for every neighbor entry k of a NeighborList (k indexes list.index):
+/// r = x_i - x_j (minimum image), W_ij and grad_i W_ij.
+template <int Dim> struct PairData {
+  std::vector<Vec<Dim>> r;
+  std::vector<double> distance;
+  std::vector<double> w;
+  std::vector<Vec<Dim>> grad_w;
+
+  void compute(const NeighborList& list, const std::vector<Vec<Dim>>& x,
+               const PeriodicBox<Dim>& box, const Kernel<Dim>& kernel) {
+    const std::size_t m = list.index.size();
+    r.resize(m);
+    distance.resize(m);
+    w.resize(m);
+    grad_w.resize(m);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i)
+      for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+        r[k] = box.separation(x[i], x[list.index[k]]);
+        distance[k] = r[k].norm();
+        w[k] = kernel.value(distance[k]);
+        grad_w[k] = distance[k] > 0
+                        ? Vec<Dim>(r[k] * (kernel.derivative(distance[k]) / distance[k]))
+                        : Vec<Dim>::Zero();
+      }
+  }
+};
+
+/// Number density n_i = sum_j W_ij (including i itself).
+template <int Dim>
+std::vector<double> number_density(const NeighborList& list, const PairData<Dim>& pairs,
+                                   const Kernel<Dim>& kernel) {
+  std::vector<double> n(list.size());
+  const double w0 = kernel.value(0.0);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
+    double s = w0;
+    for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
+      s += pairs.w[k];
+    n[i] = s;
+  }
+  return n;
+}
+
+/// Kernel-gradient correction matrices L_i = [sum_j V_j grad W_ij (x_j - x_i)^T]^{-1}, which
+/// make the difference gradient exact for linear fields (Bonet & Lok 1999). Where the moment
+/// matrix is near singular (isolated particles) L_i = I, the uncorrected operator.
+template <int Dim>
+std::vector<Mat<Dim>> gradient_correction(const NeighborList& list, const PairData<Dim>& pairs,
+                                          std::span<const double> volume) {
+  std::vector<Mat<Dim>> L(list.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
+    Mat<Dim> m = Mat<Dim>::Zero();
+    for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
+      m -= volume[list.index[k]] * pairs.grad_w[k] * pairs.r[k].transpose();
+    const double det = m.determinant();
+    L[i] = (std::abs(det) > 1e-3) ? Mat<Dim>(m.inverse()) : Mat<Dim>::Identity();
+  }
+  return L;
+}
+
+/// Difference gradient sum_j V_j (f_j - f_i) grad W_ij, corrected by L_i when given.
+template <int Dim>
+Vec<Dim> gradient_difference(std::int64_t i, const NeighborList& list, const PairData<Dim>& pairs,
+                             std::span<const double> volume, std::span<const double> f,
+                             const Mat<Dim>* L = nullptr) {
+  Vec<Dim> g = Vec<Dim>::Zero();
+  for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+    const auto j = list.index[k];
+    g += volume[j] * (f[j] - f[i]) * pairs.grad_w[k];
+  }
+  return L ? Vec<Dim>(*L * g) : g;
+}
+
+/// Symmetric gradient rho_i sum_j m_j (f_i/rho_i^2 + f_j/rho_j^2) grad W_ij (paper eq. 12).
+template <int Dim>
+Vec<Dim> gradient_symmetric(std::int64_t i, const NeighborList& list, const PairData<Dim>& pairs,
+                            std::span<const double> mass, std::span<const double> rho,
+                            std::span<const double> f) {
+  Vec<Dim> g = Vec<Dim>::Zero();
+  const double ai = f[i] / (rho[i] * rho[i]);
+  for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+    const auto j = list.index[k];
+    g += mass[j] * (ai + f[j] / (rho[j] * rho[j])) * pairs.grad_w[k];
+  }
+  return rho[i] * g;
+}
+
+/// Divergence sum_j V_j (v_j - v_i) . grad W_ij, i.e. (1/rho_i) sum_j m_j v_ji . grad W_ij
+/// with V_j = m_j / rho_j.
+template <int Dim>
+double divergence(std::int64_t i, const NeighborList& list, const PairData<Dim>& pairs,
+                  std::span<const double> volume, std::span<const Vec<Dim>> v) {
+  double s = 0.0;
+  for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+    const auto j = list.index[k];
+    s += volume[j] * (v[j] - v[i]).dot(pairs.grad_w[k]);
+  }
+  return s;
+}
+
+/// Morris (1997) Laplacian weight: the pair coefficient w_ij >= 0 with
+/// lap f_i = -sum_j V_j w_ij (f_i - f_j), w_ij = -2 r.gradW / (r^2 + eta^2), eta = 0.1 h.
+template <int Dim>
+double laplacian_weight(const PairData<Dim>& pairs, std::int64_t k, double eta2) {
+  const double d = pairs.distance[k];
+  return -2.0 * pairs.r[k].dot(pairs.grad_w[k]) / (d * d + eta2);
+}
+
+/// Morris Laplacian of a scalar field.
+template <int Dim>
+double laplacian(std::int64_t i, const NeighborList& list, const PairData<Dim>& pairs,
+                 std::span<const double> volume, std::span<const double> f, double eta2) {
+  double s = 0.0;
+  for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+    const auto j = list.index[k];
+    s -= volume[j] * laplacian_weight(pairs, k, eta2) * (f[i] - f[j]);
+  }
+  return s;
+}
+
+/// Morris Laplacian of a vector field.
+template <int Dim>
+Vec<Dim> laplacian(std::int64_t i, const NeighborList& list, const PairData<Dim>& pairs,
+                   std::span<const double> volume, std::span<const Vec<Dim>> f, double eta2) {
+  Vec<Dim> s = Vec<Dim>::Zero();
+  for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+    const auto j = list.index[k];
+    s -= volume[j] * laplacian_weight(pairs, k, eta2) * (f[i] - f[j]);
+  }
+  return s;
+}
+
+} // namespace seep

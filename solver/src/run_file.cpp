@@ -1,0 +1,621 @@
+// RunFile: HDF5 run file (snapshots, probes, metadata) plus an XDMF index for ParaView.
+//
+// Crash safety: everything goes to `<path>.partial`; finish() writes probes and metadata, closes
+// and fsyncs the file, writes `<stem>.xdmf` (via a temporary name), and renames the partial to
+// `path` last. So a file named `path` is always complete, and a previous complete `path` stays
+// readable until the new one replaces it in one atomic rename.
+#include "seep/run_file.hpp"
+
+#include <hdf5.h>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+namespace seep {
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------------
+// Errors
+
+// The innermost message on HDF5's error stack (the most specific one), then clear the stack.
+std::string take_hdf5_error() {
+  std::string detail;
+  auto walker = [](unsigned n, const H5E_error2_t* err, void* data) -> herr_t {
+    auto* out = static_cast<std::string*>(data);
+    if (n == 0 && err != nullptr) {
+      *out = std::string(err->func_name ? err->func_name : "?") + ": " +
+             (err->desc ? err->desc : "(no description)");
+    }
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, walker, &detail);
+  H5Eclear2(H5E_DEFAULT);
+  return detail;
+}
+
+[[noreturn]] void fail(std::string_view operation, std::string_view object, const fs::path& file) {
+  std::string message = "RunFile: HDF5 " + std::string(operation) + " failed";
+  if (!object.empty()) message += " for '" + std::string(object) + "'";
+  message += " in " + file.string();
+  const std::string detail = take_hdf5_error();
+  if (!detail.empty()) message += " (" + detail + ")";
+  throw std::runtime_error(message);
+}
+
+// ---------------------------------------------------------------------------------------------
+// RAII for hid_t: one closer per HDF5 object class.
+
+class Handle {
+public:
+  using Closer = herr_t (*)(hid_t);
+  Handle() = default;
+  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+  Handle(Handle&& other) noexcept
+      : id_(std::exchange(other.id_, H5I_INVALID_HID)), closer_(other.closer_) {}
+  Handle& operator=(Handle&& other) noexcept {
+    if (this != &other) {
+      reset();
+      id_ = std::exchange(other.id_, H5I_INVALID_HID);
+      closer_ = other.closer_;
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  ~Handle() { reset(); }
+
+  hid_t get() const { return id_; }
+  explicit operator bool() const { return id_ >= 0; }
+  // Destructors cannot report; callers that need the result use release() and close by hand.
+  void reset() noexcept {
+    if (id_ >= 0 && closer_ != nullptr) closer_(id_);
+    id_ = H5I_INVALID_HID;
+  }
+  hid_t release() noexcept { return std::exchange(id_, H5I_INVALID_HID); }
+
+private:
+  hid_t id_ = H5I_INVALID_HID;
+  Closer closer_ = nullptr;
+};
+
+// Every HDF5 call goes through one of these, so a failure always names the call and the file.
+struct Checker {
+  const fs::path& file;
+
+  Handle make(hid_t id, Handle::Closer closer, std::string_view op, std::string_view obj) const {
+    if (id < 0) fail(op, obj, file);
+    return Handle(id, closer);
+  }
+  void ok(herr_t status, std::string_view op, std::string_view obj) const {
+    if (status < 0) fail(op, obj, file);
+  }
+
+  Handle group(hid_t loc, const std::string& name, const std::string& full) const {
+    return make(H5Gcreate2(loc, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
+                "H5Gcreate2", full);
+  }
+  Handle space(std::span<const hsize_t> dims, std::string_view obj) const {
+    if (dims.empty()) return make(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate", obj);
+    return make(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
+                "H5Screate_simple", obj);
+  }
+  Handle string_type(std::string_view obj) const {
+    Handle type = make(H5Tcopy(H5T_C_S1), H5Tclose, "H5Tcopy", obj);
+    ok(H5Tset_size(type.get(), H5T_VARIABLE), "H5Tset_size", obj);
+    ok(H5Tset_cset(type.get(), H5T_CSET_UTF8), "H5Tset_cset", obj);
+    return type;
+  }
+
+  // Scalar attributes. Strings are variable-length UTF-8: h5py reads them as str, and an empty
+  // string (e.g. message on success) is valid, which a zero-size fixed string type is not.
+  void attribute(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type,
+                 const void* value, std::string_view where) const {
+    const std::string full = std::string(where) + "@" + name;
+    Handle sp = make(H5Screate(H5S_SCALAR), H5Sclose, "H5Screate", full);
+    Handle attr = make(H5Acreate2(obj, name.c_str(), file_type, sp.get(), H5P_DEFAULT, H5P_DEFAULT),
+                       H5Aclose, "H5Acreate2", full);
+    ok(H5Awrite(attr.get(), mem_type, value), "H5Awrite", full);
+  }
+  void attr_double(hid_t obj, const std::string& name, double v, std::string_view where) const {
+    attribute(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &v, where);
+  }
+  void attr_int(hid_t obj, const std::string& name, std::int64_t v, std::string_view where) const {
+    attribute(obj, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &v, where);
+  }
+  void attr_string(hid_t obj, const std::string& name, const std::string& v,
+                   std::string_view where) const {
+    Handle type = string_type(where);
+    const char* p = v.c_str();
+    attribute(obj, name, type.get(), type.get(), &p, where);
+  }
+
+  // A dataset written in one go. `dcpl` selects chunking/filters; zero-size datasets are
+  // created (so readers always find them) but not written, as there is nothing to write.
+  void dataset(hid_t loc, const std::string& name, const std::string& full, hid_t file_type,
+               hid_t mem_type, std::span<const hsize_t> dims, const void* data,
+               hid_t dcpl = H5P_DEFAULT) const {
+    Handle sp = space(dims, full);
+    Handle ds =
+        make(H5Dcreate2(loc, name.c_str(), file_type, sp.get(), H5P_DEFAULT, dcpl, H5P_DEFAULT),
+             H5Dclose, "H5Dcreate2", full);
+    hsize_t count = 1;
+    for (hsize_t d : dims)
+      count *= d;
+    if (count > 0) {
+      ok(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "H5Dwrite", full);
+    }
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// Small helpers
+
+std::string snapshot_name(std::size_t index) {
+  std::array<char, 32> buf{};
+  std::snprintf(buf.data(), buf.size(), "%06zu", index);
+  return buf.data();
+}
+
+// Shortest text that reads back as the same double, independent of the C locale.
+std::string format_double(double v) {
+  std::array<char, 64> buf{};
+  const auto result = std::to_chars(buf.data(), buf.data() + buf.size(), v);
+  return std::string(buf.data(), result.ptr);
+}
+
+std::string xml_escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+    case '&':
+      out += "&amp;";
+      break;
+    case '<':
+      out += "&lt;";
+      break;
+    case '>':
+      out += "&gt;";
+      break;
+    case '"':
+      out += "&quot;";
+      break;
+    case '\'':
+      out += "&apos;";
+      break;
+    default:
+      out += c;
+    }
+  }
+  return out;
+}
+
+// Data must reach the disk before the rename that publishes it, or a power loss could leave a
+// complete-looking name pointing at empty blocks.
+void fsync_path(const fs::path& p, bool directory) {
+  const int fd = ::open(p.c_str(), directory ? (O_RDONLY | O_DIRECTORY) : O_RDONLY);
+  if (fd < 0) {
+    throw std::system_error(errno, std::generic_category(),
+                            "RunFile: open for fsync " + p.string());
+  }
+  const int rc = ::fsync(fd);
+  const int saved = errno;
+  ::close(fd);
+  // Some file systems cannot fsync a directory (EINVAL); the file data are synced already.
+  if (rc != 0 && !(directory && (saved == EINVAL || saved == EROFS))) {
+    throw std::system_error(saved, std::generic_category(), "RunFile: fsync " + p.string());
+  }
+}
+
+fs::path with_suffix(const fs::path& p, std::string_view suffix) {
+  fs::path out = p;
+  out += std::string(suffix);
+  return out;
+}
+
+void require(bool condition, const std::string& message) {
+  if (!condition) throw std::invalid_argument("RunFile: " + message);
+}
+
+bool gzip_available() {
+  if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0) return false;
+  unsigned config = 0;
+  if (H5Zget_filter_info(H5Z_FILTER_DEFLATE, &config) < 0) {
+    H5Eclear2(H5E_DEFAULT);
+    return false;
+  }
+  return (config & H5Z_FILTER_CONFIG_ENCODE_ENABLED) != 0;
+}
+
+struct SnapshotRecord {
+  std::string name;
+  double time = 0.0;
+  int step = 0;
+  std::size_t n = 0;
+};
+
+} // namespace
+
+// -----------------------------------------------------------------------------------------------
+
+struct RunFile::Impl {
+  fs::path partial;      // <path>.partial, the file being written
+  fs::path xdmf;         // <stem>.xdmf beside path
+  fs::path xdmf_partial; // <stem>.xdmf.partial, renamed to xdmf
+  int dim = 2;
+  bool compress = false;
+  Handle file;
+  Handle snapshots; // the /snapshots group, kept open for the count attribute
+  std::vector<SnapshotRecord> records;
+  bool finished = false;
+  // Set while HDF5 work is in progress: an exception there leaves the file in an unknown state,
+  // so later calls are refused instead of writing on top of a half-made group.
+  bool broken = false;
+
+  Checker check() const { return Checker{partial}; }
+
+  void ensure_usable(std::string_view what) const {
+    if (finished) throw std::logic_error("RunFile: " + std::string(what) + " after finish()");
+    if (broken || !file) {
+      throw std::logic_error("RunFile: " + std::string(what) + " after an earlier failure on " +
+                             partial.string());
+    }
+  }
+
+  // Snapshot dataset creation properties: chunks of about 1 MiB (whole rows), shuffle + light
+  // gzip when the library can encode it. Zero-size datasets stay contiguous (chunk dims must be
+  // positive).
+  Handle snapshot_dcpl(std::span<const hsize_t> dims, std::size_t elem_size,
+                       std::string_view obj) const {
+    const Checker c = check();
+    Handle dcpl = c.make(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "H5Pcreate", obj);
+    if (dims.empty() || dims[0] == 0) return dcpl;
+    hsize_t row_bytes = elem_size;
+    for (std::size_t i = 1; i < dims.size(); ++i)
+      row_bytes *= dims[i];
+    const hsize_t target_rows = std::max<hsize_t>(1, (hsize_t{1} << 20) / row_bytes);
+    std::vector<hsize_t> chunk(dims.begin(), dims.end());
+    chunk[0] = std::min(dims[0], target_rows);
+    c.ok(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()), "H5Pset_chunk",
+         obj);
+    if (compress) {
+      c.ok(H5Pset_shuffle(dcpl.get()), "H5Pset_shuffle", obj);
+      c.ok(H5Pset_deflate(dcpl.get(), 1), "H5Pset_deflate", obj);
+    }
+    return dcpl;
+  }
+
+  void write_probes(const ProbeSeries& p) const {
+    const Checker c = check();
+    Handle g = c.group(file.get(), "probes", "/probes");
+    const std::size_t np = p.names.size();
+    const std::size_t nt = p.times.size();
+    const auto unp = static_cast<hsize_t>(np);
+    const auto unt = static_cast<hsize_t>(nt);
+    const auto ud = static_cast<hsize_t>(dim);
+
+    Handle str = c.string_type("/probes/names");
+    std::vector<const char*> names;
+    for (const auto& s : p.names)
+      names.push_back(s.c_str());
+    const std::array<hsize_t, 1> names_dims{unp};
+    c.dataset(g.get(), "names", "/probes/names", str.get(), str.get(), names_dims, names.data());
+
+    std::vector<double> positions, pressure, head, velocity;
+    for (std::size_t i = 0; i < np; ++i) {
+      positions.insert(positions.end(), p.positions[i].begin(), p.positions[i].end());
+      pressure.insert(pressure.end(), p.pressure[i].begin(), p.pressure[i].end());
+      head.insert(head.end(), p.head[i].begin(), p.head[i].end());
+      velocity.insert(velocity.end(), p.velocity[i].begin(), p.velocity[i].end());
+    }
+    const std::array<hsize_t, 2> pos_dims{unp, ud};
+    const std::array<hsize_t, 1> time_dims{unt};
+    const std::array<hsize_t, 2> series_dims{unp, unt};
+    const std::array<hsize_t, 3> vel_dims{unp, unt, ud};
+    const hid_t f64 = H5T_IEEE_F64LE;
+    const hid_t mem = H5T_NATIVE_DOUBLE;
+    c.dataset(g.get(), "positions", "/probes/positions", f64, mem, pos_dims, positions.data());
+    c.dataset(g.get(), "time", "/probes/time", f64, mem, time_dims, p.times.data());
+    c.dataset(g.get(), "pressure", "/probes/pressure", f64, mem, series_dims, pressure.data());
+    c.dataset(g.get(), "head", "/probes/head", f64, mem, series_dims, head.data());
+    c.dataset(g.get(), "velocity", "/probes/velocity", f64, mem, vel_dims, velocity.data());
+  }
+
+  void write_metadata(const RunMetadata& m) const {
+    const Checker c = check();
+    Handle g = c.group(file.get(), "metadata", "/metadata");
+    const std::string w = "/metadata";
+    c.attr_string(g.get(), "version", m.version, w);
+    c.attr_string(g.get(), "git_commit", m.git_commit, w);
+    c.attr_string(g.get(), "status", m.status, w);
+    c.attr_string(g.get(), "message", m.message, w);
+    c.attr_string(g.get(), "scene_path", m.scene_path, w);
+    c.attr_int(g.get(), "steps", m.steps, w);
+    c.attr_double(g.get(), "t_end", m.t_end, w);
+    c.attr_double(g.get(), "wall_seconds", m.wall_seconds, w);
+
+    // The scene text can be long, so it is a dataset rather than an attribute (64 KiB limit).
+    Handle str = c.string_type("/metadata/scene");
+    const char* text = m.scene_text.c_str();
+    c.dataset(g.get(), "scene", "/metadata/scene", str.get(), str.get(), {}, &text);
+
+    Handle t = c.group(g.get(), "timings", "/metadata/timings");
+    for (const auto& [name, seconds] : m.timings) {
+      c.attr_double(t.get(), name, seconds, "/metadata/timings");
+    }
+  }
+
+  // ParaView's Xdmf3 reader makes cells only from an explicit connectivity array (the cell count
+  // is the array size / nodes per element), so a Polyvertex topology without one loads points
+  // but no vertex cells to draw. One 0..n-1 index array per distinct particle count keeps that
+  // cheap: usually n is constant and there is a single array.
+  void write_vertex_ids() const {
+    std::set<std::size_t> counts;
+    for (const auto& r : records) {
+      if (r.n > 0) counts.insert(r.n);
+    }
+    if (counts.empty()) return;
+    const Checker c = check();
+    Handle g = c.group(file.get(), "xdmf", "/xdmf");
+    for (std::size_t n : counts) {
+      std::vector<std::int64_t> ids(n);
+      for (std::size_t i = 0; i < n; ++i)
+        ids[i] = static_cast<std::int64_t>(i);
+      const std::string name = "vertex_ids_" + std::to_string(n);
+      const std::array<hsize_t, 1> dims{static_cast<hsize_t>(n)};
+      c.dataset(g.get(), name, "/xdmf/" + name, H5T_STD_I64LE, H5T_NATIVE_INT64, dims, ids.data());
+    }
+  }
+
+  void write_xdmf(const std::string& h5_name) const {
+    const std::string file_ref = xml_escape(h5_name) + ":";
+    auto item = [&](const std::string& dims, std::string_view number_type, int precision,
+                    const std::string& dataset) {
+      return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + std::string(number_type) +
+             "\" Precision=\"" + std::to_string(precision) + "\" Format=\"HDF\">" + file_ref +
+             dataset + "</DataItem>";
+    };
+
+    std::string x;
+    x += "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n";
+    x += "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n";
+    x += "<Xdmf Version=\"3.0\">\n";
+    x += "  <Domain>\n";
+    x += "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    const std::string d = std::to_string(dim);
+    for (const auto& r : records) {
+      const std::string n = std::to_string(r.n);
+      const std::string base = "/snapshots/" + r.name + "/";
+      x += "      <Grid Name=\"snapshot_" + r.name + "\" GridType=\"Uniform\">\n";
+      x += "        <Time Value=\"" + format_double(r.time) + "\"/>\n";
+      x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n +
+           "\" NodesPerElement=\"1\"";
+      if (r.n == 0) {
+        // Empty snapshots keep their place in the timeline as empty grids, which ParaView's
+        // readers load as such; leaving them out would not help, because an empty collection
+        // (a run whose snapshots are all empty) crashes ParaView 5.11's legacy XDMF reader.
+        x += "/>\n";
+      } else {
+        x += ">\n          " + item(n, "Int", 8, "/xdmf/vertex_ids_" + n) + "\n";
+        x += "        </Topology>\n";
+      }
+      x += "        <Geometry GeometryType=\"" + std::string(dim == 2 ? "XY" : "XYZ") + "\">\n";
+      x += "          " + item(n + " " + d, "Float", 8, base + "position") + "\n";
+      x += "        </Geometry>\n";
+      // 2D velocity points at the zero-padded velocity3 dataset: ParaView's legacy reader pads
+      // vectors to 3 components itself but the Xdmf3 reader keeps n x 2, and Glyph orientation,
+      // Stream Tracer etc. want 3-component vectors. Two scalar attributes would lose the
+      // vector. Checked with ParaView 5.11 (Xdmf3ReaderS/T and XDMFReader).
+      x += "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n";
+      x += "          " + item(n + " 3", "Float", 8, base + (dim == 2 ? "velocity3" : "velocity")) +
+           "\n";
+      x += "        </Attribute>\n";
+      for (const char* scalar : {"pressure", "density"}) {
+        x += "        <Attribute Name=\"" + std::string(scalar) +
+             "\" AttributeType=\"Scalar\" Center=\"Node\">\n";
+        x += "          " + item(n, "Float", 8, base + scalar) + "\n";
+        x += "        </Attribute>\n";
+      }
+      x += "        <Attribute Name=\"type\" AttributeType=\"Scalar\" Center=\"Node\">\n";
+      // Declared Int32 although stored as int8: the readers let HDF5 widen it on read, and
+      // ParaView then gets a plain integer array instead of a vtkCharArray, which its
+      // spreadsheet shows as characters.
+      x += "          " + item(n, "Int", 4, base + "type") + "\n";
+      x += "        </Attribute>\n";
+      x += "      </Grid>\n";
+    }
+    x += "    </Grid>\n";
+    x += "  </Domain>\n";
+    x += "</Xdmf>\n";
+
+    {
+      std::ofstream out(xdmf_partial, std::ios::binary | std::ios::trunc);
+      if (!out) throw std::runtime_error("RunFile: cannot create " + xdmf_partial.string());
+      out << x;
+      out.close();
+      if (!out) throw std::runtime_error("RunFile: cannot write " + xdmf_partial.string());
+    }
+    fsync_path(xdmf_partial, false);
+  }
+
+  void discard() noexcept {
+    snapshots.reset();
+    file.reset();
+    std::error_code ec;
+    fs::remove(partial, ec);
+    fs::remove(xdmf_partial, ec);
+  }
+};
+
+// -----------------------------------------------------------------------------------------------
+
+RunFile::RunFile(std::filesystem::path path, int dim)
+    : path_(std::move(path)), impl_(std::make_unique<Impl>()) {
+  require(path_.extension() == ".h5", "path must end in .h5: " + path_.string());
+  require(dim == 2 || dim == 3, "dim must be 2 or 3, got " + std::to_string(dim));
+  // XDMF names heavy data as "file:/dataset" and splits at the first colon.
+  require(path_.filename().string().find(':') == std::string::npos,
+          "file name must not contain ':' (XDMF cannot reference it): " + path_.string());
+
+  // Errors are reported by exceptions carrying the HDF5 message; the automatic printing to
+  // stderr would duplicate them (this is process-wide, which suits a program with one HDF5 user).
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+
+  Impl& m = *impl_;
+  m.dim = dim;
+  m.partial = with_suffix(path_, ".partial");
+  fs::path stem = path_;
+  stem.replace_extension(".xdmf");
+  m.xdmf = stem;
+  m.xdmf_partial = with_suffix(stem, ".partial");
+  m.compress = gzip_available();
+
+  const Checker c = m.check();
+  // STRONG close: H5Fclose really closes the file even if some object were left open, so the
+  // rename in finish() never races a still-open handle.
+  Handle fapl = c.make(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "H5Pcreate", "");
+  c.ok(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "H5Pset_fclose_degree", "");
+  // TRUNC: a stale .partial from a crashed run is simply overwritten; `path` is untouched.
+  m.file = c.make(H5Fcreate(m.partial.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose,
+                  "H5Fcreate", "");
+  try {
+    c.attr_int(m.file.get(), "dim", dim, "/");
+    m.snapshots = c.group(m.file.get(), "snapshots", "/snapshots");
+    c.attr_int(m.snapshots.get(), "count", 0, "/snapshots");
+  } catch (...) {
+    m.discard(); // the destructor does not run when a constructor throws
+    throw;
+  }
+}
+
+RunFile::~RunFile() {
+  if (impl_ && !impl_->finished) impl_->discard();
+}
+
+void RunFile::write_snapshot(const SnapshotView& s) {
+  Impl& m = *impl_;
+  m.ensure_usable("write_snapshot()");
+  const std::size_t n = s.type.size();
+  const auto nd = static_cast<std::size_t>(m.dim);
+  require(s.dim == m.dim, "snapshot dim " + std::to_string(s.dim) + " differs from file dim " +
+                              std::to_string(m.dim));
+  require(s.position.size() == n * nd, "position has " + std::to_string(s.position.size()) +
+                                           " values, expected n*dim = " + std::to_string(n * nd));
+  require(s.velocity.size() == n * nd, "velocity has " + std::to_string(s.velocity.size()) +
+                                           " values, expected n*dim = " + std::to_string(n * nd));
+  require(s.pressure.size() == n, "pressure has " + std::to_string(s.pressure.size()) +
+                                      " values, expected n = " + std::to_string(n));
+  require(s.density.size() == n, "density has " + std::to_string(s.density.size()) +
+                                     " values, expected n = " + std::to_string(n));
+
+  m.broken = true;
+  const Checker c = m.check();
+  const std::string name = snapshot_name(m.records.size());
+  const std::string base = "/snapshots/" + name;
+  Handle g = c.group(m.snapshots.get(), name, base);
+  c.attr_double(g.get(), "time", s.time, base);
+  c.attr_int(g.get(), "step", s.step, base);
+
+  const auto un = static_cast<hsize_t>(n);
+  const auto ud = static_cast<hsize_t>(m.dim);
+  auto write = [&](const char* ds, hid_t file_type, hid_t mem_type, std::size_t elem_size,
+                   std::span<const hsize_t> dims, const void* data) {
+    const std::string full = base + "/" + ds;
+    Handle dcpl = m.snapshot_dcpl(dims, elem_size, full);
+    c.dataset(g.get(), ds, full, file_type, mem_type, dims, data, dcpl.get());
+  };
+  const std::array<hsize_t, 2> vec_dims{un, ud};
+  const std::array<hsize_t, 1> scalar_dims{un};
+  const hid_t f64 = H5T_IEEE_F64LE;
+  const hid_t mem = H5T_NATIVE_DOUBLE;
+  write("position", f64, mem, 8, vec_dims, s.position.data());
+  write("velocity", f64, mem, 8, vec_dims, s.velocity.data());
+  write("pressure", f64, mem, 8, scalar_dims, s.pressure.data());
+  write("density", f64, mem, 8, scalar_dims, s.density.data());
+  write("type", H5T_STD_I8LE, H5T_NATIVE_INT8, 1, scalar_dims, s.type.data());
+  if (m.dim == 2) {
+    // Zero-padded copy for the XDMF Vector attribute (see write_xdmf).
+    std::vector<double> v3(n * 3, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      v3[3 * i] = s.velocity[2 * i];
+      v3[3 * i + 1] = s.velocity[2 * i + 1];
+    }
+    const std::array<hsize_t, 2> v3_dims{un, 3};
+    write("velocity3", f64, mem, 8, v3_dims, v3.data());
+  }
+  g.reset();
+
+  // Keep the count current so a partial file left by a hard crash is still self-describing.
+  const auto count = static_cast<std::int64_t>(m.records.size() + 1);
+  Handle attr = c.make(H5Aopen(m.snapshots.get(), "count", H5P_DEFAULT), H5Aclose, "H5Aopen",
+                       "/snapshots@count");
+  c.ok(H5Awrite(attr.get(), H5T_NATIVE_INT64, &count), "H5Awrite", "/snapshots@count");
+  attr.reset();
+  c.ok(H5Fflush(m.file.get(), H5F_SCOPE_LOCAL), "H5Fflush", "");
+
+  m.records.push_back({name, s.time, s.step, n});
+  m.broken = false;
+}
+
+void RunFile::finish(const ProbeSeries& probes, const RunMetadata& metadata) {
+  Impl& m = *impl_;
+  m.ensure_usable("finish()");
+
+  // Validate everything before touching the file, so a bad argument leaves the RunFile usable.
+  const std::size_t np = probes.names.size();
+  const std::size_t nt = probes.times.size();
+  const auto nd = static_cast<std::size_t>(m.dim);
+  // An empty ProbeSeries keeps its default dim; only a non-empty one must match the file.
+  require(np == 0 || probes.dim == m.dim, "probe dim " + std::to_string(probes.dim) +
+                                              " differs from file dim " + std::to_string(m.dim));
+  require(probes.positions.size() == np && probes.pressure.size() == np &&
+              probes.head.size() == np && probes.velocity.size() == np,
+          "probe positions/pressure/head/velocity must have one entry per name (" +
+              std::to_string(np) + ")");
+  for (std::size_t i = 0; i < np; ++i) {
+    const std::string who = "probe '" + probes.names[i] + "': ";
+    require(probes.positions[i].size() == nd, who + "position needs dim values");
+    require(probes.pressure[i].size() == nt, who + "pressure needs one value per time");
+    require(probes.head[i].size() == nt, who + "head needs one value per time");
+    require(probes.velocity[i].size() == nt * nd, who + "velocity needs times*dim values");
+  }
+  std::set<std::string> timing_names;
+  for (const auto& [name, seconds] : metadata.timings) {
+    require(!name.empty(), "timing names must be non-empty");
+    require(timing_names.insert(name).second, "duplicate timing name '" + name + "'");
+  }
+
+  m.broken = true;
+  const Checker c = m.check();
+  m.write_probes(probes);
+  m.write_metadata(metadata);
+  m.write_vertex_ids();
+  m.snapshots.reset();
+  c.ok(H5Fclose(m.file.release()), "H5Fclose", "");
+  fsync_path(m.partial, false);
+
+  m.write_xdmf(path_.filename().string());
+  // XDMF first, then the .h5: the complete .h5 appearing is the last step of a finished run.
+  fs::rename(m.xdmf_partial, m.xdmf);
+  fs::rename(m.partial, path_);
+  m.finished = true; // the file is in place; nothing for the destructor to clean up
+  m.broken = false;
+  // Makes the renames themselves durable.
+  fsync_path(path_.parent_path().empty() ? fs::path(".") : path_.parent_path(), true);
+}
+
+} // namespace seep

@@ -1,0 +1,925 @@
+// Scene parsing: TOML text -> validated seep::Scene. Every per-key check is driven by the schema
+// table (scene_schema.cpp); only checks that relate several keys are written out here.
+#include "seep/scene.hpp"
+#include "seep/scene_schema.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <optional>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace seep {
+namespace {
+
+// Text of every parsed document by its source path, so messages can quote values as written.
+using SourceTexts = std::map<std::string, std::string, std::less<>>;
+
+constexpr std::string_view default_source = "<default>";
+constexpr std::size_t max_quoted_length = 80; // messages stay one readable line
+
+// ---------------------------------------------------------------------------------------------
+// TOML text out
+
+std::string float_text(double value) {
+  std::string text = format_number(value);
+  // "1" would read back as an integer; inf and nan contain an 'n'.
+  if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
+  return text;
+}
+
+bool is_bare_key(std::string_view key) {
+  return !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+}
+
+// A TOML basic string. toml++ prefers 'literal' strings, which read oddly in messages.
+std::string quoted(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    switch (c) {
+    case '"':
+      out += "\\\"";
+      break;
+    case '\\':
+      out += "\\\\";
+      break;
+    case '\n':
+      out += "\\n";
+      break;
+    case '\t':
+      out += "\\t";
+      break;
+    case '\r':
+      out += "\\r";
+      break;
+    default:
+      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
+        char escaped[8];
+        std::snprintf(escaped, sizeof escaped, "\\u%04X", static_cast<unsigned>(c));
+        out += escaped;
+      } else {
+        out += c;
+      }
+    }
+  }
+  return out + "\"";
+}
+
+std::string key_text(std::string_view key) {
+  return is_bare_key(key) ? std::string(key) : quoted(key);
+}
+
+// One value on one line. toml++'s own printer writes 0.1 as 0.10000000000000001; the shortest
+// round-trip form keeps the stored scene readable.
+std::string value_text(const toml::node& node) {
+  if (const auto* s = node.as_string()) return quoted(s->get());
+  if (const auto* i = node.as_integer()) return std::to_string(i->get());
+  if (const auto* f = node.as_floating_point()) return float_text(f->get());
+  if (const auto* b = node.as_boolean()) return b->get() ? "true" : "false";
+  if (const auto* array = node.as_array()) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < array->size(); ++i)
+      out += (i > 0 ? ", " : "") + value_text(*array->get(i));
+    return out + "]";
+  }
+  if (const auto* table = node.as_table()) {
+    if (table->empty()) return "{}";
+    std::string out = "{ ";
+    bool first = true;
+    for (const auto& [key, value] : *table) {
+      out += (first ? "" : ", ") + key_text(key.str()) + " = " + value_text(value);
+      first = false;
+    }
+    return out + " }";
+  }
+  std::ostringstream out; // dates and times
+  node.visit([&](const auto& n) { out << n; });
+  return out.str();
+}
+
+std::string table_text(const toml::table& table, std::string_view section) {
+  std::string out;
+  std::set<std::string, std::less<>> written;
+  for (const SchemaKey* key : schema_keys(section)) {
+    if (const toml::node* value = table.get(key->name())) {
+      out += std::string(key->name()) + " = " + value_text(*value) + "\n";
+      written.emplace(key->name());
+    }
+  }
+  for (const auto& [key, value] : table)
+    if (!written.contains(key.str())) out += key_text(key.str()) + " = " + value_text(value) + "\n";
+  return out;
+}
+
+// The whole scene in schema order (toml++ would sort the sections alphabetically).
+std::string document_text(const toml::table& root) {
+  std::string out;
+  for (const SchemaSection& section : scene_sections()) {
+    const toml::node* node = root.get(section.name);
+    if (!node) continue;
+    const std::string name(section.name);
+    if (const auto* array = node->as_array()) {
+      for (const auto& entry : *array)
+        out += "\n[[" + name + "]]\n" + table_text(*entry.as_table(), section.name);
+    } else {
+      out += "\n[" + name + "]\n" + table_text(*node->as_table(), section.name);
+    }
+  }
+  return out.empty() ? out : out.substr(1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Quoting values as written
+
+std::size_t skip_codepoints(std::string_view text, std::size_t pos, std::size_t count) {
+  // toml++ counts columns in code points, not bytes.
+  while (count > 0 && pos < text.size()) {
+    ++pos;
+    while (pos < text.size() && (static_cast<unsigned char>(text[pos]) & 0xC0) == 0x80)
+      ++pos;
+    --count;
+  }
+  return pos;
+}
+
+std::string slice(std::string_view text, const toml::source_region& region) {
+  std::size_t line_start = 0;
+  for (toml::source_index line = 1; line < region.begin.line; ++line) {
+    line_start = text.find('\n', line_start);
+    if (line_start == std::string_view::npos) return {};
+    ++line_start;
+  }
+  const std::size_t begin = skip_codepoints(text, line_start, region.begin.column - 1);
+  const std::size_t end = skip_codepoints(text, begin, region.end.column - region.begin.column);
+  return std::string(text.substr(begin, end - begin));
+}
+
+std::string shorten(std::string text) {
+  if (text.size() <= max_quoted_length) return text;
+  std::size_t cut = max_quoted_length - 3;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80)
+    --cut;
+  return text.substr(0, cut) + "...";
+}
+
+std::string as_written(const toml::node& node, const SourceTexts& texts) {
+  const toml::source_region& region = node.source();
+  std::string text;
+  // A value spread over several lines is re-printed so the message stays one line.
+  if (region.path && region.begin.line > 0 && region.begin.line == region.end.line &&
+      region.end.column > region.begin.column) {
+    if (auto it = texts.find(*region.path); it != texts.end()) text = slice(it->second, region);
+  }
+  if (text.empty()) text = value_text(node);
+  return shorten(std::move(text));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Conversions of validated nodes
+
+double real_of(const toml::node& node) {
+  if (const auto* i = node.as_integer()) return static_cast<double>(i->get());
+  return node.as_floating_point()->get();
+}
+
+std::vector<double> reals_of(const toml::node& node) {
+  std::vector<double> out;
+  for (const auto& element : *node.as_array())
+    out.push_back(real_of(element));
+  return out;
+}
+
+std::vector<bool> bools_of(const toml::node& node) {
+  std::vector<bool> out;
+  for (const auto& element : *node.as_array())
+    out.push_back(element.as_boolean()->get());
+  return out;
+}
+
+std::vector<std::string> strings_of(const toml::node& node) {
+  std::vector<std::string> out;
+  for (const auto& element : *node.as_array())
+    out.push_back(element.as_string()->get());
+  return out;
+}
+
+std::vector<std::array<double, 2>> points_of(const toml::node& node) {
+  std::vector<std::array<double, 2>> out;
+  for (const auto& element : *node.as_array()) {
+    const auto& point = *element.as_array();
+    out.push_back({real_of(*point.get(0)), real_of(*point.get(1))});
+  }
+  return out;
+}
+
+std::string short_number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.4g", value);
+  return buffer;
+}
+
+std::string count_text(double count) {
+  return count < 1e15 ? std::to_string(std::llround(count)) : short_number(count);
+}
+
+bool in_range(double value, const SchemaRange& r) {
+  const bool above_lo = r.lo_open ? value > r.lo : value >= r.lo;
+  const bool below_hi = r.hi_open ? value < r.hi : value <= r.hi;
+  return above_lo && below_hi;
+}
+
+bool is_number(const toml::node& node) {
+  return node.is_integer() || node.is_floating_point();
+}
+
+const SchemaKey& schema_key(std::string_view path) {
+  for (const SchemaKey& key : scene_schema())
+    if (key.path == path) return key;
+  throw std::logic_error("scene schema has no key " + std::string(path));
+}
+
+std::string allowed_keys(std::string_view section) {
+  std::string list;
+  for (const SchemaKey* key : schema_keys(section))
+    list += (list.empty() ? "" : ", ") + std::string(key->name());
+  return list;
+}
+
+std::string section_header(const SchemaSection& section) {
+  const std::string name(section.name);
+  return section.array_of_tables ? "[[" + name + "]]" : "[" + name + "]";
+}
+
+std::string allowed_sections() {
+  std::string list;
+  for (const SchemaSection& section : scene_sections())
+    list += (list.empty() ? "" : ", ") + section_header(section);
+  return list;
+}
+
+// Lattice indices i with lo <= origin + (i + 1/2) dx <= hi, as [first, last]; empty if first >
+// last.
+std::pair<double, double> lattice_span(double lo, double hi, double origin, double dx) {
+  constexpr double eps = 1e-9; // a region edge exactly on a lattice point includes it
+  return {std::ceil((lo - origin) / dx - 0.5 - eps), std::floor((hi - origin) / dx - 0.5 + eps)};
+}
+
+double polygon_area(const std::vector<std::array<double, 2>>& vertices) {
+  double twice_area = 0.0;
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const auto& a = vertices[i];
+    const auto& b = vertices[(i + 1) % vertices.size()];
+    twice_area += a[0] * b[1] - b[0] * a[1];
+  }
+  return 0.5 * std::abs(twice_area);
+}
+
+bool polygon_has_lattice_point(const std::vector<std::array<double, 2>>& vertices,
+                               const std::vector<double>& origin, double dx) {
+  double y_lo = vertices[0][1], y_hi = vertices[0][1];
+  for (const auto& v : vertices) {
+    y_lo = std::min(y_lo, v[1]);
+    y_hi = std::max(y_hi, v[1]);
+  }
+  const auto [first_row, last_row] = lattice_span(y_lo, y_hi, origin[1], dx);
+  constexpr double max_rows = 1e7; // beyond this, scanning costs more than it could save
+  if (last_row - first_row > max_rows) return true;
+  std::vector<double> crossings;
+  for (double row = first_row; row <= last_row; ++row) {
+    const double y = origin[1] + (row + 0.5) * dx;
+    crossings.clear();
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+      const auto& a = vertices[i];
+      const auto& b = vertices[(i + 1) % vertices.size()];
+      if ((a[1] > y) != (b[1] > y))
+        crossings.push_back(a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1]));
+    }
+    std::sort(crossings.begin(), crossings.end());
+    for (std::size_t i = 0; i + 1 < crossings.size(); i += 2) {
+      const auto [first, last] = lattice_span(crossings[i], crossings[i + 1], origin[0], dx);
+      if (first <= last) return true;
+    }
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Validation and extraction
+
+class SceneReader {
+public:
+  SceneReader(const toml::table& root, std::string file, const SourceTexts& texts,
+              std::set<std::string, std::less<>> overridden)
+      : root_(root), file_(std::move(file)), texts_(texts), overridden_(std::move(overridden)) {}
+
+  Scene read() {
+    check_structure();
+    Scene scene = extract();
+    check_geometry(scene);
+    check_walls(scene);
+    check_particle_count(scene);
+    check_time_step(scene);
+    return scene;
+  }
+
+private:
+  [[noreturn]] void fail(std::string_view path, const toml::node* value,
+                         std::string_view what) const {
+    std::string message = file_ + ": ";
+    if (overridden_.contains(path)) message += "--set ";
+    message += std::string(path);
+    // A whole table is not worth quoting; its key says where it is.
+    if (value && !value->is_table()) message += " = " + as_written(*value, texts_);
+    message += ": " + std::string(what);
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    throw SceneError(message);
+  }
+
+  std::string written(const toml::node& value) const { return as_written(value, texts_); }
+
+  // --- per-key checks, from the schema ---
+
+  void check_structure() {
+    for (const auto& [key, value] : root_)
+      if (!find_schema_section(key.str()))
+        fail(key.str(), nullptr, "unknown key (allowed at top level: " + allowed_sections() + ")");
+
+    for (const SchemaSection& section : scene_sections()) {
+      const std::string name(section.name);
+      const toml::node* node = root_.get(name);
+      if (!section.array_of_tables) {
+        if (node && !node->is_table())
+          fail(name, node, "must be a table (" + section_header(section) + ")");
+        check_table(node ? node->as_table() : nullptr, section, name);
+      } else {
+        // An empty array is a valid (empty) array of tables; toml++ says it is not.
+        const toml::array* entries = node ? node->as_array() : nullptr;
+        if (node && !(entries && (entries->empty() || entries->is_array_of_tables())))
+          fail(name, node, "must be an array of tables (" + section_header(section) + ")");
+        const std::size_t count = entries ? entries->size() : 0;
+        if (count < static_cast<std::size_t>(section.min_count))
+          fail(name, nullptr,
+               "at least " + std::to_string(section.min_count) + " " + section_header(section) +
+                   " entry is required");
+        for (std::size_t i = 0; i < count; ++i)
+          check_table(entries->get(i)->as_table(), section, name + "[" + std::to_string(i) + "]");
+      }
+      if (section.name == "scene") dim_ = static_cast<int>(root_["scene"]["dimension"].value_or(2));
+    }
+  }
+
+  void check_table(const toml::table* table, const SchemaSection& section,
+                   const std::string& prefix) {
+    if (table) {
+      for (const auto& [key, value] : *table)
+        if (!find_schema_key(section.name, key.str()))
+          fail(prefix + "." + std::string(key.str()), nullptr,
+               "unknown key (allowed in " + section_header(section) + ": " +
+                   allowed_keys(section.name) + ")");
+    }
+    for (const SchemaKey* key : schema_keys(section.name))
+      check_key(table, *key, prefix + "." + std::string(key->name()));
+  }
+
+  void check_key(const toml::table* table, const SchemaKey& key, const std::string& path) {
+    const toml::node* node = table ? table->get(key.name()) : nullptr;
+    const std::string allowed = schema_allowed_text(key);
+    const std::string expected = schema_type_text(key) + (allowed.empty() ? "" : ", " + allowed);
+    if (key.presence == Presence::conditional) {
+      const bool applies = condition_holds(table, key);
+      if (node && !applies) fail(path, node, "only allowed when " + std::string(key.required_when));
+      if (!node && applies)
+        fail(path, nullptr,
+             "missing required key when " + std::string(key.required_when) + " (" + expected + ")");
+    }
+    if (!node) {
+      if (key.presence == Presence::required)
+        fail(path, nullptr, "missing required key (" + expected + ")");
+      return;
+    }
+    check_value(key, *node, path);
+  }
+
+  // required_when reads `sibling = "value"`; an absent sibling takes its default.
+  bool condition_holds(const toml::table* table, const SchemaKey& key) {
+    const std::string_view condition = key.required_when;
+    const std::size_t eq = condition.find('=');
+    auto trim = [](std::string_view s) {
+      const auto b = s.find_first_not_of(" \"");
+      const auto e = s.find_last_not_of(" \"");
+      return b == std::string_view::npos ? std::string_view{} : s.substr(b, e - b + 1);
+    };
+    const std::string_view sibling_name = trim(condition.substr(0, eq));
+    const std::string_view wanted = trim(condition.substr(eq + 1));
+    const SchemaKey* sibling = find_schema_key(key.section(), sibling_name);
+    if (!sibling) throw std::logic_error("scene schema: bad condition " + std::string(condition));
+    const toml::node& value = value_or_default(table, *sibling);
+    return value.is_string() && value.as_string()->get() == wanted;
+  }
+
+  void check_value(const SchemaKey& key, const toml::node& node, const std::string& path) {
+    const std::string allowed = schema_allowed_text(key);
+    auto check_number = [&](const toml::node& n, const std::string& what) {
+      if (!is_number(n)) fail(path, &node, "must be " + what);
+      const double value = real_of(n);
+      if (!std::isfinite(value)) fail(path, &node, "must be finite");
+      if (!in_range(value, key.range))
+        fail(path, &node, (&n == &node ? "must be " : "each element must be ") + allowed);
+    };
+    switch (key.type) {
+    case SchemaType::real:
+      check_number(node, "a number");
+      return;
+    case SchemaType::integer: {
+      if (!node.is_integer()) fail(path, &node, "must be an integer");
+      const auto value = node.as_integer()->get();
+      if (!in_range(static_cast<double>(value), key.range)) fail(path, &node, "must be " + allowed);
+      if (!key.choices.empty() && std::find(key.choices.begin(), key.choices.end(),
+                                            std::to_string(value)) == key.choices.end())
+        fail(path, &node, "must be " + allowed);
+      return;
+    }
+    case SchemaType::string: {
+      if (!node.is_string()) fail(path, &node, "must be a string");
+      const std::string& value = node.as_string()->get();
+      if (!key.choices.empty() &&
+          std::find(key.choices.begin(), key.choices.end(), value) == key.choices.end())
+        fail(path, &node, "must be " + allowed);
+      if (!key.pattern.empty() && !std::regex_match(value, std::regex(std::string(key.pattern))))
+        fail(path, &node, "must match " + std::string(key.pattern));
+      return;
+    }
+    case SchemaType::boolean:
+      if (!node.is_boolean()) fail(path, &node, "must be true or false");
+      return;
+    case SchemaType::real_vector:
+    case SchemaType::bool_vector: {
+      const bool reals = key.type == SchemaType::real_vector;
+      const std::string what = "an array of " + std::to_string(dim_) +
+                               (reals ? " numbers" : " booleans") +
+                               " (scene.dimension = " + std::to_string(dim_) + ")";
+      const toml::array* array = node.as_array();
+      if (!array || array->size() != static_cast<std::size_t>(dim_))
+        fail(path, &node, "must be " + what);
+      for (const auto& element : *array) {
+        if (reals) {
+          check_number(element, what);
+        } else if (!element.is_boolean()) {
+          fail(path, &node, "must be " + what);
+        }
+      }
+      return;
+    }
+    case SchemaType::string_list: {
+      const toml::array* array = node.as_array();
+      if (!array) fail(path, &node, "must be an array of strings");
+      std::set<std::string> seen;
+      for (const auto& element : *array) {
+        if (!element.is_string()) fail(path, &node, "must be an array of strings");
+        const std::string& value = element.as_string()->get();
+        if (!key.choices.empty() &&
+            std::find(key.choices.begin(), key.choices.end(), value) == key.choices.end())
+          fail(path, &node, quoted(value) + " is not allowed: " + allowed);
+        if (!seen.insert(value).second) fail(path, &node, "lists " + quoted(value) + " twice");
+      }
+      return;
+    }
+    case SchemaType::point_list: {
+      const std::string what = "an array of at least 3 [x, y] points";
+      const toml::array* array = node.as_array();
+      if (!array || array->size() < 3) fail(path, &node, "must be " + what);
+      for (const auto& element : *array) {
+        const toml::array* point = element.as_array();
+        if (!point || point->size() != 2) fail(path, &node, "must be " + what);
+        for (const auto& coordinate : *point)
+          check_number(coordinate, what);
+      }
+      return;
+    }
+    }
+  }
+
+  // --- extraction ---
+
+  const toml::node& value_or_default(const toml::table* table, const SchemaKey& key) {
+    if (const toml::node* node = table ? table->get(key.name()) : nullptr) return *node;
+    const std::string_view text =
+        dim_ == 3 && !key.default_value_3d.empty() ? key.default_value_3d : key.default_value;
+    if (key.presence != Presence::defaulted || text.empty())
+      throw std::logic_error("scene schema: no default for " + std::string(key.path));
+    defaults_.push_back(toml::parse("v = " + std::string(text), default_source));
+    return *defaults_.back().get("v");
+  }
+
+  const toml::node& value(const toml::table* table, std::string_view path) {
+    return value_or_default(table, schema_key(path));
+  }
+
+  const toml::table* section(std::string_view name) const {
+    const toml::node* node = root_.get(name);
+    return node ? node->as_table() : nullptr;
+  }
+
+  Scene extract() {
+    Scene s;
+    s.source_path = file_;
+
+    const toml::table* scene = section("scene");
+    s.name = value(scene, "scene.name").as_string()->get();
+    s.title = value(scene, "scene.title").as_string()->get();
+    s.dim = dim_;
+
+    const toml::table* domain = section("domain");
+    s.domain_lo = reals_of(value(domain, "domain.lo"));
+    s.domain_hi = reals_of(value(domain, "domain.hi"));
+    s.periodic = bools_of(value(domain, "domain.periodic"));
+
+    const toml::table* disc = section("discretisation");
+    s.dx = real_of(value(disc, "discretisation.dx"));
+    s.h_over_dx = real_of(value(disc, "discretisation.h_over_dx"));
+    s.kernel = value(disc, "discretisation.kernel").as_string()->get();
+
+    for (const auto& entry : *root_.get("fluid")->as_array()) {
+      const toml::table* fluid = entry.as_table();
+      Region region;
+      const std::string& shape = value(fluid, "fluid[].shape").as_string()->get();
+      region.shape = shape == "polygon" ? Region::Shape::polygon : Region::Shape::box;
+      if (region.shape == Region::Shape::box) {
+        region.lo = reals_of(value(fluid, "fluid[].lo"));
+        region.hi = reals_of(value(fluid, "fluid[].hi"));
+      } else {
+        region.vertices = points_of(value(fluid, "fluid[].vertices"));
+      }
+      s.fluid.push_back(std::move(region));
+    }
+
+    const toml::table* walls = section("walls");
+    s.wall_faces = strings_of(value(walls, "walls.faces"));
+    s.wall_layers = static_cast<int>(value(walls, "walls.layers").as_integer()->get());
+
+    const toml::table* physics = section("physics");
+    s.gravity = reals_of(value(physics, "physics.gravity"));
+    s.rho = real_of(value(physics, "physics.rho"));
+    s.nu = real_of(value(physics, "physics.nu"));
+
+    const toml::table* solver = section("solver");
+    s.alpha = real_of(value(solver, "solver.alpha"));
+    s.beta = real_of(value(solver, "solver.beta"));
+    s.pressure_gradient = value(solver, "solver.pressure_gradient").as_string()->get();
+    s.eddy_viscosity = value(solver, "solver.eddy_viscosity").as_string()->get();
+    s.smagorinsky_cs = real_of(value(solver, "solver.smagorinsky_cs"));
+    s.shifting = value(solver, "solver.shifting").as_string()->get();
+    s.shifting_coefficient = real_of(value(solver, "solver.shifting_coefficient"));
+
+    const toml::table* ppe = section("ppe");
+    s.ppe_backend = value(ppe, "ppe.backend").as_string()->get();
+    s.ppe_tolerance = real_of(value(ppe, "ppe.tolerance"));
+    s.ppe_max_iterations = static_cast<int>(value(ppe, "ppe.max_iterations").as_integer()->get());
+
+    const toml::table* time = section("time");
+    s.t_end = real_of(value(time, "time.t_end"));
+    if (const toml::node* dt = time ? time->get("dt") : nullptr) s.dt = real_of(*dt);
+    s.cfl = real_of(value(time, "time.cfl"));
+    s.viscous_number = real_of(value(time, "time.viscous_number"));
+    s.force_number = real_of(value(time, "time.force_number"));
+    if (const toml::node* v = time ? time->get("velocity_scale") : nullptr)
+      s.velocity_scale = real_of(*v);
+    s.max_steps = static_cast<long>(value(time, "time.max_steps").as_integer()->get());
+
+    const toml::table* output = section("output");
+    s.output_interval = real_of(value(output, "output.interval"));
+    s.probe_interval = real_of(value(output, "output.probe_interval"));
+    s.head_datum = real_of(value(output, "output.head_datum"));
+    s.max_particles = static_cast<long>(value(output, "output.max_particles").as_integer()->get());
+
+    if (const toml::node* probes = root_.get("probes")) {
+      for (const auto& entry : *probes->as_array()) {
+        const toml::table* probe = entry.as_table();
+        s.probes.push_back({value(probe, "probes[].name").as_string()->get(),
+                            reals_of(value(probe, "probes[].position"))});
+      }
+    }
+    return s;
+  }
+
+  // --- checks across keys ---
+
+  const toml::node& node_at(const std::string& path) {
+    // Paths of keys that may be absent resolve to their default, which is then quoted.
+    if (const toml::node* node = toml::at_path(root_, path).node()) return *node;
+    const std::size_t dot = path.rfind('.');
+    std::string section_name = path.substr(0, path.find_first_of(".["));
+    const SchemaKey* key = find_schema_key(section_name, path.substr(dot + 1));
+    if (!key) throw std::logic_error("scene schema has no key " + path);
+    return value_or_default(nullptr, *key);
+  }
+
+  // "domain.lo = [0.0, 0.0]" for quoting another key in a message, "--set ..." if overridden.
+  std::string reference(const std::string& path) {
+    return (overridden_.contains(path) ? "--set " : "") + path + " = " + written(node_at(path));
+  }
+
+  bool inside_domain(const Scene& s, const std::vector<double>& point, double eps) const {
+    for (int d = 0; d < s.dim; ++d)
+      if (point[d] < s.domain_lo[d] - eps || point[d] > s.domain_hi[d] + eps) return false;
+    return true;
+  }
+
+  void check_geometry(const Scene& s) {
+    for (int d = 0; d < s.dim; ++d)
+      if (!(s.domain_hi[d] > s.domain_lo[d]))
+        fail("domain.hi", &node_at("domain.hi"),
+             "must be greater than " + reference("domain.lo") + " in every direction");
+
+    const double eps = 1e-9 * s.dx; // coordinates on the domain boundary count as inside
+    const std::string inside = "must lie inside the domain (" + reference("domain.lo") + ", " +
+                               reference("domain.hi") + ")";
+    for (std::size_t i = 0; i < s.fluid.size(); ++i) {
+      const Region& region = s.fluid[i];
+      const std::string prefix = "fluid[" + std::to_string(i) + "]";
+      if (region.shape == Region::Shape::box) {
+        for (int d = 0; d < s.dim; ++d)
+          if (!(region.hi[d] > region.lo[d]))
+            fail(prefix + ".hi", &node_at(prefix + ".hi"),
+                 "must be greater than lo = " + written(node_at(prefix + ".lo")) +
+                     " in every direction");
+        if (!inside_domain(s, region.lo, eps))
+          fail(prefix + ".lo", &node_at(prefix + ".lo"), inside);
+        if (!inside_domain(s, region.hi, eps))
+          fail(prefix + ".hi", &node_at(prefix + ".hi"), inside);
+        for (int d = 0; d < s.dim; ++d) {
+          const auto [first, last] = lattice_span(region.lo[d], region.hi[d], s.domain_lo[d], s.dx);
+          if (first > last)
+            fail(prefix, nullptr,
+                 "empty region: lo = " + written(node_at(prefix + ".lo")) +
+                     ", hi = " + written(node_at(prefix + ".hi")) +
+                     " contains no lattice point domain.lo + (i + 1/2) dx for " +
+                     reference("discretisation.dx"));
+        }
+      } else {
+        const std::string path = prefix + ".vertices";
+        if (s.dim != 2)
+          fail(prefix + ".shape", &node_at(prefix + ".shape"),
+               "polygon regions are 2D only (scene.dimension = " + std::to_string(s.dim) + ")");
+        for (std::size_t k = 0; k < region.vertices.size(); ++k) {
+          const auto& v = region.vertices[k];
+          if (!inside_domain(s, {v[0], v[1]}, eps))
+            fail(path, &node_at(path), "vertex " + std::to_string(k) + " " + inside);
+        }
+        std::array<double, 2> lo = region.vertices[0], hi = region.vertices[0];
+        for (const auto& v : region.vertices)
+          for (int d = 0; d < 2; ++d) {
+            lo[d] = std::min(lo[d], v[d]);
+            hi[d] = std::max(hi[d], v[d]);
+          }
+        // Relative to the bounding box, so collinear points read as zero area at any scale.
+        const double box_area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+        if (!(box_area > 0) || !(polygon_area(region.vertices) > 1e-12 * box_area))
+          fail(path, &node_at(path), "polygon must enclose a non-zero area");
+        if (!polygon_has_lattice_point(region.vertices, s.domain_lo, s.dx))
+          fail(prefix, nullptr,
+               "empty region: vertices = " + written(node_at(path)) +
+                   " enclose no lattice point domain.lo + (i + 1/2) dx for " +
+                   reference("discretisation.dx"));
+      }
+    }
+
+    std::map<std::string, std::size_t> first_probe;
+    for (std::size_t i = 0; i < s.probes.size(); ++i) {
+      const std::string prefix = "probes[" + std::to_string(i) + "]";
+      if (!inside_domain(s, s.probes[i].position, eps))
+        fail(prefix + ".position", &node_at(prefix + ".position"), inside);
+      const auto [it, fresh] = first_probe.emplace(s.probes[i].name, i);
+      if (!fresh)
+        fail(prefix + ".name", &node_at(prefix + ".name"),
+             "duplicate probe name (also probes[" + std::to_string(it->second) + "].name)");
+    }
+  }
+
+  void check_walls(const Scene& s) {
+    for (const std::string& face : s.wall_faces) {
+      const int direction = face[0] - 'x';
+      if (direction >= s.dim)
+        fail("walls.faces", &node_at("walls.faces"),
+             "face " + quoted(face) + " needs scene.dimension = 3");
+      if (s.periodic[direction])
+        fail("walls.faces", &node_at("walls.faces"),
+             "face " + quoted(face) + " lies on a periodic direction (" +
+                 reference("domain.periodic") + ")");
+    }
+  }
+
+  int wall_layers(const Scene& s) const {
+    // Automatic: enough layers to fill a kernel support of radius 2h.
+    return s.wall_layers > 0 ? s.wall_layers
+                             : static_cast<int>(std::ceil(2.0 * s.h_over_dx - 1e-9));
+  }
+
+  void check_particle_count(const Scene& s) {
+    // A lattice estimate: the exact count is known only after filling, which is what we avoid.
+    double fluid = 0.0;
+    for (const Region& region : s.fluid) {
+      if (region.shape == Region::Shape::box) {
+        double cells = 1.0;
+        for (int d = 0; d < s.dim; ++d)
+          cells *= (region.hi[d] - region.lo[d]) / s.dx;
+        fluid += cells;
+      } else {
+        fluid += polygon_area(region.vertices) / (s.dx * s.dx);
+      }
+    }
+    const double layers = wall_layers(s);
+    double walls = 0.0;
+    for (const std::string& face : s.wall_faces) {
+      const int direction = face[0] - 'x';
+      double cells = layers;
+      for (int d = 0; d < s.dim; ++d)
+        if (d != direction) cells *= (s.domain_hi[d] - s.domain_lo[d]) / s.dx + 2.0 * layers;
+      walls += cells;
+    }
+    const double total = fluid + walls;
+    if (total > static_cast<double>(s.max_particles))
+      fail("output.max_particles", &node_at("output.max_particles"),
+           "scene needs about " + count_text(total) + " particles (fluid " + count_text(fluid) +
+               ", walls " + count_text(walls) + ")");
+  }
+
+  void check_time_step(const Scene& s) {
+    if (!s.dt) return;
+    const double h = s.h_over_dx * s.dx;
+    double g = 0.0;
+    for (double component : s.gravity)
+      g += component * component;
+    g = std::sqrt(g);
+    if (g > 0) {
+      const double limit = s.force_number * std::sqrt(h / g);
+      if (*s.dt > limit)
+        fail("time.dt", &node_at("time.dt"),
+             "unstable dt: above the force limit force_number * sqrt(h / |g|) = " +
+                 short_number(limit) + " s");
+    }
+    if (s.nu > 0) {
+      const double limit = s.viscous_number * h * h / s.nu;
+      if (*s.dt > limit)
+        fail("time.dt", &node_at("time.dt"),
+             "unstable dt: above the viscous limit viscous_number * h^2 / nu = " +
+                 short_number(limit) + " s");
+    }
+  }
+
+  const toml::table& root_;
+  std::string file_;
+  const SourceTexts& texts_;
+  std::set<std::string, std::less<>> overridden_; // key paths set by --set, named as such
+  int dim_ = 2;
+  std::deque<toml::table> defaults_; // parsed defaults; deque keeps references stable
+};
+
+// ---------------------------------------------------------------------------------------------
+// Files, syntax and overrides
+
+toml::table parse_toml(const std::string& text, const std::string& file) {
+  try {
+    return toml::parse(std::string_view(text), std::string_view(file));
+  } catch (const toml::parse_error& error) {
+    const auto& where = error.source().begin;
+    std::string message = file + ":" + std::to_string(where.line) + ":" +
+                          std::to_string(where.column) +
+                          ": syntax error: " + std::string(error.description());
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    throw SceneError(message);
+  }
+}
+
+std::string read_scene_file(const std::string& path) {
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (!file) throw SceneError(path + ": cannot read scene file (" + std::strerror(errno) + ")");
+  std::string text;
+  char buffer[65536];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0)
+    text.append(buffer, n);
+  const bool failed = std::ferror(file) != 0;
+  const int error = errno; // a directory opens but fails to read (EISDIR)
+  std::fclose(file);
+  if (failed) throw SceneError(path + ": cannot read scene file (" + std::strerror(error) + ")");
+  return text;
+}
+
+std::string_view trim(std::string_view text) {
+  const auto begin = text.find_first_not_of(" \t");
+  if (begin == std::string_view::npos) return {};
+  return text.substr(begin, text.find_last_not_of(" \t") - begin + 1);
+}
+
+// Applies one "key.path=value" to the document; remembers the value text for messages.
+void apply_override(toml::table& root, const std::string& override_text, const std::string& file,
+                    SourceTexts& texts, std::set<std::string, std::less<>>& overridden) {
+  const std::size_t eq = override_text.find('=');
+  const std::string key_path(trim(std::string_view(override_text).substr(0, eq)));
+  auto fail = [&](const std::string& what) {
+    std::string message = file + ": --set " + key_path + ": " + what;
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    throw SceneError(message);
+  };
+  if (eq == std::string::npos) fail("expected key.path=value");
+
+  const std::size_t dot = key_path.find('.');
+  const std::string section_name = key_path.substr(0, key_path.find_first_of(".["));
+  const SchemaSection* section = find_schema_section(section_name);
+  if (!section) fail("unknown key (allowed sections: " + allowed_sections() + ")");
+  if (section->array_of_tables)
+    fail("entries of " + section_header(*section) + " cannot be overridden");
+  const std::string name = dot == std::string::npos ? "" : key_path.substr(dot + 1);
+  const SchemaKey* key = find_schema_key(section_name, name);
+  if (!key)
+    fail("unknown key (allowed in " + section_header(*section) + ": " + allowed_keys(section_name) +
+         ")");
+
+  const std::string value_text(trim(std::string_view(override_text).substr(eq + 1)));
+  const std::string source = "--set " + key_path;
+  const std::string snippet = "v = " + value_text;
+  std::optional<toml::table> parsed;
+  std::string syntax_problem;
+  try {
+    parsed = toml::parse(std::string_view(snippet), std::string_view(source));
+    if (parsed->size() != 1 || !parsed->contains("v")) {
+      parsed.reset();
+      syntax_problem = "more than one value";
+    }
+  } catch (const toml::parse_error& error) {
+    syntax_problem = std::string(error.description());
+  }
+  // String keys take a bare word: --set ppe.backend=cg_jacobi.
+  const bool bare_string =
+      key->type == SchemaType::string && (!parsed || !parsed->get("v")->is_string());
+  if (!parsed && !bare_string)
+    fail(value_text.empty() ? "missing value after '='"
+                            : "value " + value_text + " is not TOML (" + syntax_problem + ")");
+  texts[source] = snippet;
+
+  toml::node* existing = root.get(section_name);
+  if (existing && !existing->is_table())
+    fail("[" + section_name + "] in the scene file is not a table");
+  if (!existing) root.insert(section_name, toml::table{});
+  toml::table& table = *root.get(section_name)->as_table();
+  if (bare_string) {
+    table.insert_or_assign(name, value_text);
+  } else {
+    // Moving (not copying) keeps the node's source region, so messages quote the value as given.
+    parsed->get("v")->visit([&](auto& node) { table.insert_or_assign(name, std::move(node)); });
+  }
+  overridden.insert(section_name + "." + name);
+}
+
+std::string comment_safe(const std::string& text) {
+  std::string out = text;
+  std::replace_if(
+      out.begin(), out.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+  return out;
+}
+
+} // namespace
+
+Scene parse_scene(const std::string& text, const std::string& source_path) {
+  const toml::table root = parse_toml(text, source_path);
+  const SourceTexts texts{{source_path, text}};
+  Scene scene = SceneReader(root, source_path, texts, {}).read();
+  scene.text = text;
+  return scene;
+}
+
+Scene load_scene(const std::string& path) {
+  return parse_scene(read_scene_file(path), path);
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  if (overrides.empty()) return load_scene(path);
+  const std::string text = read_scene_file(path);
+  toml::table root = parse_toml(text, path);
+  SourceTexts texts{{path, text}};
+  std::set<std::string, std::less<>> overridden;
+  for (const std::string& override_text : overrides)
+    apply_override(root, override_text, path, texts, overridden);
+
+  Scene scene = SceneReader(root, path, texts, overridden).read();
+  std::string header = "# " + path + " with overrides:";
+  for (const std::string& override_text : overrides)
+    header += " --set " + comment_safe(override_text);
+  scene.text = header + "\n" + document_text(root);
+  return scene;
+}
+
+} // namespace seep

@@ -1,0 +1,530 @@
+// The scene schema table and the docs/scenes.md renderer. Keep each description to one line: it
+// becomes a table cell.
+#include "seep/scene_schema.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace seep {
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+constexpr double int_max = std::numeric_limits<int>::max(); // for keys stored in an int
+
+constexpr SchemaRange above(double lo) {
+  return {lo, inf, true, false};
+}
+constexpr SchemaRange at_least(double lo) {
+  return {lo, inf, false, false};
+}
+constexpr SchemaRange closed(double lo, double hi) {
+  return {lo, hi, false, false};
+}
+constexpr SchemaRange open(double lo, double hi) {
+  return {lo, hi, true, true};
+}
+constexpr SchemaRange left_open(double lo, double hi) {
+  return {lo, hi, true, false};
+}
+
+constexpr std::string_view name_pattern = "[A-Za-z0-9_-]+";
+
+std::vector<SchemaSection> make_sections() {
+  return {
+      {"scene", false, 0, "What the scene is called and how many dimensions it has."},
+      {"domain", false, 0,
+       "The tank: an axis-aligned box. Fluid and probes lie inside it; walls are built outside "
+       "it, on the faces listed in [walls]."},
+      {"discretisation", false, 0, "Particle spacing, smoothing length and kernel."},
+      {"fluid", true, 1,
+       "Regions filled with water at t = 0, on the lattice domain.lo + (i + 1/2) dx. At least one "
+       "region; each must lie inside the domain and contain at least one lattice point."},
+      {"walls", false, 0, "Solid walls on faces of the domain."},
+      {"physics", false, 0, "Body force and fluid properties."},
+      {"solver", false, 0, "Options of the incompressible SPH scheme."},
+      {"ppe", false, 0, "Linear solver for the pressure Poisson equation."},
+      {"time", false, 0,
+       "Run length and time-step control. Without a fixed dt, each step takes the smallest of the "
+       "CFL, viscous and force limits."},
+      {"output", false, 0, "Snapshots, probe sampling and size limits."},
+      {"probes", true, 0, "Points that record pressure, velocity and piezometric head over time."},
+  };
+}
+
+// Fluent construction keeps each table entry short and names every field it sets.
+class KeyBuilder {
+public:
+  KeyBuilder(std::string_view path, SchemaType type, std::string_view unit) {
+    key_.path = path;
+    key_.type = type;
+    key_.unit = unit;
+  }
+  KeyBuilder& required() {
+    key_.presence = Presence::required;
+    return *this;
+  }
+  KeyBuilder& optional() {
+    key_.presence = Presence::optional;
+    return *this;
+  }
+  KeyBuilder& required_when(std::string_view condition) {
+    key_.presence = Presence::conditional;
+    key_.required_when = condition;
+    return *this;
+  }
+  KeyBuilder& defaults(std::string_view value, std::string_view value_3d = {}) {
+    key_.presence = Presence::defaulted;
+    key_.default_value = value;
+    key_.default_value_3d = value_3d;
+    return *this;
+  }
+  KeyBuilder& range(SchemaRange range) {
+    key_.range = range;
+    return *this;
+  }
+  KeyBuilder& choices(std::vector<std::string_view> choices) {
+    key_.choices = std::move(choices);
+    return *this;
+  }
+  KeyBuilder& pattern(std::string_view pattern) {
+    key_.pattern = pattern;
+    return *this;
+  }
+  SchemaKey describe(std::string_view description) {
+    key_.description = description;
+    return key_;
+  }
+
+private:
+  SchemaKey key_;
+};
+
+KeyBuilder key(std::string_view path, SchemaType type, std::string_view unit) {
+  return {path, type, unit};
+}
+
+std::vector<SchemaKey> make_keys() {
+  using enum SchemaType;
+  return {
+      key("scene.name", string, "-")
+          .required()
+          .pattern(name_pattern)
+          .describe("Short identifier of the scene."),
+      key("scene.title", string, "-")
+          .defaults("\"\"")
+          .describe("Free-text title for reports and plots."),
+      key("scene.dimension", integer, "-")
+          .required()
+          .choices({"2", "3"})
+          .describe("Number of space dimensions; sets the length of every float[dim] array."),
+
+      key("domain.lo", real_vector, "m").required().describe("Lower corner of the domain."),
+      key("domain.hi", real_vector, "m")
+          .required()
+          .describe("Upper corner of the domain; greater than lo in every direction."),
+      key("domain.periodic", bool_vector, "-")
+          .defaults("[false, false]", "[false, false, false]")
+          .describe("Periodic directions (x, y[, z]); a periodic direction cannot have walls."),
+
+      key("discretisation.dx", real, "m")
+          .required()
+          .range(above(0))
+          .describe("Initial particle spacing."),
+      key("discretisation.h_over_dx", real, "-")
+          .defaults("1.2")
+          .range(closed(1.0, 2.0))
+          .describe("Smoothing length h divided by dx."),
+      key("discretisation.kernel", string, "-")
+          .defaults("\"cubic_spline\"")
+          .choices({"cubic_spline", "wendland_c2"})
+          .describe("Smoothing kernel."),
+
+      key("fluid[].shape", string, "-")
+          .defaults("\"box\"")
+          .choices({"box", "polygon"})
+          .describe("Region shape; polygons are 2D only."),
+      key("fluid[].lo", real_vector, "m")
+          .required_when("shape = \"box\"")
+          .describe("Lower corner of a box region; inside the domain."),
+      key("fluid[].hi", real_vector, "m")
+          .required_when("shape = \"box\"")
+          .describe("Upper corner of a box region; greater than lo, inside the domain."),
+      key("fluid[].vertices", point_list, "m")
+          .required_when("shape = \"polygon\"")
+          .describe("Polygon corners [[x, y], ...] in either orientation; non-zero area, inside "
+                    "the domain."),
+
+      key("walls.faces", string_list, "-")
+          .defaults("[]")
+          .choices({"x-", "x+", "y-", "y+", "z-", "z+"})
+          .describe("Domain faces that are solid walls, each at most once; z faces only in 3D, "
+                    "none on a periodic direction."),
+      key("walls.layers", integer, "-")
+          .defaults("0")
+          .range(closed(0, int_max))
+          .describe("Layers of wall particles; 0: enough to cover the kernel support."),
+
+      key("physics.gravity", real_vector, "m/s^2")
+          .defaults("[0.0, -9.81]", "[0.0, 0.0, -9.81]")
+          .describe("Gravitational acceleration."),
+      key("physics.rho", real, "kg/m^3")
+          .defaults("1000.0")
+          .range(above(0))
+          .describe("Density of water."),
+      key("physics.nu", real, "m^2/s")
+          .defaults("1e-6")
+          .range(at_least(0))
+          .describe("Kinematic viscosity of water."),
+
+      key("solver.alpha", real, "-")
+          .defaults("0.01")
+          .range(closed(0, 1))
+          .describe("Density-invariance relaxation (Asai et al. 2012); 0: divergence-free only."),
+      key("solver.beta", real, "-")
+          .defaults("0.95")
+          .range(open(0, 1))
+          .describe("Free-surface threshold on the number density ratio n_i / n_0."),
+      key("solver.pressure_gradient", string, "-")
+          .defaults("\"corrected\"")
+          .choices({"corrected", "symmetric"})
+          .describe("Pressure gradient operator: with kernel-gradient correction, or symmetric."),
+      key("solver.eddy_viscosity", string, "-")
+          .defaults("\"none\"")
+          .choices({"none", "smagorinsky"})
+          .describe("Sub-particle turbulence model."),
+      key("solver.smagorinsky_cs", real, "-")
+          .defaults("0.12")
+          .range(left_open(0, 1))
+          .describe("Smagorinsky constant; used with eddy_viscosity = \"smagorinsky\"."),
+      key("solver.shifting", string, "-")
+          .defaults("\"none\"")
+          .choices({"none", "fickian"})
+          .describe("Particle shifting (Lind et al. 2012)."),
+      key("solver.shifting_coefficient", real, "-")
+          .defaults("0.5")
+          .range(closed(0, 10))
+          .describe("Shifting diffusion coefficient D = shifting_coefficient * h^2."),
+
+      key("ppe.backend", string, "-")
+          .defaults("\"cholmod\"")
+          .choices({"cholmod", "cg_jacobi", "cg_ichol"})
+          .describe("Direct Cholesky (CHOLMOD) or conjugate gradients with a Jacobi or "
+                    "incomplete-Cholesky preconditioner."),
+      key("ppe.tolerance", real, "-")
+          .defaults("1e-8")
+          .range(left_open(0, 1e-2))
+          .describe("Relative residual at which the iterative backends stop."),
+      key("ppe.max_iterations", integer, "-")
+          .defaults("5000")
+          .range(closed(1, int_max))
+          .describe("Iteration limit of the iterative backends."),
+
+      key("time.t_end", real, "s")
+          .required()
+          .range(above(0))
+          .describe("Simulated time at which the run ends."),
+      key("time.dt", real, "s")
+          .optional()
+          .range(above(0))
+          .describe("Fixed time step; must not exceed the force and viscous limits. Unset: "
+                    "adaptive."),
+      key("time.cfl", real, "-")
+          .defaults("0.2")
+          .range(left_open(0, 1))
+          .describe("CFL number: dt <= cfl * h / velocity_scale."),
+      key("time.viscous_number", real, "-")
+          .defaults("0.125")
+          .range(left_open(0, 1))
+          .describe("Viscous limit: dt <= viscous_number * h^2 / nu."),
+      key("time.force_number", real, "-")
+          .defaults("0.25")
+          .range(left_open(0, 1))
+          .describe("Force limit: dt <= force_number * sqrt(h / |g|)."),
+      key("time.velocity_scale", real, "m/s")
+          .optional()
+          .range(above(0))
+          .describe("Velocity in the CFL limit. Unset: sqrt(2 |g| H), H the height of the fluid."),
+      key("time.max_steps", integer, "-")
+          .defaults("10000000")
+          .range(at_least(1))
+          .describe("Upper limit on the number of time steps."),
+
+      key("output.interval", real, "s")
+          .defaults("0.1")
+          .range(at_least(0))
+          .describe("Time between particle snapshots; 0: first and last step only."),
+      key("output.probe_interval", real, "s")
+          .defaults("0.0")
+          .range(at_least(0))
+          .describe("Time between probe samples; 0: every step."),
+      key("output.head_datum", real, "m")
+          .defaults("0.0")
+          .describe("Height of the datum for piezometric head (along the last axis)."),
+      key("output.max_particles", integer, "-")
+          .defaults("5000000")
+          .range(at_least(1))
+          .describe("Scenes whose estimated particle count (fluid + walls) is larger are "
+                    "refused before allocating."),
+
+      key("probes[].name", string, "-")
+          .required()
+          .pattern(name_pattern)
+          .describe("Probe name, unique within the scene."),
+      key("probes[].position", real_vector, "m")
+          .required()
+          .describe("Probe location; inside the domain."),
+  };
+}
+
+std::string md_cell(std::string_view text) {
+  // A '|' would end the table cell.
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::string code(std::string_view text) {
+  return "`" + std::string(text) + "`";
+}
+
+std::string default_cell(const SchemaKey& key) {
+  switch (key.presence) {
+  case Presence::required:
+    return "required";
+  case Presence::optional:
+    return "unset";
+  case Presence::conditional:
+    return "required if " + code(key.required_when);
+  case Presence::defaulted:
+    break;
+  }
+  if (key.default_value_3d.empty()) return code(key.default_value);
+  return code(key.default_value) + " (2D), " + code(key.default_value_3d) + " (3D)";
+}
+
+std::string unit_cell(const SchemaKey& key) {
+  return key.unit == "-" ? std::string("-") : code(key.unit);
+}
+
+} // namespace
+
+std::string_view SchemaKey::section() const {
+  const auto end = path.find_first_of(".[");
+  return path.substr(0, end);
+}
+
+std::string_view SchemaKey::name() const {
+  return path.substr(path.rfind('.') + 1);
+}
+
+const std::vector<SchemaSection>& scene_sections() {
+  static const std::vector<SchemaSection> sections = make_sections();
+  return sections;
+}
+
+const std::vector<SchemaKey>& scene_schema() {
+  static const std::vector<SchemaKey> keys = make_keys();
+  return keys;
+}
+
+std::vector<const SchemaKey*> schema_keys(std::string_view section) {
+  std::vector<const SchemaKey*> keys;
+  for (const auto& key : scene_schema())
+    if (key.section() == section) keys.push_back(&key);
+  return keys;
+}
+
+const SchemaSection* find_schema_section(std::string_view section) {
+  for (const auto& s : scene_sections())
+    if (s.name == section) return &s;
+  return nullptr;
+}
+
+const SchemaKey* find_schema_key(std::string_view section, std::string_view name) {
+  for (const auto& key : scene_schema())
+    if (key.section() == section && key.name() == name) return &key;
+  return nullptr;
+}
+
+std::string format_number(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string schema_type_text(const SchemaKey& key) {
+  switch (key.type) {
+  case SchemaType::real:
+    return "float";
+  case SchemaType::integer:
+    return "integer";
+  case SchemaType::string:
+    return "string";
+  case SchemaType::boolean:
+    return "bool";
+  case SchemaType::real_vector:
+    return "float[dim]";
+  case SchemaType::bool_vector:
+    return "bool[dim]";
+  case SchemaType::string_list:
+    return "string[]";
+  case SchemaType::point_list:
+    return "float[2][]";
+  }
+  return "?";
+}
+
+std::string schema_allowed_text(const SchemaKey& key) {
+  if (!key.choices.empty()) {
+    const bool quoted = key.type == SchemaType::string || key.type == SchemaType::string_list;
+    std::string list;
+    for (std::size_t i = 0; i < key.choices.size(); ++i) {
+      if (i > 0) list += (key.choices.size() == 2 ? " or " : ", ");
+      list += quoted ? "\"" + std::string(key.choices[i]) + "\"" : std::string(key.choices[i]);
+    }
+    const std::string prefix = key.type == SchemaType::string_list ? "each " : "";
+    return prefix + (key.choices.size() == 2 ? list : "one of " + list);
+  }
+  if (!key.pattern.empty()) return "matching " + std::string(key.pattern);
+  if (key.type == SchemaType::point_list) return "at least 3 points";
+  const SchemaRange& r = key.range;
+  const bool has_lo = std::isfinite(r.lo);
+  const bool has_hi = std::isfinite(r.hi);
+  if (has_lo && has_hi)
+    return "in " + std::string(r.lo_open ? "(" : "[") + format_number(r.lo) + ", " +
+           format_number(r.hi) + (r.hi_open ? ")" : "]");
+  if (has_lo) return (r.lo_open ? "> " : ">= ") + format_number(r.lo);
+  if (has_hi) return (r.hi_open ? "< " : "<= ") + format_number(r.hi);
+  return "";
+}
+
+std::string_view scene_example_toml() {
+  return R"(# A 2D dam break: a water column collapses into a tank, beside a wedge of water.
+[scene]
+name = "dam_break"
+title = "2D dam break, column 0.25 m x 0.5 m"
+dimension = 2
+
+[domain]
+lo = [0.0, 0.0]
+hi = [1.0, 0.6]
+
+[discretisation]
+dx = 0.01
+h_over_dx = 1.2
+kernel = "cubic_spline"
+
+[[fluid]]
+shape = "box"
+lo = [0.0, 0.0]
+hi = [0.25, 0.5]
+
+[[fluid]]
+shape = "polygon"
+vertices = [[0.8, 0.0], [1.0, 0.0], [1.0, 0.2]]
+
+[walls]
+faces = ["x-", "x+", "y-"]
+
+[physics]
+gravity = [0.0, -9.81]
+nu = 1e-6
+
+[solver]
+alpha = 0.01
+shifting = "fickian"
+
+[ppe]
+backend = "cholmod"
+
+[time]
+t_end = 1.0
+cfl = 0.2
+
+[output]
+interval = 0.05
+probe_interval = 0.001
+
+[[probes]]
+name = "left_wall"
+position = [0.005, 0.1]
+)";
+}
+
+std::string scene_schema_markdown() {
+  std::ostringstream md;
+  md << "# Scene files\n\n"
+     << "<!-- Generated from solver/src/scene_schema.cpp; do not edit. Regenerate with:\n"
+     << "     seepsph schema > docs/scenes.md -->\n\n"
+     << "A scene file is a [TOML](https://toml.io) file that describes one run completely. "
+        "The solver validates every key before it allocates anything and stores the scene text "
+        "in the run file, so a run can always be traced back to its input.\n\n"
+     << "## Structure\n\n"
+     << "Each section below is a TOML table (`[section]`); `[[fluid]]` and `[[probes]]` are "
+        "arrays of tables and may appear several times. All quantities are in SI units. "
+        "Arrays typed `float[dim]` have one number per dimension (x, y in 2D; x, y, z in 3D). "
+        "Integers are accepted where floats are expected, but strings and booleans are not. "
+        "Keys not listed here are errors, so a typo cannot silently fall back to a default.\n\n"
+     << "An example:\n\n"
+     << "```toml\n"
+     << scene_example_toml() << "```\n\n";
+
+  for (const auto& section : scene_sections()) {
+    md << "## " << (section.array_of_tables ? "[[" : "[") << section.name
+       << (section.array_of_tables ? "]]" : "]") << "\n\n"
+       << section.description << "\n\n"
+       << "| key | type | unit | default | allowed | description |\n"
+       << "|---|---|---|---|---|---|\n";
+    for (const SchemaKey* key : schema_keys(section.name)) {
+      // Patterns are shown as code so markdown leaves their brackets and underscores alone.
+      const std::string allowed =
+          key->pattern.empty() ? schema_allowed_text(*key) : "matching " + code(key->pattern);
+      md << "| " << code(key->name()) << " | " << code(schema_type_text(*key)) << " | "
+         << unit_cell(*key) << " | " << md_cell(default_cell(*key)) << " | "
+         << (allowed.empty() ? std::string("any") : md_cell(allowed)) << " | "
+         << md_cell(key->description) << " |\n";
+    }
+    md << "\n";
+  }
+
+  md << "## Checks across keys\n\n"
+     << "Besides the type and range of each key, a scene is refused when:\n\n"
+     << "- `domain.hi` is not greater than `domain.lo` in every direction;\n"
+     << "- a fluid region or a probe lies outside the domain, or a fluid region contains no "
+        "lattice point (`empty region`);\n"
+     << "- a polygon region is used in 3D, has fewer than 3 vertices or zero area;\n"
+     << "- two probes have the same name;\n"
+     << "- a wall face is a z face in 2D, is listed twice, or lies on a periodic direction;\n"
+     << "- the estimated particle count (fluid volume / dx^dim plus wall layers) exceeds "
+        "`output.max_particles`;\n"
+     << "- a fixed `time.dt` exceeds the force limit `force_number * sqrt(h / |g|)` (when "
+        "|g| > 0) or the viscous limit `viscous_number * h^2 / nu` (when nu > 0), with "
+        "h = h_over_dx * dx (`unstable dt`).\n\n"
+     << "Errors are one line: `<file>: <key.path> = <value as written>: <what is allowed>`, "
+        "for example `scenes/tank.toml: discretisation.dx = -0.01: must be > 0`. Entries of "
+        "arrays of tables are numbered from 0: `fluid[1].lo`. TOML syntax errors read "
+        "`<file>:<line>:<column>: syntax error: <description>`.\n\n"
+     << "## Overrides\n\n"
+     << "`--set key.path=value` changes one key of the scene file for one run, for example "
+        "`--set solver.alpha=0.1` or `--set ppe.backend=\"cg_jacobi\"`. The value is TOML; "
+        "string keys also take a bare word (`--set ppe.backend=cg_jacobi`). A missing section "
+        "is created. Entries of `[[fluid]]` and `[[probes]]` cannot be overridden. The stored "
+        "scene text is then the re-serialised scene, headed by a comment listing the "
+        "overrides.\n\n"
+     << "## Exit codes\n\n"
+     << "| code | meaning |\n"
+     << "|---|---|\n"
+     << "| 0 | the run completed |\n"
+     << "| 2 | bad input: scene file, override or command line (the message says which key) |\n"
+     << "| 3 | the simulation diverged |\n";
+  return md.str();
+}
+
+} // namespace seep

@@ -1,0 +1,303 @@
+#include "seep/simulation.hpp"
+
+#include "seep/probes.hpp"
+#include "seep/scene_builder.hpp"
+#include "seep/version.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace seep {
+
+const char* to_string(RunStatus s) {
+  switch (s) {
+  case RunStatus::ok:
+    return "ok";
+  case RunStatus::diverged:
+    return "diverged";
+  case RunStatus::failed:
+    return "failed";
+  }
+  return "failed";
+}
+
+namespace {
+
+template <int Dim> Vec<Dim> to_vec(const std::vector<double>& v) {
+  Vec<Dim> x;
+  for (int d = 0; d < Dim; ++d)
+    x[d] = v[d];
+  return x;
+}
+
+template <int Dim> std::string where(const Vec<Dim>& x) {
+  std::ostringstream s;
+  s << "(";
+  for (int d = 0; d < Dim; ++d)
+    s << (d ? ", " : "") << x[d];
+  s << ")";
+  return s.str();
+}
+
+/// Progress on stderr: one updating line on a terminal, plain lines every 10 s otherwise.
+class Progress {
+public:
+  Progress(bool enabled, double t_end)
+      : enabled_(enabled), tty_(isatty(fileno(stderr))), t_end_(t_end),
+        start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+  void update(long step, double t, bool final = false) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (!final && since < (tty_ ? 0.5 : 10.0)) return;
+    last_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const double rate = elapsed > 0 ? step / elapsed : 0.0;
+    const double eta = t > 0 ? elapsed * (t_end_ - t) / t : 0.0;
+    std::fprintf(stderr, "%sstep %ld  t = %.4g / %.4g s  %.1f steps/s  ETA %.0f s%s",
+                 tty_ ? "\r" : "", step, t, t_end_, rate, std::max(0.0, eta),
+                 tty_ && !final ? "   " : "\n");
+    std::fflush(stderr);
+  }
+
+private:
+  bool enabled_, tty_;
+  double t_end_;
+  std::chrono::steady_clock::time_point start_, last_;
+};
+
+} // namespace
+
+template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scene) {
+  if (scene.dim != Dim) throw SceneError(scene.source_path + ": scene.dimension mismatch");
+  const double h = scene.h_over_dx * scene.dx;
+  const Kernel<Dim> kernel(kernel_type_from_name(scene.kernel), h);
+  n0_ = seep::lattice_number_density(kernel, scene.dx);
+  particles_ = build_particles<Dim>(scene, n0_);
+  if (particles_.count(ParticleType::fluid) == 0)
+    throw SceneError(scene.source_path + ": fluid: the regions contain no lattice point");
+
+  IsphSettings<Dim> s;
+  s.rho0 = scene.rho;
+  s.nu = scene.nu;
+  s.gravity = to_vec<Dim>(scene.gravity);
+  s.alpha = scene.alpha;
+  s.beta = scene.beta;
+  s.dx = scene.dx;
+  s.n0 = n0_;
+  s.corrected_gradient = scene.pressure_gradient == "corrected";
+  s.smagorinsky = scene.eddy_viscosity == "smagorinsky";
+  s.smagorinsky_cs = scene.smagorinsky_cs;
+  s.shifting = scene.shifting == "fickian";
+  s.shifting_coefficient = scene.shifting_coefficient;
+
+  if (scene.velocity_scale) {
+    velocity_scale_ = *scene.velocity_scale;
+  } else {
+    double zlo = 1e300, zhi = -1e300;
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      if (particles_.type[i] == ParticleType::fluid) {
+        zlo = std::min(zlo, particles_.position[i][Dim - 1]);
+        zhi = std::max(zhi, particles_.position[i][Dim - 1]);
+      }
+    const double height = zhi - zlo + scene.dx;
+    velocity_scale_ = std::sqrt(2.0 * s.gravity.norm() * height);
+    if (!(velocity_scale_ > 0)) velocity_scale_ = 1.0; // no gravity: a unit scale
+  }
+
+  stepper_ = std::make_unique<StabilizedIsph<Dim>>(
+      s, kernel, periodic_box<Dim>(scene),
+      make_ppe_solver(scene.ppe_backend, scene.ppe_tolerance, scene.ppe_max_iterations));
+}
+
+template <int Dim> Simulation<Dim>::~Simulation() = default;
+
+template <int Dim> double Simulation<Dim>::stable_dt() const {
+  if (scene_.dt) return *scene_.dt;
+  const double h = stepper_->kernel().h();
+  double umax = 0.0;
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    if (particles_.type[i] == ParticleType::fluid)
+      umax = std::max(umax, particles_.velocity[i].norm());
+  double dt = scene_.cfl * h / std::max(umax, velocity_scale_);
+  if (scene_.nu > 0) dt = std::min(dt, scene_.viscous_number * h * h / scene_.nu);
+  const double g = to_vec<Dim>(scene_.gravity).norm();
+  if (g > 0) dt = std::min(dt, scene_.force_number * std::sqrt(h / g));
+  return dt;
+}
+
+// Non-finite values or a speed beyond 10x the flow's scale: say which particle, where, when.
+template <int Dim> std::string Simulation<Dim>::check_state(long step, double t) const {
+  const double limit = 10.0 * velocity_scale_;
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    if (particles_.type[i] != ParticleType::fluid) continue;
+    const auto& x = particles_.position[i];
+    const auto& v = particles_.velocity[i];
+    std::ostringstream s;
+    if (!x.allFinite() || !v.allFinite() || !std::isfinite(particles_.pressure[i])) {
+      s << "non-finite state at particle " << i << " near " << where<Dim>(x) << " at step " << step
+        << ", t = " << t;
+      return s.str();
+    }
+    if (v.norm() > limit) {
+      s << "velocity blow-up: particle " << i << " at " << where<Dim>(x) << " has speed "
+        << v.norm() << " m/s > 10 x velocity scale " << velocity_scale_ << " m/s at step " << step
+        << ", t = " << t;
+      return s.str();
+    }
+  }
+  return {};
+}
+
+template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  RunSummary sum;
+  sum.particles = particles_.size();
+  sum.fluid_particles = particles_.count(ParticleType::fluid);
+  sum.dt_min = 1e300;
+
+  std::unique_ptr<RunFile> file;
+  if (options.run_file) file = std::make_unique<RunFile>(*options.run_file, Dim);
+
+  ProbeSeries probes;
+  probes.dim = Dim;
+  for (const auto& pr : scene_.probes) {
+    probes.names.push_back(pr.name);
+    probes.positions.push_back(pr.position);
+  }
+  probes.pressure.resize(scene_.probes.size());
+  probes.head.resize(scene_.probes.size());
+  probes.velocity.resize(scene_.probes.size());
+  const double rho_g = scene_.rho * to_vec<Dim>(scene_.gravity).norm();
+  double next_probe = 0.0;
+  auto sample = [&](double t) {
+    probes.times.push_back(t);
+    for (std::size_t k = 0; k < scene_.probes.size(); ++k) {
+      const auto s =
+          sample_probe<Dim>(particles_, to_vec<Dim>(scene_.probes[k].position), stepper_->kernel(),
+                            stepper_->box(), rho_g > 0 ? rho_g : 1.0, scene_.head_datum);
+      probes.pressure[k].push_back(s.pressure);
+      probes.head[k].push_back(s.head);
+      probes.velocity[k].insert(probes.velocity[k].end(), s.velocity.begin(), s.velocity.end());
+    }
+    next_probe = t + scene_.probe_interval;
+  };
+
+  std::vector<double> flat_x, flat_v;
+  std::vector<std::int8_t> types;
+  auto snapshot = [&](long step, double t) {
+    if (!file) return;
+    const std::size_t n = particles_.size();
+    flat_x.resize(n * Dim);
+    flat_v.resize(n * Dim);
+    types.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int d = 0; d < Dim; ++d) {
+        flat_x[i * Dim + d] = particles_.position[i][d];
+        flat_v[i * Dim + d] = particles_.velocity[i][d];
+      }
+      types[i] = static_cast<std::int8_t>(particles_.type[i]);
+    }
+    file->write_snapshot({static_cast<int>(step), t, Dim, flat_x, flat_v, particles_.pressure,
+                          particles_.density, types});
+  };
+
+  Progress progress(options.progress, scene_.t_end);
+  double t = 0.0;
+  long step = 0;
+  stepper_->update_geometry(particles_); // densities for the first snapshot and probes
+  snapshot(0, 0.0);
+  sample(0.0);
+  double next_output = scene_.output_interval;
+  // Stop within a tiny fraction of a step of t_end (no sliver step from round-off).
+  const double t_stop = scene_.t_end * (1.0 - 1e-12);
+  try {
+    while (t < t_stop) {
+      if (step >= scene_.max_steps) {
+        sum.status = RunStatus::failed;
+        sum.message = "reached time.max_steps = " + std::to_string(scene_.max_steps) +
+                      " at t = " + std::to_string(t) + " before t_end";
+        break;
+      }
+      // Split what remains into equal steps: a sliver of a last step would blow up the
+      // alpha (rho0 - rho)/dt^2 source.
+      double dt = stable_dt();
+      const double remaining = scene_.t_end - t;
+      dt = remaining / std::ceil(remaining / dt * (1.0 - 1e-12));
+      const StepReport r = stepper_->step(particles_, dt);
+      t += dt;
+      ++step;
+      sum.dt_min = std::min(sum.dt_min, dt);
+      sum.dt_max = std::max(sum.dt_max, dt);
+      sum.ppe_iterations += r.ppe_iterations;
+      sum.ppe_residual_max = std::max(sum.ppe_residual_max, r.ppe_residual);
+      if (const auto bad = check_state(step, t); !bad.empty()) {
+        sum.status = RunStatus::diverged;
+        sum.message = bad;
+        break;
+      }
+      for (std::size_t i = 0; i < particles_.size(); ++i)
+        if (particles_.type[i] == ParticleType::fluid)
+          sum.max_speed = std::max(sum.max_speed, particles_.velocity[i].norm());
+      if (t >= next_probe || t >= t_stop) sample(t);
+      if (scene_.output_interval > 0 && t >= next_output - 1e-12 * scene_.t_end && t < t_stop) {
+        snapshot(step, t);
+        next_output += scene_.output_interval;
+      }
+      progress.update(step, t);
+    }
+  } catch (const PpeError& e) {
+    sum.status = RunStatus::diverged;
+    std::ostringstream s;
+    s << e.what() << " at step " << step + 1 << ", t = " << t;
+    sum.message = s.str();
+  }
+  progress.update(step, t, true);
+  if (sum.status == RunStatus::ok) snapshot(step, t);
+  sum.steps = step;
+  sum.time = t;
+  sum.timings = stepper_->timings();
+  if (sum.steps == 0) sum.dt_min = 0.0;
+  sum.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (file) {
+    RunMetadata meta;
+    meta.scene_text = scene_.text;
+    meta.scene_path = scene_.source_path;
+    meta.version = seep::version;
+    meta.git_commit = seep::git_commit;
+    meta.status = to_string(sum.status);
+    meta.message = sum.message;
+    meta.steps = static_cast<int>(sum.steps);
+    meta.t_end = t;
+    meta.wall_seconds = sum.wall_seconds;
+    const auto& tm = sum.timings;
+    meta.timings = {{"neighbors", tm.neighbors},
+                    {"kernel_pairs", tm.kernel_pairs},
+                    {"ppe_assembly", tm.ppe_assembly},
+                    {"ppe_solve", tm.ppe_solve},
+                    {"update", tm.update},
+                    {"total", sum.wall_seconds}};
+    file->finish(probes, meta);
+  }
+  return sum;
+}
+
+RunSummary run_scene(const Scene& scene, const RunOptions& options) {
+  if (scene.dim == 2) return Simulation<2>(scene).run(options);
+  if (scene.dim == 3) return Simulation<3>(scene).run(options);
+  throw SceneError(scene.source_path + ": scene.dimension = " + std::to_string(scene.dim) +
+                   ": must be 2 or 3");
+}
+
+template class Simulation<2>;
+template class Simulation<3>;
+
+} // namespace seep

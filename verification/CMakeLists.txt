@@ -1,0 +1,27 @@
+# Unit tests (GoogleTest) and verification cases. ctest labels: unit, verification, quick, nightly.
+add_executable(seep_unit_tests
+  unit/test_kernels.cpp
+  unit/test_neighbor_search.cpp
+  unit/test_sph_operators.cpp
+  unit/test_ppe.cpp
+  unit/test_scene.cpp
+  unit/test_run_file.cpp
+)
+target_link_libraries(seep_unit_tests PRIVATE seep seep_warnings HDF5::HDF5 GTest::gtest GTest::gtest_main)
+target_compile_definitions(seep_unit_tests PRIVATE
+  SEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEEP_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test_output")
+include(GoogleTest)
+gtest_discover_tests(seep_unit_tests PROPERTIES LABELS "unit\\;quick" DISCOVERY_TIMEOUT 60)
+
+# The run file written by the RunFile unit test must open in h5py and its XDMF must parse.
+add_test(NAME unit.run_file_opens_in_h5py
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/unit/check_run_file.py
+                 ${CMAKE_BINARY_DIR}/test_output/run_file_sample.h5)
+set_tests_properties(unit.run_file_opens_in_h5py PROPERTIES LABELS "unit;quick"
+                     FIXTURES_REQUIRED run_file_sample)
+add_test(NAME unit.run_file_sample_writer
+         COMMAND seep_unit_tests --gtest_filter=RunFile.WritesSampleForPythonCheck)
+set_tests_properties(unit.run_file_sample_writer PROPERTIES FIXTURES_SETUP run_file_sample
+                     LABELS "unit;quick")
+
+add_subdirectory(hydrostatic)

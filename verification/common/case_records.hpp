@@ -1,0 +1,51 @@
+// What every verification case does with its figures: judge them against their tolerances,
+// append them as metric records, print them as a table, and turn the verdict into an exit code.
+#pragma once
+
+#include "seep/metric_records.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+namespace seep::verification {
+
+class CaseRecords {
+public:
+  explicit CaseRecords(std::filesystem::path results_dir) : dir_(std::move(results_dir)) {}
+
+  /// Adds a record after judging it (passed from value, tolerance, comparison and status).
+  void add(MetricRecord r) {
+    judge(r);
+    records_.push_back(std::move(r));
+  }
+
+  /// Appends all records, prints them, and returns 0 if none failed, 1 otherwise.
+  int finish() const {
+    append_metric_records(dir_, records_);
+    int failed = 0;
+    std::printf("%-14s %-28s %-26s %10s %-2s %10s  %s\n", "case", "variant", "metric", "value", "",
+                "tolerance", "verdict");
+    for (const auto& r : records_) {
+      const bool bad = r.passed.has_value() && !*r.passed;
+      failed += bad || r.status != "ok";
+      std::printf("%-14s %-28s %-26s %10.4g %-2s %10s  %s%s%s\n", r.case_name.c_str(),
+                  r.variant.c_str(), r.metric.c_str(), r.value ? *r.value : 0.0,
+                  r.tolerance ? r.comparison.c_str() : "",
+                  r.tolerance ? std::to_string(*r.tolerance).c_str() : "-",
+                  r.status != "ok" ? r.status.c_str()
+                  : r.passed       ? (*r.passed ? "pass" : "FAIL")
+                                   : "recorded",
+                  r.message.empty() ? "" : ": ", r.message.c_str());
+    }
+    std::printf("%zu records, %d failed -> %s\n", records_.size(), failed,
+                (dir_ / "metrics.jsonl").c_str());
+    return failed == 0 ? 0 : 1;
+  }
+
+private:
+  std::filesystem::path dir_;
+  std::vector<MetricRecord> records_;
+};
+
+} // namespace seep::verification

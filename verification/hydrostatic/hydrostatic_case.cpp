@@ -1,0 +1,185 @@
+// Hydrostatic tank: still water of depth H at rest must keep P = rho g (H - z), stay still
+// and keep its surface height, at every resolution; the pressure error converges with dx.
+//
+// Reference and expected errors (docs/method.md, "Free surface"): P = 0 is imposed on the top
+// particle row, half a spacing below the nominal surface H, so the error against rho g (H - z)
+// is the fixed offset dx/(2H) (first order); against the actual surface (the top row) the
+// profile is linear and the corrected gradient reproduces it to round-off.
+#include "../common/case_records.hpp"
+#include "../common/convergence.hpp"
+#include "seep/scene.hpp"
+#include "seep/simulation.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <sstream>
+
+namespace {
+
+using seep::MetricRecord;
+
+struct Figures {
+  double pressure_l2_rel = 0;         // against rho g (H - z), relative to rho g H
+  double pressure_l2_rel_surface = 0; // against rho g (z_s - z), z_s the top particle row
+  double max_speed_rel = 0;           // max over the run of |v| / sqrt(g H)
+  double surface_drift_rel = 0;       // |z_s(t_end) - z_s(0)| / dx
+};
+
+template <int Dim> double surface_height(const seep::ParticleStore<Dim>& p, double dx) {
+  // Mean height of the top particle row.
+  double top = -1e300;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == seep::ParticleType::fluid) top = std::max(top, p.position[i][Dim - 1]);
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == seep::ParticleType::fluid && p.position[i][Dim - 1] > top - 0.5 * dx) {
+      sum += p.position[i][Dim - 1];
+      ++n;
+    }
+  return sum / n;
+}
+
+template <int Dim>
+Figures measure(seep::Simulation<Dim>& sim, const seep::RunSummary& run, double H) {
+  const auto& s = sim.scene();
+  const auto& p = sim.particles();
+  const double rho_g = s.rho * std::abs(s.gravity[Dim - 1]);
+  const double zs = surface_height(p, s.dx);
+  double e2 = 0, e2s = 0;
+  long n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.type[i] != seep::ParticleType::fluid) continue;
+    const double z = p.position[i][Dim - 1];
+    e2 += std::pow(p.pressure[i] - rho_g * (H - z), 2);
+    e2s += std::pow(p.pressure[i] - rho_g * (zs - z), 2);
+    ++n;
+  }
+  Figures f;
+  f.pressure_l2_rel = std::sqrt(e2 / n) / (rho_g * H);
+  f.pressure_l2_rel_surface = std::sqrt(e2s / n) / (rho_g * H);
+  f.max_speed_rel = run.max_speed / std::sqrt(std::abs(s.gravity[Dim - 1]) * H);
+  return f;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Hydrostatic tank verification case"};
+  std::string scene_path, results = "results", runs_dir, label = "hydrostatic";
+  std::vector<int> resolutions{25, 50, 100};
+  std::vector<std::string> overrides;
+  double order_expected = 1.0, order_margin = 0.2;
+  app.add_option("scene", scene_path, "Scene file")->required();
+  app.add_option("--resolutions", resolutions, "H/dx values (>= 3 for an observed order)");
+  app.add_option("--results", results, "Folder for metrics.jsonl");
+  app.add_option("--runs", runs_dir, "Folder for HDF5 run files (none if empty)");
+  app.add_option("--case", label, "Case name in the records");
+  app.add_option("--set", overrides, "Scene overrides key.path=value");
+  CLI11_PARSE(app, argc, argv);
+
+  seep::verification::CaseRecords records(results);
+  std::vector<double> dxs, errors;
+  try {
+    const seep::Scene base = seep::load_scene(scene_path, overrides);
+    const int dim = base.dim;
+    const double H = base.fluid.at(0).hi.at(dim - 1) - base.domain_lo.at(dim - 1);
+    for (int res : resolutions) {
+      auto with_dx = overrides;
+      std::ostringstream dx_text;
+      dx_text.precision(17);
+      dx_text << "discretisation.dx=" << H / res;
+      with_dx.push_back(dx_text.str());
+      const seep::Scene scene = seep::load_scene(scene_path, with_dx);
+      seep::RunOptions opt;
+      if (!runs_dir.empty()) {
+        std::filesystem::create_directories(runs_dir);
+        opt.run_file =
+            std::filesystem::path(runs_dir) / (scene.name + "_H" + std::to_string(res) + ".h5");
+      }
+      Figures f;
+      seep::RunSummary run;
+      auto go = [&]<int Dim>() {
+        seep::Simulation<Dim> sim(scene);
+        const double z0 = surface_height(sim.particles(), scene.dx);
+        run = sim.run(opt);
+        if (run.status == seep::RunStatus::ok) {
+          f = measure(sim, run, H);
+          f.surface_drift_rel = std::abs(surface_height(sim.particles(), scene.dx) - z0) / scene.dx;
+        }
+      };
+      if (dim == 2)
+        go.operator()<2>();
+      else
+        go.operator()<3>();
+
+      MetricRecord r;
+      r.suite = "verification";
+      r.case_name = label;
+      r.variant = "ppe=" + scene.ppe_backend +
+                  ",alpha=" + std::to_string(scene.alpha).substr(0, 5) +
+                  ",H/dx=" + std::to_string(res);
+      r.dim = dim;
+      r.dx = scene.dx;
+      r.n_particles = static_cast<long>(run.particles);
+      r.steps = run.steps;
+      r.dt = run.steps ? run.time / run.steps : 0.0;
+      r.t_end = run.time;
+      r.wall_s = run.wall_seconds;
+      r.threads = seep::omp_threads();
+      r.status = seep::to_string(run.status);
+      r.message = run.message;
+      auto add = [&](const std::string& metric, double value, std::optional<double> tolerance) {
+        MetricRecord m = r;
+        m.metric = metric;
+        if (run.status == seep::RunStatus::ok) m.value = value;
+        m.tolerance = tolerance;
+        records.add(m);
+      };
+      // Tolerances: the known offset dx/(2H) plus 0.25% for the discretisation (so the issue's
+      // bound of 1% at H/100 is met with room: 0.75%); the profile against the actual surface
+      // is linear, reproduced exactly by the corrected gradient: 0.1% allows for the
+      // free-surface rows.
+      add("pressure_L2_rel", f.pressure_l2_rel, scene.dx / (2 * H) + 0.0025);
+      add("pressure_L2_rel_surface", f.pressure_l2_rel_surface, 1e-3);
+      add("max_speed_rel", f.max_speed_rel, 1e-3);
+      add("surface_drift_rel", f.surface_drift_rel, 0.1);
+      add("particle_steps_per_s",
+          run.wall_seconds > 0 ? run.steps * static_cast<double>(run.particles) / run.wall_seconds
+                               : 0.0,
+          std::nullopt);
+      if (run.status == seep::RunStatus::ok) {
+        dxs.push_back(scene.dx);
+        errors.push_back(f.pressure_l2_rel);
+      }
+    }
+    if (resolutions.size() >= 3) {
+      MetricRecord r;
+      r.suite = "verification";
+      r.case_name = label;
+      r.variant = "ppe=" + base.ppe_backend + ",order";
+      r.dim = dim;
+      r.metric = "observed_order_pressure_L2";
+      r.comparison = ">=";
+      r.tolerance = order_expected - order_margin;
+      if (dxs.size() == resolutions.size()) {
+        r.value = seep::verification::fitted_order(dxs, errors);
+        std::ostringstream pairs;
+        for (double p : seep::verification::pairwise_orders(dxs, errors))
+          pairs << p << " ";
+        r.message = "pairwise " + pairs.str();
+      } else {
+        r.status = "failed";
+        r.message = "a resolution did not run";
+      }
+      records.add(r);
+    }
+  } catch (const seep::SceneError& e) {
+    std::fprintf(stderr, "hydrostatic_case: %s\n", e.what());
+    return 2;
+  }
+  return records.finish();
+}

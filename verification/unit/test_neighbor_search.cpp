@@ -1,0 +1,66 @@
+// Cell-list neighbor search against brute force on random point sets, 2D and 3D, with and
+// without periodic directions.
+#include "seep/neighbor_search.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+namespace {
+
+template <int Dim>
+void compare_with_brute_force(std::size_t n, double radius, std::array<bool, Dim> periodic,
+                              unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  seep::PeriodicBox<Dim> box;
+  box.periodic = periodic;
+  for (int d = 0; d < Dim; ++d) {
+    box.lo[d] = -0.3 * (d + 1);
+    box.hi[d] = box.lo[d] + 1.0 + 0.2 * d;
+  }
+  std::vector<seep::Vec<Dim>> x(n);
+  for (auto& p : x)
+    for (int d = 0; d < Dim; ++d)
+      p[d] = box.lo[d] + u(rng) * (box.hi[d] - box.lo[d]);
+
+  seep::CellListSearch<Dim> search(radius, box);
+  const auto list = search.build(x);
+  ASSERT_EQ(list.size(), n);
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::set<std::int32_t> expected;
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != i && box.separation(x[i], x[j]).norm() < radius)
+        expected.insert(static_cast<std::int32_t>(j));
+    std::set<std::int32_t> got(list.index.begin() + list.begin(i),
+                               list.index.begin() + list.end(i));
+    ASSERT_EQ(got.size(), static_cast<std::size_t>(list.end(i) - list.begin(i))) << "duplicates";
+    ASSERT_EQ(got, expected) << "particle " << i;
+    pairs += got.size();
+  }
+  EXPECT_GT(pairs, n); // the test means something: points do have neighbors
+}
+
+TEST(NeighborSearch, MatchesBruteForce2D) {
+  compare_with_brute_force<2>(2000, 0.05, {}, 1);
+}
+TEST(NeighborSearch, MatchesBruteForce3D) {
+  compare_with_brute_force<3>(3000, 0.12, {}, 2);
+}
+TEST(NeighborSearch, MatchesBruteForcePeriodic2D) {
+  compare_with_brute_force<2>(2000, 0.06, {true, false}, 3);
+  compare_with_brute_force<2>(2000, 0.06, {true, true}, 4);
+}
+TEST(NeighborSearch, MatchesBruteForcePeriodic3D) {
+  compare_with_brute_force<3>(3000, 0.15, {true, false, true}, 5);
+}
+TEST(NeighborSearch, PeriodicBoxShorterThanThreeRadiiIsRefused) {
+  seep::PeriodicBox<2> box;
+  box.periodic = {true, false};
+  box.hi = seep::Vec<2>(0.2, 1.0);
+  EXPECT_THROW(seep::CellListSearch<2>(0.1, box), std::invalid_argument);
+}
+
+} // namespace

@@ -1,0 +1,72 @@
+// The PPE of a still-water tank: symmetric matrix, positive definite, and the three backends
+// agree; a solve that cannot reach its tolerance is an error.
+#include "seep/simulation.hpp"
+
+#include <Eigen/SparseCholesky>
+#include <gtest/gtest.h>
+
+namespace {
+
+seep::Scene small_tank(const std::string& backend) {
+  seep::Scene s;
+  s.name = "ppe_tank";
+  s.dim = 2;
+  s.domain_lo = {0.0, 0.0};
+  s.domain_hi = {0.4, 0.3};
+  s.periodic = {false, false};
+  s.dx = 0.02;
+  seep::Region water;
+  water.lo = {0.0, 0.0};
+  water.hi = {0.4, 0.2};
+  s.fluid = {water};
+  s.wall_faces = {"x-", "x+", "y-"};
+  s.gravity = {0.0, -9.81};
+  s.ppe_backend = backend;
+  s.t_end = 0.01;
+  return s;
+}
+
+Eigen::VectorXd first_step_pressure(const std::string& backend, seep::SparseMatrix* A = nullptr) {
+  seep::Simulation<2> sim(small_tank(backend));
+  sim.advance(sim.stable_dt());
+  if (A) *A = sim.stepper().ppe_matrix();
+  const auto& p = sim.particles();
+  return Eigen::Map<const Eigen::VectorXd>(p.pressure.data(), static_cast<long>(p.size()));
+}
+
+TEST(Ppe, MatrixIsSymmetricPositiveDefinite) {
+  seep::SparseMatrix A;
+  first_step_pressure("cholmod", &A);
+  ASSERT_GT(A.rows(), 100);
+  const seep::SparseMatrix At = A.transpose();
+  EXPECT_LT((A - At).norm(), 1e-12 * A.norm());
+  Eigen::SimplicialLLT<seep::SparseMatrix> llt(A);
+  EXPECT_EQ(llt.info(), Eigen::Success);
+}
+
+TEST(Ppe, BackendsAgree) {
+  const auto direct = first_step_pressure("cholmod");
+  for (const std::string backend : {"cg_jacobi", "cg_ichol"}) {
+    const auto iterative = first_step_pressure(backend);
+    // CG to relative residual 1e-8 on a matrix of condition ~1e3-1e4: pressures agree to 1e-5.
+    EXPECT_LT((iterative - direct).norm(), 1e-5 * direct.norm()) << backend;
+  }
+  EXPECT_GT(direct.maxCoeff(), 0.0);
+}
+
+TEST(Ppe, MissedToleranceIsAnError) {
+  auto scene = small_tank("cg_jacobi");
+  scene.ppe_max_iterations = 2;
+  seep::Simulation<2> sim(scene);
+  EXPECT_THROW(sim.advance(sim.stable_dt()), seep::PpeError);
+}
+
+TEST(Ppe, DivergedRunIsReportedNotThrown) {
+  auto scene = small_tank("cg_jacobi");
+  scene.ppe_max_iterations = 2;
+  const auto summary = seep::Simulation<2>(scene).run();
+  EXPECT_EQ(summary.status, seep::RunStatus::diverged);
+  EXPECT_NE(summary.message.find("missed its tolerance"), std::string::npos) << summary.message;
+}
+
+} // namespace

@@ -1,0 +1,712 @@
+// Scene parsing and validation: valid scenes, one test per class of bad input, overrides, and the
+// generated docs/scenes.md.
+#include "seep/scene.hpp"
+#include "seep/scene_schema.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <map>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace {
+
+const std::string kFile = "scenes/tank.toml";
+
+// A valid 2D scene; error tests change one thing in it.
+const std::string kScene2D = R"([scene]
+name = "tank"
+dimension = 2
+
+[domain]
+lo = [0.0, 0.0]
+hi = [1.0, 0.5]
+
+[discretisation]
+dx = 0.01
+
+[[fluid]]
+lo = [0.0, 0.0]
+hi = [0.5, 0.3]
+
+[walls]
+faces = ["x-", "x+", "y-"]
+
+[time]
+t_end = 0.5
+
+[[probes]]
+name = "p0"
+position = [0.25, 0.1]
+)";
+
+const std::string kScene3D = R"([scene]
+name = "box3d"
+title = "3D box, periodic in y"
+dimension = 3
+
+[domain]
+lo = [0.0, 0.0, 0.0]
+hi = [1.0, 0.5, 0.8]
+periodic = [false, true, false]
+
+[discretisation]
+dx = 0.05
+h_over_dx = 1.5
+kernel = "wendland_c2"
+
+[[fluid]]
+shape = "box"
+lo = [0.0, 0.0, 0.0]
+hi = [0.5, 0.5, 0.4]
+
+[walls]
+faces = ["x-", "x+", "z-"]
+layers = 2
+
+[physics]
+rho = 998.2
+nu = 0
+
+[solver]
+alpha = 0.1
+beta = 0.9
+pressure_gradient = "symmetric"
+eddy_viscosity = "smagorinsky"
+smagorinsky_cs = 0.15
+shifting = "fickian"
+shifting_coefficient = 1
+
+[ppe]
+backend = "cg_ichol"
+tolerance = 1e-6
+max_iterations = 200
+
+[time]
+t_end = 2
+dt = 0.001
+cfl = 0.3
+viscous_number = 0.1
+force_number = 0.2
+velocity_scale = 3.0
+max_steps = 5000
+
+[output]
+interval = 0.5
+probe_interval = 0.01
+head_datum = 0.1
+max_particles = 100000
+
+[[probes]]
+name = "left"
+position = [0.2, 0.25, 0.1]
+
+[[probes]]
+name = "right"
+position = [0.8, 0.25, 0.1]
+)";
+
+// Replaces the first `from` in text; a missing `from` fails the test so no case passes vacuously.
+std::string replaced(std::string text, std::string_view from, std::string_view to) {
+  const std::size_t pos = text.find(from);
+  if (pos == std::string::npos) {
+    ADD_FAILURE() << "test scene has no \"" << from << "\"";
+    return text;
+  }
+  return text.replace(pos, from.size(), to);
+}
+
+std::string error_of_text(const std::string& text) {
+  try {
+    seep::parse_scene(text, kFile);
+  } catch (const seep::SceneError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "scene parsed; expected a SceneError";
+  return {};
+}
+
+void expect_contains(const std::string& text, std::initializer_list<std::string_view> parts) {
+  for (std::string_view part : parts)
+    EXPECT_NE(text.find(part), std::string::npos) << "expected \"" << part << "\" in: " << text;
+}
+
+// Error messages are one line holding every part.
+void expect_message(const std::string& message, std::initializer_list<std::string_view> parts) {
+  EXPECT_EQ(message.find('\n'), std::string::npos) << "not one line: " << message;
+  expect_contains(message, parts);
+}
+
+// Parsing text fails with a one-line message that starts with the file and holds every part.
+void expect_error(const std::string& text, std::initializer_list<std::string_view> parts) {
+  const std::string message = error_of_text(text);
+  EXPECT_EQ(message.rfind(kFile + ": ", 0), 0u) << "does not start with the file: " << message;
+  expect_message(message, parts);
+}
+
+std::string write_temp_scene(const std::string& name, const std::string& text) {
+  const std::filesystem::path path = std::filesystem::path(testing::TempDir()) / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+std::string error_of_overrides(const std::string& path, const std::vector<std::string>& overrides) {
+  try {
+    seep::load_scene(path, overrides);
+  } catch (const seep::SceneError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "scene loaded; expected a SceneError";
+  return {};
+}
+
+// Every field but text and source_path, which legitimately differ between equal scenes.
+void expect_same_scene(const seep::Scene& a, const seep::Scene& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.title, b.title);
+  EXPECT_EQ(a.dim, b.dim);
+  EXPECT_EQ(a.domain_lo, b.domain_lo);
+  EXPECT_EQ(a.domain_hi, b.domain_hi);
+  EXPECT_EQ(a.periodic, b.periodic);
+  EXPECT_EQ(a.dx, b.dx);
+  EXPECT_EQ(a.h_over_dx, b.h_over_dx);
+  EXPECT_EQ(a.kernel, b.kernel);
+  ASSERT_EQ(a.fluid.size(), b.fluid.size());
+  for (std::size_t i = 0; i < a.fluid.size(); ++i) {
+    EXPECT_EQ(a.fluid[i].shape, b.fluid[i].shape);
+    EXPECT_EQ(a.fluid[i].lo, b.fluid[i].lo);
+    EXPECT_EQ(a.fluid[i].hi, b.fluid[i].hi);
+    EXPECT_EQ(a.fluid[i].vertices, b.fluid[i].vertices);
+  }
+  EXPECT_EQ(a.wall_faces, b.wall_faces);
+  EXPECT_EQ(a.wall_layers, b.wall_layers);
+  EXPECT_EQ(a.gravity, b.gravity);
+  EXPECT_EQ(a.rho, b.rho);
+  EXPECT_EQ(a.nu, b.nu);
+  EXPECT_EQ(a.alpha, b.alpha);
+  EXPECT_EQ(a.beta, b.beta);
+  EXPECT_EQ(a.pressure_gradient, b.pressure_gradient);
+  EXPECT_EQ(a.eddy_viscosity, b.eddy_viscosity);
+  EXPECT_EQ(a.smagorinsky_cs, b.smagorinsky_cs);
+  EXPECT_EQ(a.shifting, b.shifting);
+  EXPECT_EQ(a.shifting_coefficient, b.shifting_coefficient);
+  EXPECT_EQ(a.ppe_backend, b.ppe_backend);
+  EXPECT_EQ(a.ppe_tolerance, b.ppe_tolerance);
+  EXPECT_EQ(a.ppe_max_iterations, b.ppe_max_iterations);
+  EXPECT_EQ(a.t_end, b.t_end);
+  EXPECT_EQ(a.dt, b.dt);
+  EXPECT_EQ(a.cfl, b.cfl);
+  EXPECT_EQ(a.viscous_number, b.viscous_number);
+  EXPECT_EQ(a.force_number, b.force_number);
+  EXPECT_EQ(a.velocity_scale, b.velocity_scale);
+  EXPECT_EQ(a.max_steps, b.max_steps);
+  EXPECT_EQ(a.output_interval, b.output_interval);
+  EXPECT_EQ(a.probe_interval, b.probe_interval);
+  EXPECT_EQ(a.head_datum, b.head_datum);
+  EXPECT_EQ(a.max_particles, b.max_particles);
+  ASSERT_EQ(a.probes.size(), b.probes.size());
+  for (std::size_t i = 0; i < a.probes.size(); ++i) {
+    EXPECT_EQ(a.probes[i].name, b.probes[i].name);
+    EXPECT_EQ(a.probes[i].position, b.probes[i].position);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Valid scenes
+
+TEST(SceneParse, Valid2DSceneGetsValuesAndDefaults) {
+  const seep::Scene s = seep::parse_scene(kScene2D, kFile);
+  EXPECT_EQ(s.source_path, kFile);
+  EXPECT_EQ(s.text, kScene2D);
+  EXPECT_EQ(s.name, "tank");
+  EXPECT_EQ(s.dim, 2);
+  EXPECT_EQ(s.domain_lo, (std::vector<double>{0.0, 0.0}));
+  EXPECT_EQ(s.domain_hi, (std::vector<double>{1.0, 0.5}));
+  EXPECT_EQ(s.dx, 0.01);
+  ASSERT_EQ(s.fluid.size(), 1u);
+  EXPECT_EQ(s.fluid[0].shape, seep::Region::Shape::box);
+  EXPECT_EQ(s.fluid[0].lo, (std::vector<double>{0.0, 0.0}));
+  EXPECT_EQ(s.fluid[0].hi, (std::vector<double>{0.5, 0.3}));
+  EXPECT_EQ(s.wall_faces, (std::vector<std::string>{"x-", "x+", "y-"}));
+  EXPECT_EQ(s.t_end, 0.5);
+  ASSERT_EQ(s.probes.size(), 1u);
+  EXPECT_EQ(s.probes[0].name, "p0");
+  EXPECT_EQ(s.probes[0].position, (std::vector<double>{0.25, 0.1}));
+
+  // Defaults: dimension-dependent ones explicitly, the rest must agree with Scene's initialisers.
+  EXPECT_EQ(s.title, "");
+  EXPECT_EQ(s.periodic, (std::vector<bool>{false, false}));
+  EXPECT_EQ(s.gravity, (std::vector<double>{0.0, -9.81}));
+  EXPECT_FALSE(s.dt.has_value());
+  EXPECT_FALSE(s.velocity_scale.has_value());
+  const seep::Scene d;
+  EXPECT_EQ(s.h_over_dx, d.h_over_dx);
+  EXPECT_EQ(s.kernel, d.kernel);
+  EXPECT_EQ(s.wall_layers, d.wall_layers);
+  EXPECT_EQ(s.rho, d.rho);
+  EXPECT_EQ(s.nu, d.nu);
+  EXPECT_EQ(s.alpha, d.alpha);
+  EXPECT_EQ(s.beta, d.beta);
+  EXPECT_EQ(s.pressure_gradient, d.pressure_gradient);
+  EXPECT_EQ(s.eddy_viscosity, d.eddy_viscosity);
+  EXPECT_EQ(s.smagorinsky_cs, d.smagorinsky_cs);
+  EXPECT_EQ(s.shifting, d.shifting);
+  EXPECT_EQ(s.shifting_coefficient, d.shifting_coefficient);
+  EXPECT_EQ(s.ppe_backend, d.ppe_backend);
+  EXPECT_EQ(s.ppe_tolerance, d.ppe_tolerance);
+  EXPECT_EQ(s.ppe_max_iterations, d.ppe_max_iterations);
+  EXPECT_EQ(s.cfl, d.cfl);
+  EXPECT_EQ(s.viscous_number, d.viscous_number);
+  EXPECT_EQ(s.force_number, d.force_number);
+  EXPECT_EQ(s.max_steps, d.max_steps);
+  EXPECT_EQ(s.output_interval, d.output_interval);
+  EXPECT_EQ(s.probe_interval, d.probe_interval);
+  EXPECT_EQ(s.head_datum, d.head_datum);
+  EXPECT_EQ(s.max_particles, d.max_particles);
+}
+
+TEST(SceneParse, Valid3DSceneGetsEveryValue) {
+  const seep::Scene s = seep::parse_scene(kScene3D, "box3d.toml");
+  EXPECT_EQ(s.name, "box3d");
+  EXPECT_EQ(s.title, "3D box, periodic in y");
+  EXPECT_EQ(s.dim, 3);
+  EXPECT_EQ(s.domain_hi, (std::vector<double>{1.0, 0.5, 0.8}));
+  EXPECT_EQ(s.periodic, (std::vector<bool>{false, true, false}));
+  EXPECT_EQ(s.dx, 0.05);
+  EXPECT_EQ(s.h_over_dx, 1.5);
+  EXPECT_EQ(s.kernel, "wendland_c2");
+  ASSERT_EQ(s.fluid.size(), 1u);
+  EXPECT_EQ(s.fluid[0].hi, (std::vector<double>{0.5, 0.5, 0.4}));
+  EXPECT_EQ(s.wall_faces, (std::vector<std::string>{"x-", "x+", "z-"}));
+  EXPECT_EQ(s.wall_layers, 2);
+  EXPECT_EQ(s.gravity, (std::vector<double>{0.0, 0.0, -9.81})); // the 3D default
+  EXPECT_EQ(s.rho, 998.2);
+  EXPECT_EQ(s.nu, 0.0);
+  EXPECT_EQ(s.alpha, 0.1);
+  EXPECT_EQ(s.beta, 0.9);
+  EXPECT_EQ(s.pressure_gradient, "symmetric");
+  EXPECT_EQ(s.eddy_viscosity, "smagorinsky");
+  EXPECT_EQ(s.smagorinsky_cs, 0.15);
+  EXPECT_EQ(s.shifting, "fickian");
+  EXPECT_EQ(s.shifting_coefficient, 1.0);
+  EXPECT_EQ(s.ppe_backend, "cg_ichol");
+  EXPECT_EQ(s.ppe_tolerance, 1e-6);
+  EXPECT_EQ(s.ppe_max_iterations, 200);
+  EXPECT_EQ(s.t_end, 2.0);
+  EXPECT_EQ(s.dt, 0.001);
+  EXPECT_EQ(s.cfl, 0.3);
+  EXPECT_EQ(s.viscous_number, 0.1);
+  EXPECT_EQ(s.force_number, 0.2);
+  EXPECT_EQ(s.velocity_scale, 3.0);
+  EXPECT_EQ(s.max_steps, 5000);
+  EXPECT_EQ(s.output_interval, 0.5);
+  EXPECT_EQ(s.probe_interval, 0.01);
+  EXPECT_EQ(s.head_datum, 0.1);
+  EXPECT_EQ(s.max_particles, 100000);
+  ASSERT_EQ(s.probes.size(), 2u);
+  EXPECT_EQ(s.probes[1].name, "right");
+  EXPECT_EQ(s.probes[1].position, (std::vector<double>{0.8, 0.25, 0.1}));
+}
+
+TEST(SceneParse, IntegersAreAcceptedAsFloats) {
+  std::string text = replaced(kScene2D, "hi = [1.0, 0.5]", "hi = [2, 1]");
+  text = replaced(text, "t_end = 0.5", "t_end = 3");
+  const seep::Scene s = seep::parse_scene(text, kFile);
+  EXPECT_EQ(s.domain_hi, (std::vector<double>{2.0, 1.0}));
+  EXPECT_EQ(s.t_end, 3.0);
+}
+
+TEST(SceneParse, PolygonRegion) {
+  const std::string text =
+      replaced(kScene2D, "lo = [0.0, 0.0]\nhi = [0.5, 0.3]",
+               "shape = \"polygon\"\nvertices = [[0.0, 0.0], [0.5, 0.0], [0.0, 0.3]]");
+  const seep::Scene s = seep::parse_scene(text, kFile);
+  ASSERT_EQ(s.fluid.size(), 1u);
+  EXPECT_EQ(s.fluid[0].shape, seep::Region::Shape::polygon);
+  using Point = std::array<double, 2>;
+  EXPECT_EQ(s.fluid[0].vertices, (std::vector<Point>{{0.0, 0.0}, {0.5, 0.0}, {0.0, 0.3}}));
+}
+
+TEST(SceneParse, EmptyProbeListIsAccepted) {
+  const std::string text =
+      "probes = []\n" +
+      replaced(kScene2D, "[[probes]]\nname = \"p0\"\nposition = [0.25, 0.1]\n", "");
+  EXPECT_TRUE(seep::parse_scene(text, kFile).probes.empty());
+}
+
+TEST(SceneParse, StableFixedDtIsAccepted) {
+  const seep::Scene s =
+      seep::parse_scene(replaced(kScene2D, "t_end = 0.5", "t_end = 0.5\ndt = 0.001"), kFile);
+  EXPECT_EQ(s.dt, 0.001);
+}
+
+TEST(SceneParse, LoadSceneReadsFileVerbatim) {
+  const std::string path = write_temp_scene("verbatim.toml", kScene2D);
+  const seep::Scene s = seep::load_scene(path);
+  EXPECT_EQ(s.source_path, path);
+  EXPECT_EQ(s.text, kScene2D);
+  const seep::Scene no_overrides = seep::load_scene(path, {});
+  EXPECT_EQ(no_overrides.text, kScene2D);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input: one test per class of error
+
+TEST(SceneErrors, SyntaxErrorNamesLineAndColumn) {
+  const std::string text = replaced(kScene2D, "dx = 0.01", "dx = = 0.01");
+  const std::string message = error_of_text(text);
+  // dx is on line 10 of kScene2D.
+  EXPECT_EQ(message.rfind(kFile + ":10:", 0), 0u) << message;
+  expect_message(message, {"syntax error"});
+}
+
+TEST(SceneErrors, WrongType) {
+  expect_error(replaced(kScene2D, "dx = 0.01", "dx = \"0.01\""),
+               {"discretisation.dx = \"0.01\"", "must be a number"});
+  expect_error(replaced(kScene2D, "dx = 0.01", "dx = true"),
+               {"discretisation.dx = true", "must be a number"});
+  expect_error(replaced(kScene2D, "faces = [\"x-\", \"x+\", \"y-\"]",
+                        "faces = [\"x-\", \"x+\", \"y-\"]\nlayers = 1.5"),
+               {"walls.layers = 1.5", "must be an integer"});
+  expect_error(replaced(kScene2D, "name = \"tank\"", "name = 7"),
+               {"scene.name = 7", "must be a string"});
+  expect_error(replaced(kScene2D, "hi = [1.0, 0.5]", "hi = [1.0, 0.5]\nperiodic = [0, 1]"),
+               {"domain.periodic = [0, 1]", "must be an array of 2 booleans"});
+  expect_error("solver = 3\n" + kScene2D, {"solver = 3", "must be a table ([solver])"});
+}
+
+TEST(SceneErrors, NonFiniteNumber) {
+  expect_error(replaced(kScene2D, "dx = 0.01", "dx = inf"),
+               {"discretisation.dx = inf", "must be finite"});
+  expect_error(replaced(kScene2D, "lo = [0.0, 0.0]", "lo = [nan, 0.0]"),
+               {"domain.lo = [nan, 0.0]", "must be finite"});
+}
+
+TEST(SceneErrors, UnknownTopLevelKey) {
+  expect_error(kScene2D + "\n[solvr]\nalpha = 0.1\n",
+               {"scenes/tank.toml: solvr: unknown key", "[solver]", "[[fluid]]"});
+  expect_error("verbose = true\n" + kScene2D, {"verbose: unknown key"});
+}
+
+TEST(SceneErrors, UnknownNestedKey) {
+  expect_error(kScene2D + "\n[solver]\nalpah = 0.1\n",
+               {"solver.alpah: unknown key (allowed in [solver]: alpha, beta,"});
+}
+
+TEST(SceneErrors, UnknownKeyInArrayOfTables) {
+  expect_error(kScene2D + "\n[[fluid]]\nlox = [0.6, 0.0]\nhi = [0.7, 0.1]\n",
+               {"fluid[1].lox: unknown key (allowed in [[fluid]]: shape, lo, hi, vertices)"});
+  expect_error(replaced(kScene2D, "position = [0.25, 0.1]", "position = [0.25, 0.1]\nheight = 2"),
+               {"probes[0].height: unknown key (allowed in [[probes]]: name, position)"});
+}
+
+TEST(SceneErrors, MissingRequiredKey) {
+  expect_error(replaced(kScene2D, "dx = 0.01\n", ""),
+               {"discretisation.dx: missing required key", "> 0"});
+  expect_error(replaced(kScene2D, "[time]\nt_end = 0.5\n", ""),
+               {"time.t_end: missing required key"});
+  expect_error(replaced(kScene2D, "[[fluid]]\nlo = [0.0, 0.0]\nhi = [0.5, 0.3]\n", ""),
+               {"fluid: at least 1 [[fluid]] entry is required"});
+  expect_error("fluid = []\n" +
+                   replaced(kScene2D, "[[fluid]]\nlo = [0.0, 0.0]\nhi = [0.5, 0.3]\n", ""),
+               {"fluid: at least 1 [[fluid]] entry is required"});
+  expect_error(replaced(kScene2D, "lo = [0.0, 0.0]\nhi = [0.5, 0.3]",
+                        "shape = \"polygon\"\nhi = [0.5, 0.3]"),
+               {"fluid[0].hi = [0.5, 0.3]", "only allowed when shape = \"box\""});
+  expect_error(replaced(kScene2D, "lo = [0.0, 0.0]\nhi = [0.5, 0.3]", "shape = \"polygon\""),
+               {"fluid[0].vertices: missing required key when shape = \"polygon\""});
+}
+
+TEST(SceneErrors, DxNotPositive) {
+  expect_error(replaced(kScene2D, "dx = 0.01", "dx = -0.01"),
+               {"scenes/tank.toml: discretisation.dx = -0.01: must be > 0"});
+  expect_error(replaced(kScene2D, "dx = 0.01", "dx = 0"), {"discretisation.dx = 0: must be > 0"});
+}
+
+TEST(SceneErrors, AlphaAboveOne) {
+  expect_error(kScene2D + "\n[solver]\nalpha = 1.5\n", {"solver.alpha = 1.5: must be in [0, 1]"});
+}
+
+TEST(SceneErrors, BetaOutOfRange) {
+  for (const char* beta : {"0", "1", "1.0", "-0.5"})
+    expect_error(kScene2D + "\n[solver]\nbeta = " + beta + "\n",
+                 {"solver.beta = " + std::string(beta) + ": must be in (0, 1)"});
+}
+
+TEST(SceneErrors, OtherRangesAndChoices) {
+  expect_error(replaced(kScene2D, "dimension = 2", "dimension = 4"),
+               {"scene.dimension = 4: must be 2 or 3"});
+  expect_error(
+      replaced(kScene2D, "dx = 0.01", "dx = 0.01\nkernel = \"gaussian\""),
+      {"discretisation.kernel = \"gaussian\": must be \"cubic_spline\" or \"wendland_c2\""});
+  expect_error(kScene2D + "\n[ppe]\nbackend = \"lu\"\n",
+               {"ppe.backend = \"lu\": must be one of \"cholmod\", \"cg_jacobi\", \"cg_ichol\""});
+  expect_error(kScene2D + "\n[ppe]\ntolerance = 0.1\n",
+               {"ppe.tolerance = 0.1: must be in (0, 0.01]"});
+  expect_error(replaced(kScene2D, "name = \"tank\"", "name = \"my tank\""),
+               {"scene.name = \"my tank\": must match [A-Za-z0-9_-]+"});
+  expect_error(replaced(kScene2D, "faces = [\"x-\", \"x+\", \"y-\"]", "faces = [\"x-\", \"top\"]"),
+               {"walls.faces = [\"x-\", \"top\"]", "\"top\" is not allowed"});
+  expect_error(replaced(kScene2D, "faces = [\"x-\", \"x+\", \"y-\"]", "faces = [\"x-\", \"x-\"]"),
+               {"walls.faces = [\"x-\", \"x-\"]", "lists \"x-\" twice"});
+}
+
+TEST(SceneErrors, WrongArrayLength) {
+  expect_error(
+      replaced(kScene2D, "lo = [0.0, 0.0]", "lo = [0.0, 0.0, 0.0]"),
+      {"domain.lo = [0.0, 0.0, 0.0]", "must be an array of 2 numbers (scene.dimension = 2)"});
+  expect_error(replaced(kScene2D, "position = [0.25, 0.1]", "position = [0.25]"),
+               {"probes[0].position = [0.25]", "must be an array of 2 numbers"});
+  expect_error(replaced(kScene2D, "lo = [0.0, 0.0]\nhi = [0.5, 0.3]",
+                        "shape = \"polygon\"\nvertices = [[0.0, 0.0], [0.5, 0.0]]"),
+               {"fluid[0].vertices = [[0.0, 0.0], [0.5, 0.0]]", "at least 3 [x, y] points"});
+}
+
+TEST(SceneErrors, DomainUpperCornerNotAboveLower) {
+  expect_error(replaced(kScene2D, "hi = [1.0, 0.5]", "hi = [1.0, 0.0]"),
+               {"domain.hi = [1.0, 0.0]", "must be greater than domain.lo"});
+}
+
+TEST(SceneErrors, RegionOutsideDomain) {
+  expect_error(replaced(kScene2D, "hi = [0.5, 0.3]", "hi = [1.5, 0.3]"),
+               {"fluid[0].hi = [1.5, 0.3]", "must lie inside the domain"});
+  expect_error(replaced(kScene2D, "lo = [0.0, 0.0]\nhi = [0.5, 0.3]",
+                        "shape = \"polygon\"\nvertices = [[0.0, 0.0], [0.5, 0.0], [0.0, 0.7]]"),
+               {"fluid[0].vertices = [[0.0, 0.0], [0.5, 0.0], [0.0, 0.7]]",
+                "vertex 2 must lie inside the domain"});
+  expect_error(replaced(kScene2D, "hi = [0.5, 0.3]", "hi = [0.0, 0.3]"),
+               {"fluid[0].hi = [0.0, 0.3]", "must be greater than lo"});
+}
+
+TEST(SceneErrors, EmptyRegion) {
+  // Lattice points sit at 0.005, 0.015, ...: none has y <= 0.004.
+  expect_error(replaced(kScene2D, "hi = [0.5, 0.3]", "hi = [0.5, 0.004]"),
+               {"fluid[0]: empty region", "hi = [0.5, 0.004]"});
+  expect_error(replaced(kScene2D, "lo = [0.0, 0.0]\nhi = [0.5, 0.3]",
+                        "shape = \"polygon\"\nvertices = [[0.1, 0.1], [0.104, 0.1], [0.1, 0.104]]"),
+               {"fluid[0]: empty region", "vertices = [[0.1, 0.1], [0.104, 0.1], [0.1, 0.104]]"});
+}
+
+TEST(SceneErrors, BadPolygon) {
+  expect_error(replaced(kScene2D, "lo = [0.0, 0.0]\nhi = [0.5, 0.3]",
+                        "shape = \"polygon\"\nvertices = [[0.0, 0.0], [0.25, 0.15], [0.5, 0.3]]"),
+               {"fluid[0].vertices = [[0.0, 0.0], [0.25, 0.15], [0.5, 0.3]]", "non-zero area"});
+  std::string text3d =
+      replaced(kScene3D, "shape = \"box\"\nlo = [0.0, 0.0, 0.0]\nhi = [0.5, 0.5, 0.4]",
+               "shape = \"polygon\"\nvertices = [[0.0, 0.0], [0.5, 0.0], [0.0, 0.3]]");
+  const std::string message = error_of_text(text3d);
+  expect_message(message, {"fluid[0].shape = \"polygon\"", "2D only"});
+}
+
+TEST(SceneErrors, ProbeOutsideDomain) {
+  expect_error(replaced(kScene2D, "position = [0.25, 0.1]", "position = [1.25, 0.1]"),
+               {"probes[0].position = [1.25, 0.1]", "must lie inside the domain"});
+}
+
+TEST(SceneErrors, DuplicateProbeName) {
+  expect_error(kScene2D + "\n[[probes]]\nname = \"p0\"\nposition = [0.5, 0.1]\n",
+               {"probes[1].name = \"p0\"", "duplicate probe name (also probes[0].name)"});
+}
+
+TEST(SceneErrors, WallOnPeriodicDirection) {
+  expect_error(replaced(kScene2D, "hi = [1.0, 0.5]", "hi = [1.0, 0.5]\nperiodic = [true, false]"),
+               {"walls.faces = [\"x-\", \"x+\", \"y-\"]",
+                "face \"x-\" lies on a periodic direction (domain.periodic = [true, false])"});
+}
+
+TEST(SceneErrors, ZFaceIn2D) {
+  expect_error(replaced(kScene2D, "faces = [\"x-\", \"x+\", \"y-\"]", "faces = [\"y-\", \"z-\"]"),
+               {"walls.faces = [\"y-\", \"z-\"]", "face \"z-\" needs scene.dimension = 3"});
+}
+
+TEST(SceneErrors, UnstableFixedDt) {
+  // h = 0.012: force limit 0.25 * sqrt(0.012 / 9.81) = 0.0087 s.
+  expect_error(replaced(kScene2D, "t_end = 0.5", "t_end = 0.5\ndt = 0.01"),
+               {"time.dt = 0.01", "unstable dt", "force limit", "0.008744"});
+  // Without gravity the viscous limit applies: 0.125 * 0.012^2 / 1 = 1.8e-05 s.
+  expect_error(replaced(kScene2D, "t_end = 0.5", "t_end = 0.5\ndt = 1e-4") +
+                   "\n[physics]\ngravity = [0.0, 0.0]\nnu = 1\n",
+               {"time.dt = 1e-4", "unstable dt", "viscous limit", "1.8e-05"});
+}
+
+TEST(SceneErrors, TooManyParticles) {
+  // 50 x 30 fluid points plus three wall faces of 3 layers: about 2154 particles.
+  expect_error(kScene2D + "\n[output]\nmax_particles = 1000\n",
+               {"output.max_particles = 1000: scene needs about 2154 particles"});
+  EXPECT_NO_THROW(seep::parse_scene(kScene2D + "\n[output]\nmax_particles = 2200\n", kFile));
+}
+
+TEST(SceneErrors, MissingFile) {
+  const std::string path = "/nonexistent-seep-dir/tank.toml";
+  try {
+    seep::load_scene(path);
+    ADD_FAILURE() << "loaded a missing file";
+  } catch (const seep::SceneError& error) {
+    EXPECT_STREQ(error.what(),
+                 (path + ": cannot read scene file (No such file or directory)").c_str());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Overrides
+
+TEST(SceneOverrides, ChangeValuesAndAppearInText) {
+  const std::string path = write_temp_scene("overrides.toml", kScene2D);
+  const std::vector<std::string> overrides = {"solver.alpha=0.1", "ppe.backend=\"cg_jacobi\"",
+                                              "discretisation.dx = 0.02", "time.dt=1e-3"};
+  const seep::Scene s = seep::load_scene(path, overrides);
+  EXPECT_EQ(s.alpha, 0.1);
+  EXPECT_EQ(s.ppe_backend, "cg_jacobi");
+  EXPECT_EQ(s.dx, 0.02);
+  EXPECT_EQ(s.dt, 0.001);
+  EXPECT_EQ(s.source_path, path);
+
+  const std::string first_line = s.text.substr(0, s.text.find('\n'));
+  EXPECT_EQ(first_line.rfind("# ", 0), 0u) << first_line;
+  for (const std::string& o : overrides)
+    EXPECT_NE(first_line.find("--set " + o), std::string::npos) << first_line;
+  // The created [solver] section and the new values are in the text; the old dx is not.
+  expect_contains(s.text.substr(first_line.size()),
+                  {"[solver]\nalpha = 0.1\n", "backend = \"cg_jacobi\"", "dx = 0.02\n"});
+  EXPECT_EQ(s.text.find("dx = 0.01"), std::string::npos) << s.text;
+
+  // The text is a complete record: it parses back to the same scene.
+  expect_same_scene(seep::parse_scene(s.text, path), s);
+}
+
+TEST(SceneOverrides, BareStringsForStringKeys) {
+  const std::string path = write_temp_scene("bare.toml", kScene2D);
+  const seep::Scene s =
+      seep::load_scene(path, {"ppe.backend=cg_ichol", "scene.title=Dam break, run 2"});
+  EXPECT_EQ(s.ppe_backend, "cg_ichol");
+  EXPECT_EQ(s.title, "Dam break, run 2");
+  EXPECT_EQ(seep::parse_scene(s.text).title, "Dam break, run 2");
+}
+
+TEST(SceneOverrides, LaterOverrideWins) {
+  const std::string path = write_temp_scene("twice.toml", kScene2D);
+  EXPECT_EQ(seep::load_scene(path, {"solver.alpha=0.1", "solver.alpha=0.2"}).alpha, 0.2);
+}
+
+TEST(SceneOverrides, BadOverride) {
+  const std::string path = write_temp_scene("bad_override.toml", kScene2D);
+  expect_message(error_of_overrides(path, {"solver.alpah=0.1"}),
+                 {path + ": --set solver.alpah: unknown key (allowed in [solver]: alpha,"});
+  expect_message(error_of_overrides(path, {"solvr.alpha=0.1"}), {"--set solvr.alpha: unknown key"});
+  expect_message(error_of_overrides(path, {"solver.alpha=2"}),
+                 {path + ": --set solver.alpha = 2: must be in [0, 1]"});
+  expect_message(error_of_overrides(path, {"solver.alpha=fast"}),
+                 {"--set solver.alpha", "fast", "is not TOML"});
+  expect_message(error_of_overrides(path, {"ppe.backend=lu"}),
+                 {"--set ppe.backend = \"lu\": must be one of"});
+  expect_message(error_of_overrides(path, {"solver.alpha"}),
+                 {"--set solver.alpha: expected key.path=value"});
+  expect_message(error_of_overrides(path, {"fluid[0].lo=[0.1, 0.0]"}),
+                 {"--set fluid[0].lo", "cannot be overridden"});
+  // An override that breaks a check across keys still names the key.
+  expect_message(error_of_overrides(path, {"time.dt=0.5"}), {"--set time.dt = 0.5: unstable dt"});
+}
+
+// ---------------------------------------------------------------------------------------------
+// Schema and docs
+
+TEST(SceneSchema, KeysAreUniqueAndSectionsKnown) {
+  std::vector<std::string_view> paths;
+  for (const seep::SchemaKey& key : seep::scene_schema()) {
+    EXPECT_NE(seep::find_schema_section(key.section()), nullptr) << key.path;
+    EXPECT_FALSE(key.description.empty()) << key.path;
+    EXPECT_EQ(std::count(paths.begin(), paths.end(), key.path), 0) << key.path;
+    paths.push_back(key.path);
+  }
+  for (const seep::SchemaSection& section : seep::scene_sections())
+    EXPECT_FALSE(seep::schema_keys(section.name).empty()) << section.name;
+}
+
+TEST(SceneSchema, AllowedTextFollowsRanges) {
+  EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("discretisation", "dx")), "> 0");
+  EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("solver", "alpha")), "in [0, 1]");
+  EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("solver", "beta")), "in (0, 1)");
+  EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("time", "max_steps")), ">= 1");
+  EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("ppe", "backend")),
+            "one of \"cholmod\", \"cg_jacobi\", \"cg_ichol\"");
+  EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("output", "head_datum")), "");
+}
+
+// Writing every default explicitly must give the scene that leaving them out gives: the defaults
+// in the table are valid values and are the ones the parser applies.
+TEST(SceneSchema, WrittenDefaultsEqualOmittedDefaults) {
+  for (const int dim : {2, 3}) {
+    SCOPED_TRACE("dimension " + std::to_string(dim));
+    const std::string zero = dim == 2 ? "[0.0, 0.0]" : "[0.0, 0.0, 0.0]";
+    const std::string one = dim == 2 ? "[1.0, 1.0]" : "[1.0, 1.0, 1.0]";
+    std::map<std::string, std::string, std::less<>> required = {
+        {"scene", "name = \"d\"\ndimension = " + std::to_string(dim) + "\n"},
+        {"domain", "lo = " + zero + "\nhi = " + one + "\n"},
+        {"discretisation", "dx = 0.1\n"},
+        {"time", "t_end = 1.0\n"},
+    };
+    std::string omitted, written;
+    for (const seep::SchemaSection& section : seep::scene_sections()) {
+      if (section.array_of_tables) continue;
+      const std::string header = "[" + std::string(section.name) + "]\n";
+      const auto it = required.find(section.name);
+      const std::string required_lines = it == required.end() ? "" : it->second;
+      omitted += header + required_lines;
+      written += header + required_lines;
+      for (const seep::SchemaKey* key : seep::schema_keys(section.name)) {
+        if (key->presence != seep::Presence::defaulted) continue;
+        const std::string_view value =
+            dim == 3 && !key->default_value_3d.empty() ? key->default_value_3d : key->default_value;
+        written += std::string(key->name()) + " = " + std::string(value) + "\n";
+      }
+    }
+    const std::string fluid = "[[fluid]]\nlo = " + zero + "\nhi = " + one + "\n";
+    expect_same_scene(seep::parse_scene(written + fluid), seep::parse_scene(omitted + fluid));
+  }
+}
+
+TEST(SceneDocs, ExampleSceneParses) {
+  const seep::Scene s = seep::parse_scene(std::string(seep::scene_example_toml()), "example");
+  EXPECT_EQ(s.name, "dam_break");
+  ASSERT_EQ(s.fluid.size(), 2u);
+  EXPECT_EQ(s.fluid[1].shape, seep::Region::Shape::polygon);
+  EXPECT_EQ(s.probes.size(), 1u);
+}
+
+TEST(SceneDocs, EveryKeyHasARow) {
+  const std::string md = seep::scene_schema_markdown();
+  for (const seep::SchemaSection& section : seep::scene_sections()) {
+    const std::string heading = section.array_of_tables
+                                    ? "## [[" + std::string(section.name) + "]]\n"
+                                    : "## [" + std::string(section.name) + "]\n";
+    const std::size_t at = md.find(heading);
+    ASSERT_NE(at, std::string::npos) << heading;
+    const std::size_t next = md.find("\n## ", at + 1);
+    const std::string body = md.substr(at, next - at);
+    for (const seep::SchemaKey* key : seep::schema_keys(section.name))
+      EXPECT_NE(body.find("\n| `" + std::string(key->name()) + "` |"), std::string::npos)
+          << key->path;
+  }
+  expect_contains(md, {"| 0 |", "| 2 |", "| 3 |"});
+}
+
+TEST(SceneDocs, ScenesMdIsUpToDate) {
+  const std::string path = SEEP_SOURCE_DIR "/docs/scenes.md";
+  std::ifstream file(path);
+  ASSERT_TRUE(file) << "cannot read " << path
+                    << "; generate it with: seepsph schema > docs/scenes.md";
+  std::ostringstream contents;
+  contents << file.rdbuf();
+  EXPECT_TRUE(contents.str() == seep::scene_schema_markdown())
+      << path << " is out of date with solver/src/scene_schema.cpp; regenerate it from the "
+      << "repository root with: seepsph schema > docs/scenes.md";
+}
+
+} // namespace

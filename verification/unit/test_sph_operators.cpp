@@ -1,0 +1,135 @@
+// Operator exactness on regular lattices: the corrected gradient is exact for linear fields
+// everywhere (even where the support is cut), the Morris Laplacian of a linear field vanishes
+// in the interior, and the lattice number density equals n_0 there.
+#include "seep/scene_builder.hpp"
+#include "seep/sph_operators.hpp"
+
+#include <gtest/gtest.h>
+
+namespace {
+
+template <int Dim> struct Lattice {
+  std::vector<seep::Vec<Dim>> x;
+  seep::Kernel<Dim> kernel{seep::KernelType::cubic_spline, 1.2 * 0.1};
+  seep::PeriodicBox<Dim> box;
+  seep::NeighborList list;
+  seep::PairData<Dim> pairs;
+  std::vector<double> volume;
+  double dx = 0.1;
+  int cells = 12;
+
+  Lattice() {
+    std::array<int, Dim> k{};
+    while (true) {
+      seep::Vec<Dim> p;
+      for (int d = 0; d < Dim; ++d)
+        p[d] = (k[d] + 0.5) * dx;
+      x.push_back(p);
+      int d = 0;
+      while (d < Dim && ++k[d] >= cells)
+        k[d++] = 0;
+      if (d == Dim) break;
+    }
+    seep::CellListSearch<Dim> search(kernel.support(), box);
+    list = search.build(x);
+    pairs.compute(list, x, box, kernel);
+    volume.assign(x.size(), 1.0 / seep::lattice_number_density(kernel, dx));
+  }
+
+  // Interior: the whole kernel support lies inside the lattice.
+  bool interior(std::size_t i) const {
+    for (int d = 0; d < Dim; ++d)
+      if (x[i][d] < kernel.support() + dx || x[i][d] > cells * dx - kernel.support() - dx)
+        return false;
+    return true;
+  }
+};
+
+template <int Dim> void check_linear_exactness() {
+  Lattice<Dim> lat;
+  seep::Vec<Dim> a;
+  for (int d = 0; d < Dim; ++d)
+    a[d] = 1.5 - 0.7 * d;
+  std::vector<double> f(lat.x.size());
+  for (std::size_t i = 0; i < f.size(); ++i)
+    f[i] = 3.0 + a.dot(lat.x[i]);
+  const auto L = seep::gradient_correction(lat.list, lat.pairs, lat.volume);
+  const auto n = seep::number_density(lat.list, lat.pairs, lat.kernel);
+  const double n0 = seep::lattice_number_density(lat.kernel, lat.dx);
+  const double eta2 = 0.01 * lat.kernel.h() * lat.kernel.h();
+  int interior = 0;
+  double moment = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const auto i64 = static_cast<std::int64_t>(i);
+    const auto g = seep::gradient_difference(i64, lat.list, lat.pairs, lat.volume,
+                                             std::span<const double>(f), &L[i]);
+    EXPECT_LT((g - a).norm(), 1e-10 * a.norm()) << "corrected gradient at " << i;
+    if (!lat.interior(i)) continue;
+    ++interior;
+    EXPECT_NEAR(n[i], n0, 1e-12 * n0);
+    const double lap =
+        seep::laplacian(i64, lat.list, lat.pairs, lat.volume, std::span<const double>(f), eta2);
+    EXPECT_NEAR(lap, 0.0, 1e-9 * a.norm() / lat.dx);
+    // Uncorrected gradient on the full lattice: exactly m a, m the lattice moment
+    // sum_j V_j (dW/dr) r_x^2 / r, the same for every interior particle by symmetry.
+    const auto g0 =
+        seep::gradient_difference(i64, lat.list, lat.pairs, lat.volume, std::span<const double>(f));
+    if (interior == 1) moment = g0.dot(a) / a.squaredNorm();
+    EXPECT_LT((g0 - moment * a).norm(), 1e-10 * a.norm());
+  }
+  EXPECT_GT(interior, 0);
+  // The cubic spline's lattice moment at h/dx = 1.2 is within 3% of 1 (2D ~0.1%, 3D ~1.9%):
+  // the uncorrected operator's constant error on a perfect lattice.
+  EXPECT_NEAR(moment, 1.0, 0.03);
+}
+
+TEST(SphOperators, LinearFieldsExactOnLattice2D) {
+  check_linear_exactness<2>();
+}
+TEST(SphOperators, LinearFieldsExactOnLattice3D) {
+  check_linear_exactness<3>();
+}
+
+TEST(SphOperators, LaplacianOfQuadraticOnLattice2D) {
+  // lap(x^2 + y^2) = 4. On a lattice the Morris form is low by the eta regularisation,
+  // r^2/(r^2 + eta^2) ~ 1 - 0.0144 for the nearest neighbors at h/dx = 1.2, plus the lattice
+  // quadrature error: 1.9% measured; 2.5% allowed.
+  Lattice<2> lat;
+  std::vector<double> f(lat.x.size());
+  for (std::size_t i = 0; i < f.size(); ++i)
+    f[i] = lat.x[i].squaredNorm();
+  const double eta2 = 0.01 * lat.kernel.h() * lat.kernel.h();
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (!lat.interior(i)) continue;
+    const double lap = seep::laplacian(static_cast<std::int64_t>(i), lat.list, lat.pairs,
+                                       lat.volume, std::span<const double>(f), eta2);
+    EXPECT_NEAR(lap, 4.0, 0.1);
+  }
+}
+
+TEST(SphOperators, DivergenceOfLinearVelocity2D) {
+  Lattice<2> lat;
+  std::vector<seep::Vec<2>> v(lat.x.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = seep::Vec<2>(2.0 * lat.x[i][0], -0.5 * lat.x[i][1]);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!lat.interior(i)) continue;
+    const double div = seep::divergence(static_cast<std::int64_t>(i), lat.list, lat.pairs,
+                                        lat.volume, std::span<const seep::Vec<2>>(v));
+    EXPECT_NEAR(div, 1.5, 1.5e-2);
+  }
+}
+
+TEST(SphOperators, SymmetricGradientOfConstantVanishesInInterior) {
+  Lattice<2> lat;
+  std::vector<double> f(lat.x.size(), 7.0), m(lat.x.size(), 1.0), rho(lat.x.size(), 1.0);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (!lat.interior(i)) continue;
+    const auto g = seep::gradient_symmetric(
+        static_cast<std::int64_t>(i), lat.list, lat.pairs, std::span<const double>(m),
+        std::span<const double>(rho), std::span<const double>(f));
+    EXPECT_LT(g.norm(), 1e-9);
+  }
+}
+
+} // namespace
