@@ -11,7 +11,10 @@ target_link_libraries(seep_unit_tests PRIVATE seep seep_warnings HDF5::HDF5 GTes
 target_compile_definitions(seep_unit_tests PRIVATE
   SEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEEP_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test_output")
 include(GoogleTest)
-gtest_discover_tests(seep_unit_tests PROPERTIES LABELS "unit\\;quick" DISCOVERY_TIMEOUT 60)
+# Unit tests run many at a time under ctest -j: one OpenMP thread each, or spinning threads
+# fight over the cores.
+gtest_discover_tests(seep_unit_tests PROPERTIES LABELS "unit\\;quick" ENVIRONMENT OMP_NUM_THREADS=1
+                     DISCOVERY_TIMEOUT 60)
 
 # The run file written by the RunFile unit test must open in h5py and its XDMF must parse.
 add_test(NAME unit.run_file_opens_in_h5py
@@ -25,3 +28,8 @@ set_tests_properties(unit.run_file_sample_writer PROPERTIES FIXTURES_SETUP run_f
                      LABELS "unit;quick")
 
 add_subdirectory(hydrostatic)
+
+add_test(NAME unit.cli
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py
+                 $<TARGET_FILE:seepsph> ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(unit.cli PROPERTIES LABELS "unit;quick")

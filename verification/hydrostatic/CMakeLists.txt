@@ -11,4 +11,5 @@ add_test(NAME verification.hydrostatic_3d
                  --resolutions 25 --case hydrostatic_3d
                  --results ${SEEP_RESULTS_DIR} --runs ${SEEP_RESULTS_DIR}/runs)
 set_tests_properties(verification.hydrostatic_2d verification.hydrostatic_3d
-                     PROPERTIES LABELS "verification;quick" TIMEOUT 1500)
+                     PROPERTIES LABELS "verification;quick" TIMEOUT 1500
+                     PROCESSORS 2) # OpenMP cases own both cores of the CI machine
