@@ -225,10 +225,12 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
                       " at t = " + std::to_string(t) + " before t_end";
         break;
       }
-      // Split what remains into equal steps: a sliver of a last step would blow up the
-      // alpha (rho0 - rho)/dt^2 source.
+      // Land on the next output time or t_end by splitting what remains into equal steps: a
+      // sliver of a last step would blow up the alpha (rho0 - rho)/dt^2 source.
       double dt = stable_dt();
-      const double remaining = scene_.t_end - t;
+      double target = scene_.t_end;
+      if (scene_.output_interval > 0) target = std::min(target, next_output);
+      const double remaining = target - t;
       dt = remaining / std::ceil(remaining / dt * (1.0 - 1e-12));
       const StepReport r = stepper_->step(particles_, dt);
       t += dt;
@@ -246,8 +248,8 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
         if (particles_.type[i] == ParticleType::fluid)
           sum.max_speed = std::max(sum.max_speed, particles_.velocity[i].norm());
       if (t >= next_probe || t >= t_stop) sample(t);
-      if (scene_.output_interval > 0 && t >= next_output - 1e-12 * scene_.t_end && t < t_stop) {
-        snapshot(step, t);
+      if (scene_.output_interval > 0 && t >= next_output * (1.0 - 1e-12)) {
+        if (t < t_stop) snapshot(step, t);
         next_output += scene_.output_interval;
       }
       progress.update(step, t);

@@ -132,4 +132,25 @@ TEST(SphOperators, SymmetricGradientOfConstantVanishesInInterior) {
   }
 }
 
+TEST(SphOperators, SmagorinskyViscosityOfSimpleShear) {
+  // u = (gamma y, 0): S_xy = gamma/2, |S| = sqrt(2 S:S) = gamma, so nu_T = (Cs dx)^2 gamma
+  // exactly (the corrected gradient is exact for linear fields), also at the lattice edge.
+  Lattice<2> lat;
+  const double gamma = 3.0, length = 0.12 * lat.dx;
+  std::vector<seep::Vec<2>> v(lat.x.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = seep::Vec<2>(gamma * lat.x[i][1], 0.0);
+  const auto L = seep::gradient_correction(lat.list, lat.pairs, lat.volume);
+  const auto nu_t = seep::smagorinsky_viscosity(lat.list, lat.pairs, lat.volume,
+                                                std::span<const seep::Vec<2>>(v), L, length);
+  for (double nu : nu_t)
+    EXPECT_NEAR(nu, length * length * gamma, 1e-9 * length * length * gamma);
+  // Rigid translation: no strain, no eddy viscosity.
+  std::fill(v.begin(), v.end(), seep::Vec<2>(1.0, -2.0));
+  const auto still = seep::smagorinsky_viscosity(lat.list, lat.pairs, lat.volume,
+                                                 std::span<const seep::Vec<2>>(v), L, length);
+  for (double nu : still)
+    EXPECT_NEAR(nu, 0.0, 1e-15);
+}
+
 } // namespace

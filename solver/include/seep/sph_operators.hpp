@@ -149,4 +149,26 @@ Vec<Dim> laplacian(std::int64_t i, const NeighborList& list, const PairData<Dim>
   return s;
 }
 
+/// Smagorinsky eddy viscosity nu_T = (Cs dx)^2 |S|, |S| = sqrt(2 S:S), with the strain rate S
+/// from the corrected velocity gradient (exact for linear velocity fields).
+template <int Dim>
+std::vector<double> smagorinsky_viscosity(const NeighborList& list, const PairData<Dim>& pairs,
+                                          std::span<const double> volume,
+                                          std::span<const Vec<Dim>> v,
+                                          const std::vector<Mat<Dim>>& L, double length) {
+  std::vector<double> nu_t(list.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
+    Mat<Dim> grad = Mat<Dim>::Zero(); // grad(d, e) = d v_e / d x_d
+    for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+      const auto j = list.index[k];
+      grad += volume[j] * pairs.grad_w[k] * (v[j] - v[i]).transpose();
+    }
+    grad = L[i] * grad;
+    const Mat<Dim> strain = 0.5 * (grad + grad.transpose());
+    nu_t[i] = length * length * std::sqrt(2.0 * strain.squaredNorm());
+  }
+  return nu_t;
+}
+
 } // namespace seep

@@ -81,7 +81,14 @@ public:
 
     // 1. Predictor: v* = v + dt (g + div(nu grad v)); boundary particles are fixed (v = 0).
     std::vector<double> nu(n, s_.nu);
-    if (s_.smagorinsky) add_eddy_viscosity(p, nu);
+    if (s_.smagorinsky) {
+      const auto L = gradient_correction(list_, pairs_, volume_);
+      const auto nu_t =
+          smagorinsky_viscosity(list_, pairs_, volume_, std::span<const Vec<Dim>>(p.velocity), L,
+                                s_.smagorinsky_cs * s_.dx);
+      for (std::size_t i = 0; i < n; ++i)
+        if (p.type[i] == ParticleType::fluid) nu[i] += nu_t[i];
+    }
     vstar_.assign(n, Vec<Dim>::Zero());
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
@@ -244,24 +251,6 @@ private:
       triplets.insert(triplets.end(), r.begin(), r.end());
     A_.resize(nu, nu);
     A_.setFromTriplets(triplets.begin(), triplets.end());
-  }
-
-  // Smagorinsky: nu_T = (Cs dx)^2 |S|, |S| = sqrt(2 S:S) from the corrected velocity gradient.
-  void add_eddy_viscosity(const ParticleStore<Dim>& p, std::vector<double>& nu) {
-    const auto L = gradient_correction(list_, pairs_, volume_);
-    const double l2 = std::pow(s_.smagorinsky_cs * s_.dx, 2);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(p.size()); ++i) {
-      if (p.type[i] != ParticleType::fluid) continue;
-      Mat<Dim> grad = Mat<Dim>::Zero(); // grad(d, e) = d v_e / d x_d
-      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
-        const auto j = list_.index[k];
-        grad += volume_[j] * pairs_.grad_w[k] * (p.velocity[j] - p.velocity[i]).transpose();
-      }
-      grad = L[i] * grad;
-      const Mat<Dim> strain = 0.5 * (grad + grad.transpose());
-      nu[i] += l2 * std::sqrt(2.0 * strain.squaredNorm());
-    }
   }
 
   // Fickian shifting (Lind et al. 2012): dr_i = -D grad C_i, C_i = sum_j V_j W_ij, D = c h^2,
