@@ -1,4 +1,5 @@
-# Unit tests (GoogleTest) and verification cases. ctest labels: unit, verification, quick, nightly.
+# Unit tests (GoogleTest) and verification cases. ctest labels: unit (always part of the quick
+# tier), verification + quick or nightly.
 add_executable(seep_unit_tests
   unit/test_kernels.cpp
   unit/test_neighbor_search.cpp
@@ -13,7 +14,7 @@ target_compile_definitions(seep_unit_tests PRIVATE
 include(GoogleTest)
 # Unit tests run many at a time under ctest -j: one OpenMP thread each, or spinning threads
 # fight over the cores.
-gtest_discover_tests(seep_unit_tests PROPERTIES LABELS "unit\\;quick" ENVIRONMENT OMP_NUM_THREADS=1
+gtest_discover_tests(seep_unit_tests PROPERTIES LABELS unit ENVIRONMENT OMP_NUM_THREADS=1
                      DISCOVERY_TIMEOUT 60)
 
 # The run file written by the RunFile unit test must open in h5py and its XDMF must parse.
