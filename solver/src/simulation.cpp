@@ -96,6 +96,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.smagorinsky_cs = scene.smagorinsky_cs;
   s.shifting = scene.shifting == "fickian";
   s.shifting_coefficient = scene.shifting_coefficient;
+  s.implicit_drag = scene.drag_treatment == "implicit";
 
   if (scene.velocity_scale) {
     velocity_scale_ = *scene.velocity_scale;
@@ -113,7 +114,9 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
 
   stepper_ = std::make_unique<StabilizedIsph<Dim>>(
       s, kernel, periodic_box<Dim>(scene),
-      make_ppe_solver(scene.ppe_backend, scene.ppe_tolerance, scene.ppe_max_iterations));
+      make_ppe_solver(scene.ppe_backend, scene.ppe_tolerance, scene.ppe_max_iterations),
+      PorosityField<Dim>(scene, kernel));
+  stepper_->update_geometry(particles_); // porosity, densities and flags of the initial state
 }
 
 template <int Dim> Simulation<Dim>::~Simulation() = default;
@@ -121,11 +124,18 @@ template <int Dim> Simulation<Dim>::~Simulation() = default;
 template <int Dim> double Simulation<Dim>::stable_dt() const {
   if (scene_.dt) return *scene_.dt;
   const double h = stepper_->kernel().h();
-  double umax = 0.0;
+  double umax = 0.0, drag_rate = 0.0;
+  const auto& coef = stepper_->coefficients();
   for (std::size_t i = 0; i < particles_.size(); ++i)
-    if (particles_.type[i] == ParticleType::fluid)
-      umax = std::max(umax, particles_.velocity[i].norm());
+    if (particles_.type[i] == ParticleType::fluid) {
+      const double v = particles_.velocity[i].norm();
+      umax = std::max(umax, v / particles_.porosity[i]); // particles move with the pore velocity
+      const auto& c = coef[i];
+      drag_rate = std::max(drag_rate, c.eps / c.cr * (c.a + 2.0 * c.b * v));
+    }
   double dt = scene_.cfl * h / std::max(umax, velocity_scale_);
+  // Explicit drag is stable for dt (eps/Cr)(a + 2 b |v|) < 2: keep to half of that.
+  if (scene_.drag_treatment == "explicit" && drag_rate > 0) dt = std::min(dt, 1.0 / drag_rate);
   if (scene_.nu > 0) dt = std::min(dt, scene_.viscous_number * h * h / scene_.nu);
   const double g = to_vec<Dim>(scene_.gravity).norm();
   if (g > 0) dt = std::min(dt, scene_.force_number * std::sqrt(h / g));
@@ -145,9 +155,10 @@ template <int Dim> std::string Simulation<Dim>::check_state(long step, double t)
         << ", t = " << t;
       return s.str();
     }
-    if (v.norm() > limit) {
-      s << "velocity blow-up: particle " << i << " at " << where<Dim>(x) << " has speed "
-        << v.norm() << " m/s > 10 x velocity scale " << velocity_scale_ << " m/s at step " << step
+    const double speed = v.norm() / particles_.porosity[i];
+    if (speed > limit) {
+      s << "velocity blow-up: particle " << i << " at " << where<Dim>(x) << " has speed " << speed
+        << " m/s > 10 x velocity scale " << velocity_scale_ << " m/s at step " << step
         << ", t = " << t;
       return s.str();
     }
@@ -211,7 +222,6 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
   Progress progress(options.progress, scene_.t_end);
   double t = 0.0;
   long step = 0;
-  stepper_->update_geometry(particles_); // densities for the first snapshot and probes
   snapshot(0, 0.0);
   sample(0.0);
   double next_output = scene_.output_interval;

@@ -51,6 +51,20 @@ struct NeighborList {
   std::int64_t end(std::size_t i) const { return offset[i + 1]; }
 };
 
+/// The entries of a list for which keep(i, j) holds (e.g. pairs within a pair-dependent radius).
+template <class Keep> NeighborList filter_neighbors(const NeighborList& in, Keep&& keep) {
+  NeighborList out;
+  const std::size_t n = in.size();
+  out.offset.assign(n + 1, 0);
+  out.index.reserve(in.index.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::int64_t k = in.begin(i); k < in.end(i); ++k)
+      if (keep(static_cast<std::int64_t>(i), in.index[k])) out.index.push_back(in.index[k]);
+    out.offset[i + 1] = static_cast<std::int64_t>(out.index.size());
+  }
+  return out;
+}
+
 template <int Dim> class CellListSearch {
 public:
   CellListSearch(double radius, PeriodicBox<Dim> box) : radius_(radius), box_(box) {

@@ -24,6 +24,17 @@ struct Region {
   std::vector<std::array<double, 2>> vertices; // polygon, counter-clockwise or not
 };
 
+/// A porous region (rubble mound, porous layer): porosity, grain size and drag law.
+struct PorousRegion {
+  Region region;
+  double porosity = 0.45;         // eps in (0, 1]
+  double d50 = 0.01;              // m, > 0
+  std::string drag_law = "irmay"; // irmay (100, 1.1) | ergun (150, 1.75) | van_gent (1000, 1.1)
+                                  // | custom
+  double alpha_c = 100.0;         // linear drag constant (from the named law, or given for custom)
+  double beta_c = 1.1;            // nonlinear drag constant (same)
+};
+
 /// A point that records pressure, velocity and piezometric head over time.
 struct Probe {
   std::string name;
@@ -50,14 +61,19 @@ struct Scene {
   // [[fluid]]: regions initially filled with water particles on a lattice.
   std::vector<Region> fluid;
 
+  // [[porous]]: porous regions; water particles inside them sit on a lattice of spacing
+  // dx * eps^(-1/dim) (pore water, moving with the pore velocity; docs/method.md).
+  std::vector<PorousRegion> porous;
+
   // [walls]: which domain faces are solid walls ("x-", "x+", "y-", "y+", "z-", "z+").
   std::vector<std::string> wall_faces;
   int wall_layers = 0; // 0: enough layers to complete the kernel support
 
   // [physics]
-  std::vector<double> gravity; // size dim (m/s^2)
-  double rho = 1000.0;         // water density (kg/m^3)
-  double nu = 1.0e-6;          // kinematic viscosity (m^2/s)
+  std::vector<double> gravity;          // size dim (m/s^2)
+  double rho = 1000.0;                  // water density (kg/m^3)
+  double nu = 1.0e-6;                   // kinematic viscosity (m^2/s)
+  double added_mass_coefficient = 0.34; // Cr = 1 + c (1 - eps)/eps (Van Gent 1995)
 
   // [solver]
   double alpha = 0.01; // density-invariance relaxation (Asai 2012), in [0, 1]
@@ -65,8 +81,10 @@ struct Scene {
   std::string pressure_gradient = "corrected"; // corrected | symmetric
   std::string eddy_viscosity = "none";         // none | smagorinsky
   double smagorinsky_cs = 0.12;
-  std::string shifting = "none";     // none | fickian (Lind et al. 2012)
-  double shifting_coefficient = 0.5; // D = coefficient * h^2 (dimensionless prefactor)
+  std::string shifting = "none";           // none | fickian (Lind et al. 2012)
+  double shifting_coefficient = 0.5;       // D = coefficient * h^2 (dimensionless prefactor)
+  std::string porosity_profile = "sharp";  // sharp | smoothed (eps averaged over the kernel)
+  std::string drag_treatment = "implicit"; // implicit | explicit
 
   // [ppe]
   std::string ppe_backend = "cholmod"; // cholmod | cg_jacobi | cg_ichol

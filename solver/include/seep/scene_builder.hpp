@@ -7,6 +7,7 @@
 #include "seep/particles.hpp"
 #include "seep/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -65,7 +66,8 @@ template <int Dim> PeriodicBox<Dim> periodic_box(const Scene& s) {
   return box;
 }
 
-/// Fills the store: fluid first, then boundary particles. Every particle gets mass m = rho/n_0.
+/// Fills the store: fluid first (pore water, then open water), then boundary particles. Every
+/// particle gets mass m = rho/n_0.
 template <int Dim> ParticleStore<Dim> build_particles(const Scene& s, double n0) {
   const double dx = s.dx;
   const int layers = wall_layer_count(s);
@@ -93,7 +95,53 @@ template <int Dim> ParticleStore<Dim> build_particles(const Scene& s, double n0)
         coords[d].push_back({hi + (k + 0.5) * dx, k});
   }
 
+  auto in_any_fluid = [&](const Vec<Dim>& x) {
+    for (const auto& r : s.fluid)
+      if (region_contains<Dim>(r, x)) return true;
+    return false;
+  };
+  auto in_any_porous = [&](const Vec<Dim>& x) {
+    for (const auto& r : s.porous)
+      if (region_contains<Dim>(r.region, x)) return true;
+    return false;
+  };
+
   ParticleStore<Dim> fluid, boundary;
+  // Pore water: the same particle mass at eps times the number density, i.e. a lattice of
+  // spacing dx eps^(-1/dim) (docs/method.md, "Porous regions"), fitted to the region's extent
+  // so that a box (or a periodic direction) holds a whole number of spacings.
+  for (const auto& pr : s.porous) {
+    Vec<Dim> lo, hi;
+    if (pr.region.shape == Region::Shape::box) {
+      for (int d = 0; d < Dim; ++d)
+        lo[d] = pr.region.lo[d], hi[d] = pr.region.hi[d];
+    } else {
+      lo.setConstant(1e300);
+      hi.setConstant(-1e300);
+      for (const auto& v : pr.region.vertices)
+        for (int d = 0; d < Dim; ++d)
+          lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
+    }
+    const double target = dx * std::pow(pr.porosity, -1.0 / Dim);
+    std::array<long, Dim> n;
+    Vec<Dim> step;
+    for (int d = 0; d < Dim; ++d) {
+      n[d] = std::max(1L, std::lround((hi[d] - lo[d]) / target));
+      step[d] = (hi[d] - lo[d]) / n[d];
+    }
+    std::array<long, Dim> k{};
+    while (true) {
+      Vec<Dim> x;
+      for (int d = 0; d < Dim; ++d)
+        x[d] = lo[d] + (k[d] + 0.5) * step[d];
+      if (region_contains<Dim>(pr.region, x) && in_any_fluid(x))
+        fluid.add(x, ParticleType::fluid, mass);
+      int d = 0;
+      while (d < Dim && ++k[d] >= n[d])
+        k[d++] = 0;
+      if (d == Dim) break;
+    }
+  }
   std::array<std::size_t, Dim> idx{};
   while (true) {
     Vec<Dim> x;
@@ -103,11 +151,7 @@ template <int Dim> ParticleStore<Dim> build_particles(const Scene& s, double n0)
       depth = std::max(depth, coords[d][idx[d]].second);
     }
     if (depth < 0) {
-      for (const auto& r : s.fluid)
-        if (region_contains<Dim>(r, x)) {
-          fluid.add(x, ParticleType::fluid, mass);
-          break;
-        }
+      if (in_any_fluid(x) && !in_any_porous(x)) fluid.add(x, ParticleType::fluid, mass);
     } else {
       boundary.add(x, depth == 0 ? ParticleType::wall : ParticleType::dummy, mass);
     }

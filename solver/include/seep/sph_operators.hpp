@@ -23,8 +23,11 @@ template <int Dim> struct PairData {
   std::vector<double> w;
   std::vector<Vec<Dim>> grad_w;
 
+  /// With per-particle smoothing lengths h (variable resolution), each pair uses
+  /// h_ij = (h_i + h_j)/2, which keeps W_ij = W_ji; empty h: the kernel's own h.
   void compute(const NeighborList& list, const std::vector<Vec<Dim>>& x,
-               const PeriodicBox<Dim>& box, const Kernel<Dim>& kernel) {
+               const PeriodicBox<Dim>& box, const Kernel<Dim>& kernel,
+               std::span<const double> h = {}) {
     const std::size_t m = list.index.size();
     r.resize(m);
     distance.resize(m);
@@ -33,11 +36,13 @@ template <int Dim> struct PairData {
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i)
       for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
-        r[k] = box.separation(x[i], x[list.index[k]]);
+        const auto j = list.index[k];
+        r[k] = box.separation(x[i], x[j]);
         distance[k] = r[k].norm();
-        w[k] = kernel.value(distance[k]);
+        const double hij = h.empty() ? kernel.h() : 0.5 * (h[i] + h[j]);
+        w[k] = kernel.value(distance[k], hij);
         grad_w[k] = distance[k] > 0
-                        ? Vec<Dim>(r[k] * (kernel.derivative(distance[k]) / distance[k]))
+                        ? Vec<Dim>(r[k] * (kernel.derivative(distance[k], hij) / distance[k]))
                         : Vec<Dim>::Zero();
       }
   }

@@ -5,6 +5,7 @@
 #include "seep/kernels.hpp"
 #include "seep/neighbor_search.hpp"
 #include "seep/particles.hpp"
+#include "seep/porous_media.hpp"
 #include "seep/ppe_solvers.hpp"
 #include "seep/sph_operators.hpp"
 
@@ -30,6 +31,7 @@ template <int Dim> struct IsphSettings {
   double smagorinsky_cs = 0.12;
   bool shifting = false;             // Fickian shifting (Lind et al. 2012)
   double shifting_coefficient = 0.5; // D = coefficient * h^2
+  bool implicit_drag = true;         // drag at the new velocity (stable for any a dt)
 };
 
 /// Seconds spent in each part of the step, accumulated over the run.
@@ -48,27 +50,60 @@ struct StepReport {
 template <int Dim> class StabilizedIsph {
 public:
   StabilizedIsph(IsphSettings<Dim> settings, Kernel<Dim> kernel, PeriodicBox<Dim> box,
-                 std::unique_ptr<PpeSolver> solver)
-      : s_(settings), kernel_(kernel), search_(kernel.support(), box), solver_(std::move(solver)),
+                 std::unique_ptr<PpeSolver> solver, PorosityField<Dim> porosity)
+      : s_(settings), kernel_(kernel),
+        search_(kernel.support() * std::pow(porosity.min_porosity(), -1.0 / Dim), box),
+        solver_(std::move(solver)), porosity_(std::move(porosity)),
         eta2_(0.01 * kernel.h() * kernel.h()) {}
 
   /// Neighbors, pair kernel data, densities and free-surface flags at the current positions.
   /// step() calls it first; callers may call it to inspect the state before the first step.
   void update_geometry(ParticleStore<Dim>& p) {
     auto t0 = clock::now();
-    list_ = search_.build(p.position);
-    auto t1 = clock::now();
-    pairs_.compute(list_, p.position, search_.box(), kernel_);
-    n_ = number_density(list_, pairs_, kernel_);
     const std::size_t n = p.size();
+    coef_.assign(n, PorousCoefficients{});
+    eps_w_.assign(n, 1.0);
+    if (!porosity_.empty()) {
+#pragma omp parallel for schedule(static)
+      for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
+        if (p.type[i] == ParticleType::fluid) {
+          coef_[i] = porosity_.coefficients(p.position[i]);
+          eps_w_[i] = porosity_.averaged(p.position[i]);
+        }
+    }
+    list_ = search_.build(p.position);
+    if (!porosity_.empty()) {
+      // Pore water is eps times sparser (spacing dx eps^(-1/dim)); h_i = h eps_W^(-1/dim) keeps
+      // h/spacing, and so the neighbor count and the operators' accuracy, as in open water.
+      h_.resize(n);
+      for (std::size_t i = 0; i < n; ++i)
+        h_[i] = kernel_.h() * std::pow(eps_w_[i], -1.0 / Dim);
+      list_ = filter_neighbors(list_, [&](std::int64_t i, std::int64_t j) {
+        const double reach = h_[i] + h_[j]; // 2 h_ij
+        return search_.box().separation(p.position[i], p.position[j]).squaredNorm() < reach * reach;
+      });
+    }
+    auto t1 = clock::now();
+    pairs_.compute(list_, p.position, search_.box(), kernel_, h_);
+    // n_i = W(0) + sum over water of W_ij + eps_W,i * sum over boundary of W_ij: the wall lattice
+    // stands in for missing water at the local pore-water density eps_W n_0.
+    n_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      double water = h_.empty() ? kernel_.value(0.0) : kernel_.value(0.0, h_[i]), wall = 0.0;
+      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
+        (p.type[list_.index[k]] == ParticleType::fluid ? water : wall) += pairs_.w[k];
+      n_[i] = water + eps_w_[i] * wall;
+    }
     volume_.resize(n);
     surface_.assign(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
-      p.density[i] = p.mass[i] * n_[i];
+      p.density[i] = p.mass[i] * n_[i]; // <rho_bar_i>, pore water per total volume
+      p.porosity[i] = coef_[i].eps;
       const bool fluid = p.type[i] == ParticleType::fluid;
       // Boundary particles keep their lattice volume: their own support is cut off outside.
       volume_[i] = fluid ? p.mass[i] / p.density[i] : 1.0 / s_.n0;
-      surface_[i] = fluid && (n_[i] / s_.n0 < s_.beta);
+      surface_[i] = fluid && (n_[i] / (eps_w_[i] * s_.n0) < s_.beta);
     }
     timings_.neighbors += seconds(t0, t1);
     timings_.kernel_pairs += seconds(t1, clock::now());
@@ -79,7 +114,10 @@ public:
     const std::size_t n = p.size();
     auto t0 = clock::now();
 
-    // 1. Predictor: v* = v + dt (g + div(nu grad v)); boundary particles are fixed (v = 0).
+    // 1. Predictor for the Darcy velocity (docs/method.md, section 5):
+    //    v* = v + dt (eps/Cr) [g/eps + nu_E lap v - a v* - b |v| v*],  nu_E = nu / eps,
+    //    drag implicit (divide by 1 + D, D = dt (eps/Cr)(a + b|v|)) or explicit (at v).
+    //    Boundary particles are fixed (v = 0).
     std::vector<double> nu(n, s_.nu);
     if (s_.smagorinsky) {
       const auto L = gradient_correction(list_, pairs_, volume_);
@@ -90,6 +128,7 @@ public:
         if (p.type[i] == ParticleType::fluid) nu[i] += nu_t[i];
     }
     vstar_.assign(n, Vec<Dim>::Zero());
+    k_.assign(n, 1.0);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
@@ -99,7 +138,19 @@ public:
         visc -= volume_[j] * 0.5 * (nu[i] + nu[j]) * laplacian_weight(pairs_, k, eta2_) *
                 (p.velocity[i] - p.velocity[j]);
       }
-      vstar_[i] = p.velocity[i] + dt * (s_.gravity + visc);
+      const auto& c = coef_[i];
+      const Vec<Dim>& v = p.velocity[i];
+      const double drag = (c.eps / c.cr) * (c.a + c.b * v.norm());
+      const Vec<Dim> accel = (s_.gravity + visc) / c.cr; // (eps/Cr)(g/eps + (nu/eps) lap v)
+      double d = 0.0;
+      if (s_.implicit_drag) {
+        d = dt * drag;
+        vstar_[i] = (v + dt * accel) / (1.0 + d);
+      } else {
+        vstar_[i] = v + dt * (accel - drag * v);
+      }
+      // The corrector's pressure term carries the same factor: v = v* - dt k grad P / rho.
+      k_[i] = 1.0 / (c.cr * (1.0 + d));
     }
     auto t1 = clock::now();
     timings_.update += seconds(t0, t1);
@@ -132,12 +183,12 @@ public:
       const Vec<Dim> grad_p =
           s_.corrected_gradient ? gradient_difference(i, list_, pairs_, volume_, P, &correction_[i])
                                 : gradient_symmetric(i, list_, pairs_, p.mass, p.density, P);
-      p.velocity[i] = vstar_[i] - dt / s_.rho0 * grad_p;
+      p.velocity[i] = vstar_[i] - dt * k_[i] / s_.rho0 * grad_p;
     }
     if (s_.shifting) shift(p);
     for (std::size_t i = 0; i < n; ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
-      p.position[i] += dt * p.velocity[i];
+      p.position[i] += dt * p.velocity[i] / coef_[i].eps; // pore velocity v_D / eps
       search_.box().wrap(p.position[i]);
     }
     timings_.update += seconds(t3, clock::now());
@@ -165,6 +216,14 @@ public:
   const IsphSettings<Dim>& settings() const {
     return s_;
   }
+  /// Unified-equation coefficients of each particle at the last geometry update.
+  const std::vector<PorousCoefficients>& coefficients() const {
+    return coef_;
+  }
+  /// Kernel-averaged porosity of each particle (the density target), last geometry update.
+  const std::vector<double>& averaged_porosity() const {
+    return eps_w_;
+  }
   const SparseMatrix& ppe_matrix() const {
     return A_;
   }
@@ -176,12 +235,16 @@ private:
   }
 
   // Unknowns: non-surface fluid particles, and boundary particles with a fluid neighbor.
-  // Rows (weights w_ij = V_0 * Morris weight, symmetric because V_0 is one constant):
-  //   fluid i:    sum_j w_ij (P_i - P_j) = -[rho0/dt div v*_i + alpha (rho0 - <rho_i>)/dt^2]
+  // Rows discretise div(k grad P) with k = 1/(Cr (1 + D)) the corrector's factor; pair weights
+  // c_ij = V_ij k_ij w_ij (w_ij the Morris weight) are symmetric: V_ij the mean target volume
+  // 1/(eps_W n_0) of the pair (1/n_0 for wall pairs), k_ij the harmonic mean (k of the water
+  // particle for wall pairs). In open water c_ij = w_ij / n_0.
+  //   fluid i:    sum_j c_ij (P_i - P_j)
+  //                 = -[rho/dt div v*_i + alpha (eps_W,i rho - <rho_bar_i>)/dt^2]
   //               over fluid and boundary neighbors j (surface neighbors: P_j = 0);
-  //   boundary i: sum_j w_ij (P_i - P_j) = rho0/dt sum_j w_ij (v*_j - v_i) . r_ij over fluid
-  //               neighbors j: the projection's Neumann condition dP/dn = rho0/dt (v* - v_wall).n
-  //               (rho0 g.n in still water), which extrapolates pressure into the wall.
+  //   boundary i: sum_j c_ij (P_i - P_j) = rho/dt sum_j V_ij w_ij (v*_j - v_i) . r_ij over fluid
+  //               neighbors j: the projection's Neumann condition k dP/dn = rho/dt (v* - v_w).n
+  //               (rho g.n in still water), which extrapolates pressure into the wall.
   // No boundary-boundary couplings, so A is a weighted graph Laplacian plus Dirichlet terms:
   // symmetric positive definite whenever each connected part touches the free surface.
   void assemble_ppe(const ParticleStore<Dim>& p, double dt, StepReport& report) {
@@ -202,17 +265,19 @@ private:
       }
       report.surface_particles += surface_[i];
     }
-    // Closed or periodic water with no free surface: pin one pressure to fix the constant.
-    if (report.surface_particles == 0 && !unknown_particle_.empty()) {
-      for (auto& u : unknown_of_)
-        u = u > 0 ? u - 1 : -1;
-      unknown_particle_.erase(unknown_particle_.begin());
-    }
     const auto nu = static_cast<int>(unknown_particle_.size());
     report.ppe_unknowns = nu;
 
     const double v0 = 1.0 / s_.n0;
     const std::span<const Vec<Dim>> vstar(vstar_);
+    auto pair_weight = [&](std::int64_t i, std::int64_t j, double w, double& volume) {
+      if (!is_fluid(i) || !is_fluid(j)) {
+        volume = v0;
+        return v0 * w * (is_fluid(i) ? k_[i] : k_[j]);
+      }
+      volume = 0.5 * v0 * (1.0 / eps_w_[i] + 1.0 / eps_w_[j]);
+      return volume * w * 2.0 * k_[i] * k_[j] / (k_[i] + k_[j]);
+    };
     std::vector<std::vector<Eigen::Triplet<double>>> local(nu);
     b_.resize(nu);
 #pragma omp parallel for schedule(static)
@@ -224,8 +289,11 @@ private:
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
         if (!fluid_row && !is_fluid(j)) continue;
-        const double w = v0 * laplacian_weight(pairs_, k, eta2_);
-        if (!fluid_row) rhs += s_.rho0 / dt * w * (vstar[j] - p.velocity[i]).dot(pairs_.r[k]);
+        double volume = v0;
+        const double morris = laplacian_weight(pairs_, k, eta2_);
+        const double w = pair_weight(i, j, morris, volume);
+        if (!fluid_row)
+          rhs += s_.rho0 / dt * volume * morris * (vstar[j] - p.velocity[i]).dot(pairs_.r[k]);
         diag += w;
         if (unknown_of_[j] >= 0) row.emplace_back(u, unknown_of_[j], -w);
       }
@@ -237,7 +305,7 @@ private:
           const auto j = list_.index[k];
           if (is_fluid(j)) div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w[k]);
         }
-        rhs = -(s_.rho0 / dt * div + s_.alpha * (s_.rho0 - p.density[i]) / (dt * dt));
+        rhs = -(s_.rho0 / dt * div + s_.alpha * (eps_w_[i] * s_.rho0 - p.density[i]) / (dt * dt));
       }
       row.emplace_back(u, u, diag);
       b_[u] = rhs;
@@ -247,8 +315,18 @@ private:
     for (const auto& r : local)
       total += r.size();
     triplets.reserve(total);
+    // Closed or periodic water with no free surface: the operator has the constants as null
+    // space. Make the source compatible (zero sum, the discrete Gauss theorem), then pin the
+    // first pressure to 0 by an identity row and column, which keeps A symmetric.
+    const bool pin = report.surface_particles == 0 && nu > 0;
+    if (pin) {
+      b_.array() -= b_.mean();
+      b_[0] = 0.0;
+    }
     for (const auto& r : local)
-      triplets.insert(triplets.end(), r.begin(), r.end());
+      for (const auto& t : r)
+        if (!pin || (t.row() != 0 && t.col() != 0)) triplets.push_back(t);
+    if (pin) triplets.emplace_back(0, 0, 1.0);
     A_.resize(nu, nu);
     A_.setFromTriplets(triplets.begin(), triplets.end());
   }
@@ -261,7 +339,8 @@ private:
     std::vector<Vec<Dim>> dr(p.size(), Vec<Dim>::Zero());
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(p.size()); ++i) {
-      if (p.type[i] != ParticleType::fluid || surface_[i]) continue;
+      // Not in or near porous regions: there the particles are sparser on purpose.
+      if (p.type[i] != ParticleType::fluid || surface_[i] || eps_w_[i] < 1.0) continue;
       bool near_surface = false;
       Vec<Dim> grad_c = Vec<Dim>::Zero();
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
@@ -283,11 +362,13 @@ private:
   Kernel<Dim> kernel_;
   CellListSearch<Dim> search_;
   std::unique_ptr<PpeSolver> solver_;
+  PorosityField<Dim> porosity_;
   double eta2_;
 
   NeighborList list_;
   PairData<Dim> pairs_;
-  std::vector<double> n_, volume_;
+  std::vector<double> n_, volume_, k_, eps_w_, h_;
+  std::vector<PorousCoefficients> coef_;
   std::vector<std::uint8_t> surface_;
   std::vector<Vec<Dim>> vstar_;
   std::vector<Mat<Dim>> correction_;

@@ -1,0 +1,213 @@
+// Porous media: the coefficients of the unified Navier-Stokes / extended-Darcy equation
+// (paper eqs. 3-6) and the porosity field of a scene, sharp or averaged over the kernel.
+#pragma once
+
+#include "seep/kernels.hpp"
+#include "seep/neighbor_search.hpp"
+#include "seep/particles.hpp"
+#include "seep/scene.hpp"
+#include "seep/scene_builder.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace seep {
+
+/// Drag-law constants of a = alpha_c nu (1-eps)^2/(eps^3 D50^2), b = beta_c (1-eps)/(eps^3 D50).
+struct DragLaw {
+  double alpha_c = 100.0;
+  double beta_c = 1.1;
+
+  /// The named laws: irmay (Irmay 1958, the paper's via Akbari), ergun, van_gent.
+  static DragLaw named(const std::string& name) {
+    if (name == "irmay") return {100.0, 1.1};
+    if (name == "ergun") return {150.0, 1.75};
+    if (name == "van_gent") return {1000.0, 1.1};
+    throw std::invalid_argument("unknown drag law '" + name + "'");
+  }
+};
+
+/// Local coefficients of the unified equation at porosity eps.
+struct PorousCoefficients {
+  double eps = 1.0; // porosity
+  double cr = 1.0;  // added-mass (inertia) coefficient Cr = 1 + c (1 - eps)/eps
+  double a = 0.0;   // linear drag (1/s)
+  double b = 0.0;   // nonlinear drag (1/m)
+};
+
+inline PorousCoefficients porous_coefficients(double eps, double d50, const DragLaw& law, double nu,
+                                              double added_mass) {
+  PorousCoefficients c;
+  c.eps = eps;
+  if (eps >= 1.0) return c;
+  const double e3 = eps * eps * eps;
+  c.cr = 1.0 + added_mass * (1.0 - eps) / eps;
+  c.a = law.alpha_c * nu * (1.0 - eps) * (1.0 - eps) / (e3 * d50 * d50);
+  c.b = law.beta_c * (1.0 - eps) / (e3 * d50);
+  return c;
+}
+
+/// The scene's porosity at any point: sharp (the region's value inside it, 1 outside), and
+/// averaged over the kernel, eps_W(x) = int eps(y) W(x - y) dy. The average is what the
+/// summation density of particles laid at density eps n_0 measures, so it is the target of the
+/// density-invariance term and of the free-surface test whatever profile the momentum equation
+/// uses. The average is tabulated on a background grid of spacing dx/2 and interpolated.
+template <int Dim> class PorosityField {
+public:
+  PorosityField(const Scene& scene, const Kernel<Dim>& kernel)
+      : regions_(scene.porous), box_(periodic_box<Dim>(scene)), nu_(scene.nu),
+        added_mass_(scene.added_mass_coefficient), smoothed_(scene.porosity_profile == "smoothed") {
+    if (regions_.empty()) return;
+    const double support = kernel.support();
+    spacing_ = 0.5 * scene.dx;
+    for (int d = 0; d < Dim; ++d) {
+      origin_[d] = scene.domain_lo[d] - support;
+      count_[d] =
+          static_cast<long>(std::ceil((scene.domain_hi[d] + support - origin_[d]) / spacing_)) + 1;
+    }
+    long total = 1;
+    for (int d = 0; d < Dim; ++d)
+      total *= count_[d];
+    table_.assign(static_cast<std::size_t>(total), 1.0);
+    region_.assign(static_cast<std::size_t>(total), -1);
+
+    // Quadrature lattice over the support: spacing dx/4 (2D) or dx/2 (3D), weights W dV.
+    const double q = scene.dx / (Dim == 2 ? 4.0 : 2.0);
+    const int m = static_cast<int>(std::ceil(support / q));
+    std::vector<std::pair<Vec<Dim>, double>> stencil;
+    std::array<int, Dim> k;
+    k.fill(-m);
+    double wsum = 0.0;
+    while (true) {
+      Vec<Dim> r;
+      for (int d = 0; d < Dim; ++d)
+        r[d] = k[d] * q;
+      const double w = kernel.value(r.norm());
+      if (w > 0) {
+        stencil.push_back({r, w});
+        wsum += w;
+      }
+      int d = 0;
+      while (d < Dim && ++k[d] > m)
+        k[d++] = -m;
+      if (d == Dim) break;
+    }
+    // Normalise the discrete weights so that a uniform field averages to itself exactly.
+    for (auto& s : stencil)
+      s.second /= wsum;
+
+#pragma omp parallel for schedule(dynamic, 64)
+    for (long node = 0; node < total; ++node) {
+      const Vec<Dim> x = node_position(node);
+      double sum = 0.0;
+      std::vector<double> weight(regions_.size(), 0.0);
+      for (const auto& [r, w] : stencil) {
+        Vec<Dim> y = x + r;
+        box_.wrap(y);
+        const int reg = region_at(y);
+        sum += w * (reg >= 0 ? regions_[reg].porosity : 1.0);
+        if (reg >= 0) weight[reg] += w;
+      }
+      table_[node] = sum;
+      int best = -1;
+      for (std::size_t reg = 0; reg < weight.size(); ++reg)
+        if (weight[reg] > 0 && (best < 0 || weight[reg] > weight[best]))
+          best = static_cast<int>(reg);
+      region_[node] = best;
+    }
+  }
+
+  bool empty() const {
+    return regions_.empty();
+  }
+
+  /// The smallest porosity of the scene (1 without porous regions).
+  double min_porosity() const {
+    double m = 1.0;
+    for (const auto& r : regions_)
+      m = std::min(m, r.porosity);
+    return m;
+  }
+
+  /// Index of the porous region containing x, or -1.
+  int region_at(const Vec<Dim>& x) const {
+    for (std::size_t r = 0; r < regions_.size(); ++r)
+      if (region_contains<Dim>(regions_[r].region, x)) return static_cast<int>(r);
+    return -1;
+  }
+
+  /// Kernel-averaged porosity eps_W(x).
+  double averaged(Vec<Dim> x) const {
+    if (regions_.empty()) return 1.0;
+    box_.wrap(x);
+    // Multilinear interpolation in the background grid.
+    std::array<long, Dim> base;
+    Vec<Dim> frac;
+    for (int d = 0; d < Dim; ++d) {
+      const double u = std::clamp((x[d] - origin_[d]) / spacing_, 0.0, count_[d] - 1.000001);
+      base[d] = static_cast<long>(std::floor(u));
+      frac[d] = u - base[d];
+    }
+    double value = 0.0;
+    for (int corner = 0; corner < (1 << Dim); ++corner) {
+      double w = 1.0;
+      long node = 0;
+      for (int d = Dim - 1; d >= 0; --d) {
+        const int bit = (corner >> d) & 1;
+        w *= bit ? frac[d] : 1.0 - frac[d];
+        node = node * count_[d] + base[d] + bit;
+      }
+      value += w * table_[node];
+    }
+    return value;
+  }
+
+  /// Coefficients of the momentum equation at x, for the scene's porosity profile.
+  PorousCoefficients coefficients(Vec<Dim> x) const {
+    if (regions_.empty()) return {};
+    box_.wrap(x);
+    int reg = region_at(x);
+    double eps = reg >= 0 ? regions_[reg].porosity : 1.0;
+    if (smoothed_) {
+      eps = averaged(x);
+      if (reg < 0) reg = nearest_node_region(x);
+    }
+    if (reg < 0 || eps >= 1.0) return {};
+    const auto& pr = regions_[reg];
+    return porous_coefficients(eps, pr.d50, {pr.alpha_c, pr.beta_c}, nu_, added_mass_);
+  }
+
+private:
+  Vec<Dim> node_position(long node) const {
+    Vec<Dim> x;
+    for (int d = 0; d < Dim; ++d) {
+      x[d] = origin_[d] + (node % count_[d]) * spacing_;
+      node /= count_[d];
+    }
+    return x;
+  }
+
+  int nearest_node_region(const Vec<Dim>& x) const {
+    long node = 0;
+    for (int d = Dim - 1; d >= 0; --d) {
+      const long k = std::lround(std::clamp((x[d] - origin_[d]) / spacing_, 0.0, count_[d] - 1.0));
+      node = node * count_[d] + k;
+    }
+    return region_[node];
+  }
+
+  std::vector<PorousRegion> regions_;
+  PeriodicBox<Dim> box_;
+  double nu_, added_mass_;
+  bool smoothed_;
+  double spacing_ = 1.0;
+  Vec<Dim> origin_ = Vec<Dim>::Zero();
+  std::array<long, Dim> count_{};
+  std::vector<double> table_;
+  std::vector<int> region_;
+};
+
+} // namespace seep
