@@ -286,6 +286,69 @@ double polygon_area(const std::vector<std::array<double, 2>>& vertices) {
   return 0.5 * std::abs(twice_area);
 }
 
+constexpr double max_rows = 1e7; // beyond this, scanning lattice rows costs more than it saves
+
+// Sorted, disjoint x-intervals where the line at height y lies inside a 2D region.
+using Intervals = std::vector<std::pair<double, double>>;
+
+Intervals polygon_row(const std::vector<std::array<double, 2>>& vertices, double y) {
+  std::vector<double> crossings;
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    const auto& a = vertices[i];
+    const auto& b = vertices[(i + 1) % vertices.size()];
+    if ((a[1] > y) != (b[1] > y))
+      crossings.push_back(a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1]));
+  }
+  std::sort(crossings.begin(), crossings.end());
+  Intervals out;
+  for (std::size_t i = 0; i + 1 < crossings.size(); i += 2)
+    out.emplace_back(crossings[i], crossings[i + 1]);
+  return out;
+}
+
+// slack: a box edge this close to the row counts as on it, as in lattice_span.
+Intervals region_row(const Region& region, double y, double slack) {
+  if (region.shape == Region::Shape::polygon) return polygon_row(region.vertices, y);
+  if (region.lo[1] - slack <= y && y <= region.hi[1] + slack) return {{region.lo[0], region.hi[0]}};
+  return {};
+}
+
+Intervals intersect(const Intervals& a, const Intervals& b) {
+  Intervals out;
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const double lo = std::max(a[i].first, b[j].first);
+    const double hi = std::min(a[i].second, b[j].second);
+    if (lo <= hi) out.emplace_back(lo, hi);
+    if (a[i].second < b[j].second)
+      ++i;
+    else
+      ++j;
+  }
+  return out;
+}
+
+// Bounding box [lo, hi] of a region; polygons are 2D.
+std::pair<std::vector<double>, std::vector<double>> bounds(const Region& region) {
+  if (region.shape == Region::Shape::box) return {region.lo, region.hi};
+  std::vector<double> lo = {region.vertices[0][0], region.vertices[0][1]};
+  std::vector<double> hi = lo;
+  for (const auto& v : region.vertices)
+    for (int d = 0; d < 2; ++d) {
+      lo[d] = std::min(lo[d], v[d]);
+      hi[d] = std::max(hi[d], v[d]);
+    }
+  return {lo, hi};
+}
+
+// Lattice rows (as [first, last] indices) where the 2D regions a and b might both lie.
+std::pair<double, double> common_rows(const Region& a, const Region& b,
+                                      const std::vector<double>& origin, double dx) {
+  const auto [a_lo, a_hi] = bounds(a);
+  const auto [b_lo, b_hi] = bounds(b);
+  return lattice_span(std::max(a_lo[1], b_lo[1]), std::min(a_hi[1], b_hi[1]), origin[1], dx);
+}
+
 bool polygon_has_lattice_point(const std::vector<std::array<double, 2>>& vertices,
                                const std::vector<double>& origin, double dx) {
   double y_lo = vertices[0][1], y_hi = vertices[0][1];
@@ -294,25 +357,67 @@ bool polygon_has_lattice_point(const std::vector<std::array<double, 2>>& vertice
     y_hi = std::max(y_hi, v[1]);
   }
   const auto [first_row, last_row] = lattice_span(y_lo, y_hi, origin[1], dx);
-  constexpr double max_rows = 1e7; // beyond this, scanning costs more than it could save
   if (last_row - first_row > max_rows) return true;
-  std::vector<double> crossings;
   for (double row = first_row; row <= last_row; ++row) {
-    const double y = origin[1] + (row + 0.5) * dx;
-    crossings.clear();
-    for (std::size_t i = 0; i < vertices.size(); ++i) {
-      const auto& a = vertices[i];
-      const auto& b = vertices[(i + 1) % vertices.size()];
-      if ((a[1] > y) != (b[1] > y))
-        crossings.push_back(a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1]));
-    }
-    std::sort(crossings.begin(), crossings.end());
-    for (std::size_t i = 0; i + 1 < crossings.size(); i += 2) {
-      const auto [first, last] = lattice_span(crossings[i], crossings[i + 1], origin[0], dx);
+    for (const auto& [x_lo, x_hi] : polygon_row(vertices, origin[1] + (row + 0.5) * dx)) {
+      const auto [first, last] = lattice_span(x_lo, x_hi, origin[0], dx);
       if (first <= last) return true;
     }
   }
   return false;
+}
+
+// Whether two regions share volume, not just a face. Boxes (any dimension) are compared exactly.
+// Otherwise (2D) the test is whether a lattice point of b lies inside a, away from a's boundary:
+// that misses overlaps thinner than dx, which hold no particle anyway, so it is good enough.
+bool regions_overlap(const Region& a, const Region& b, const std::vector<double>& origin,
+                     double dx) {
+  const double touch = 1e-6 * dx; // closer than this to a's boundary counts as touching
+  const double slack = 1e-9 * dx; // as lattice_span
+  if (a.shape == Region::Shape::box && b.shape == Region::Shape::box) {
+    for (std::size_t d = 0; d < a.lo.size(); ++d)
+      if (std::min(a.hi[d], b.hi[d]) - std::max(a.lo[d], b.lo[d]) <= touch) return false;
+    return true;
+  }
+  const auto [first_row, last_row] = common_rows(a, b, origin, dx);
+  if (last_row - first_row > max_rows) return false; // too large to scan: not refused
+  for (double row = first_row; row <= last_row; ++row) {
+    const double y = origin[1] + (row + 0.5) * dx;
+    // Inside a both just above and just below the row, and away from its sides.
+    Intervals inner;
+    for (const auto& [lo, hi] :
+         intersect(region_row(a, y - touch, slack), region_row(a, y + touch, slack)))
+      if (hi - lo > 2 * touch) inner.emplace_back(lo + touch, hi - touch);
+    for (const auto& [x_lo, x_hi] : intersect(inner, region_row(b, y, slack))) {
+      const auto [first, last] = lattice_span(x_lo, x_hi, origin[0], dx);
+      if (first <= last) return true;
+    }
+  }
+  return false;
+}
+
+// Volume shared by two regions, in units of dx^dim: exact for boxes, else (2D) the count of
+// lattice points in both, or 0 when there are too many rows to scan.
+double common_cells(const Region& a, const Region& b, const std::vector<double>& origin,
+                    double dx) {
+  if (a.shape == Region::Shape::box && b.shape == Region::Shape::box) {
+    double cells = 1.0;
+    for (std::size_t d = 0; d < a.lo.size(); ++d)
+      cells *= std::max(0.0, std::min(a.hi[d], b.hi[d]) - std::max(a.lo[d], b.lo[d])) / dx;
+    return cells;
+  }
+  const auto [first_row, last_row] = common_rows(a, b, origin, dx);
+  if (last_row - first_row > max_rows) return 0.0;
+  const double slack = 1e-9 * dx; // as lattice_span
+  double count = 0.0;
+  for (double row = first_row; row <= last_row; ++row) {
+    const double y = origin[1] + (row + 0.5) * dx;
+    for (const auto& [x_lo, x_hi] : intersect(region_row(a, y, slack), region_row(b, y, slack))) {
+      const auto [first, last] = lattice_span(x_lo, x_hi, origin[0], dx);
+      count += std::max(0.0, last - first + 1);
+    }
+  }
+  return count;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -527,6 +632,20 @@ private:
     return value_or_default(table, schema_key(path));
   }
 
+  // [[fluid]] and [[porous]] entries share the shape keys.
+  Region region_of(const toml::table* table, const std::string& section) {
+    Region region;
+    const std::string& shape = value(table, section + "[].shape").as_string()->get();
+    region.shape = shape == "polygon" ? Region::Shape::polygon : Region::Shape::box;
+    if (region.shape == Region::Shape::box) {
+      region.lo = reals_of(value(table, section + "[].lo"));
+      region.hi = reals_of(value(table, section + "[].hi"));
+    } else {
+      region.vertices = points_of(value(table, section + "[].vertices"));
+    }
+    return region;
+  }
+
   const toml::table* section(std::string_view name) const {
     const toml::node* node = root_.get(name);
     return node ? node->as_table() : nullptr;
@@ -551,18 +670,27 @@ private:
     s.h_over_dx = real_of(value(disc, "discretisation.h_over_dx"));
     s.kernel = value(disc, "discretisation.kernel").as_string()->get();
 
-    for (const auto& entry : *root_.get("fluid")->as_array()) {
-      const toml::table* fluid = entry.as_table();
-      Region region;
-      const std::string& shape = value(fluid, "fluid[].shape").as_string()->get();
-      region.shape = shape == "polygon" ? Region::Shape::polygon : Region::Shape::box;
-      if (region.shape == Region::Shape::box) {
-        region.lo = reals_of(value(fluid, "fluid[].lo"));
-        region.hi = reals_of(value(fluid, "fluid[].hi"));
-      } else {
-        region.vertices = points_of(value(fluid, "fluid[].vertices"));
+    for (const auto& entry : *root_.get("fluid")->as_array())
+      s.fluid.push_back(region_of(entry.as_table(), "fluid"));
+
+    if (const toml::node* porous = root_.get("porous")) {
+      for (const auto& entry : *porous->as_array()) {
+        const toml::table* table = entry.as_table();
+        PorousRegion p;
+        p.region = region_of(table, "porous");
+        p.porosity = real_of(value(table, "porous[].porosity"));
+        p.d50 = real_of(value(table, "porous[].d50"));
+        p.drag_law = value(table, "porous[].drag_law").as_string()->get();
+        // check_key has made sure alpha_c and beta_c are given exactly when the law is custom.
+        if (const NamedDragLaw* law = find_drag_law(p.drag_law)) {
+          p.alpha_c = law->alpha_c;
+          p.beta_c = law->beta_c;
+        } else {
+          p.alpha_c = real_of(*table->get("alpha_c"));
+          p.beta_c = real_of(*table->get("beta_c"));
+        }
+        s.porous.push_back(std::move(p));
       }
-      s.fluid.push_back(std::move(region));
     }
 
     const toml::table* walls = section("walls");
@@ -573,6 +701,7 @@ private:
     s.gravity = reals_of(value(physics, "physics.gravity"));
     s.rho = real_of(value(physics, "physics.rho"));
     s.nu = real_of(value(physics, "physics.nu"));
+    s.added_mass_coefficient = real_of(value(physics, "physics.added_mass_coefficient"));
 
     const toml::table* solver = section("solver");
     s.alpha = real_of(value(solver, "solver.alpha"));
@@ -582,6 +711,8 @@ private:
     s.smagorinsky_cs = real_of(value(solver, "solver.smagorinsky_cs"));
     s.shifting = value(solver, "solver.shifting").as_string()->get();
     s.shifting_coefficient = real_of(value(solver, "solver.shifting_coefficient"));
+    s.porosity_profile = value(solver, "solver.porosity_profile").as_string()->get();
+    s.drag_treatment = value(solver, "solver.drag_treatment").as_string()->get();
 
     const toml::table* ppe = section("ppe");
     s.ppe_backend = value(ppe, "ppe.backend").as_string()->get();
@@ -637,65 +768,91 @@ private:
     return true;
   }
 
+  std::string inside_text() {
+    return "must lie inside the domain (" + reference("domain.lo") + ", " + reference("domain.hi") +
+           ")";
+  }
+
+  // "porous[1].lo = [0.2, 0.0], porous[1].hi = [0.5, 0.1]" for naming a region in a message.
+  std::string region_reference(const std::string& prefix, const Region& region) {
+    if (region.shape == Region::Shape::polygon) return reference(prefix + ".vertices");
+    return reference(prefix + ".lo") + ", " + reference(prefix + ".hi");
+  }
+
+  // Checks of one [[fluid]] or [[porous]] entry; prefix is "fluid[0]".
+  void check_region(const Scene& s, const Region& region, const std::string& prefix) {
+    const double eps = 1e-9 * s.dx; // coordinates on the domain boundary count as inside
+    const std::string inside = inside_text();
+    if (region.shape == Region::Shape::box) {
+      for (int d = 0; d < s.dim; ++d)
+        if (!(region.hi[d] > region.lo[d]))
+          fail(prefix + ".hi", &node_at(prefix + ".hi"),
+               "must be greater than lo = " + written(node_at(prefix + ".lo")) +
+                   " in every direction");
+      if (!inside_domain(s, region.lo, eps)) fail(prefix + ".lo", &node_at(prefix + ".lo"), inside);
+      if (!inside_domain(s, region.hi, eps)) fail(prefix + ".hi", &node_at(prefix + ".hi"), inside);
+      for (int d = 0; d < s.dim; ++d) {
+        const auto [first, last] = lattice_span(region.lo[d], region.hi[d], s.domain_lo[d], s.dx);
+        if (first > last)
+          fail(prefix, nullptr,
+               "empty region: lo = " + written(node_at(prefix + ".lo")) +
+                   ", hi = " + written(node_at(prefix + ".hi")) +
+                   " contains no lattice point domain.lo + (i + 1/2) dx for " +
+                   reference("discretisation.dx"));
+      }
+    } else {
+      const std::string path = prefix + ".vertices";
+      if (s.dim != 2)
+        fail(prefix + ".shape", &node_at(prefix + ".shape"),
+             "polygon regions are 2D only (scene.dimension = " + std::to_string(s.dim) + ")");
+      for (std::size_t k = 0; k < region.vertices.size(); ++k) {
+        const auto& v = region.vertices[k];
+        if (!inside_domain(s, {v[0], v[1]}, eps))
+          fail(path, &node_at(path), "vertex " + std::to_string(k) + " " + inside);
+      }
+      std::array<double, 2> lo = region.vertices[0], hi = region.vertices[0];
+      for (const auto& v : region.vertices)
+        for (int d = 0; d < 2; ++d) {
+          lo[d] = std::min(lo[d], v[d]);
+          hi[d] = std::max(hi[d], v[d]);
+        }
+      // Relative to the bounding box, so collinear points read as zero area at any scale.
+      const double box_area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+      if (!(box_area > 0) || !(polygon_area(region.vertices) > 1e-12 * box_area))
+        fail(path, &node_at(path), "polygon must enclose a non-zero area");
+      if (!polygon_has_lattice_point(region.vertices, s.domain_lo, s.dx))
+        fail(prefix, nullptr,
+             "empty region: vertices = " + written(node_at(path)) +
+                 " enclose no lattice point domain.lo + (i + 1/2) dx for " +
+                 reference("discretisation.dx"));
+    }
+  }
+
   void check_geometry(const Scene& s) {
     for (int d = 0; d < s.dim; ++d)
       if (!(s.domain_hi[d] > s.domain_lo[d]))
         fail("domain.hi", &node_at("domain.hi"),
              "must be greater than " + reference("domain.lo") + " in every direction");
 
-    const double eps = 1e-9 * s.dx; // coordinates on the domain boundary count as inside
-    const std::string inside = "must lie inside the domain (" + reference("domain.lo") + ", " +
-                               reference("domain.hi") + ")";
-    for (std::size_t i = 0; i < s.fluid.size(); ++i) {
-      const Region& region = s.fluid[i];
-      const std::string prefix = "fluid[" + std::to_string(i) + "]";
-      if (region.shape == Region::Shape::box) {
-        for (int d = 0; d < s.dim; ++d)
-          if (!(region.hi[d] > region.lo[d]))
-            fail(prefix + ".hi", &node_at(prefix + ".hi"),
-                 "must be greater than lo = " + written(node_at(prefix + ".lo")) +
-                     " in every direction");
-        if (!inside_domain(s, region.lo, eps))
-          fail(prefix + ".lo", &node_at(prefix + ".lo"), inside);
-        if (!inside_domain(s, region.hi, eps))
-          fail(prefix + ".hi", &node_at(prefix + ".hi"), inside);
-        for (int d = 0; d < s.dim; ++d) {
-          const auto [first, last] = lattice_span(region.lo[d], region.hi[d], s.domain_lo[d], s.dx);
-          if (first > last)
-            fail(prefix, nullptr,
-                 "empty region: lo = " + written(node_at(prefix + ".lo")) +
-                     ", hi = " + written(node_at(prefix + ".hi")) +
-                     " contains no lattice point domain.lo + (i + 1/2) dx for " +
-                     reference("discretisation.dx"));
-        }
-      } else {
-        const std::string path = prefix + ".vertices";
-        if (s.dim != 2)
-          fail(prefix + ".shape", &node_at(prefix + ".shape"),
-               "polygon regions are 2D only (scene.dimension = " + std::to_string(s.dim) + ")");
-        for (std::size_t k = 0; k < region.vertices.size(); ++k) {
-          const auto& v = region.vertices[k];
-          if (!inside_domain(s, {v[0], v[1]}, eps))
-            fail(path, &node_at(path), "vertex " + std::to_string(k) + " " + inside);
-        }
-        std::array<double, 2> lo = region.vertices[0], hi = region.vertices[0];
-        for (const auto& v : region.vertices)
-          for (int d = 0; d < 2; ++d) {
-            lo[d] = std::min(lo[d], v[d]);
-            hi[d] = std::max(hi[d], v[d]);
-          }
-        // Relative to the bounding box, so collinear points read as zero area at any scale.
-        const double box_area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
-        if (!(box_area > 0) || !(polygon_area(region.vertices) > 1e-12 * box_area))
-          fail(path, &node_at(path), "polygon must enclose a non-zero area");
-        if (!polygon_has_lattice_point(region.vertices, s.domain_lo, s.dx))
+    for (std::size_t i = 0; i < s.fluid.size(); ++i)
+      check_region(s, s.fluid[i], "fluid[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < s.porous.size(); ++i) {
+      const std::string prefix = "porous[" + std::to_string(i) + "]";
+      check_region(s, s.porous[i].region, prefix);
+      // A point cannot have two porosities. Overlap with fluid regions is fine: that is where
+      // the pore water is, and a dry part of a mound is allowed too.
+      for (std::size_t j = 0; j < i; ++j) {
+        const std::string other = "porous[" + std::to_string(j) + "]";
+        if (regions_overlap(s.porous[j].region, s.porous[i].region, s.domain_lo, s.dx))
           fail(prefix, nullptr,
-               "empty region: vertices = " + written(node_at(path)) +
-                   " enclose no lattice point domain.lo + (i + 1/2) dx for " +
-                   reference("discretisation.dx"));
+               "overlaps " + other + " (" + region_reference(prefix, s.porous[i].region) + "; " +
+                   region_reference(other, s.porous[j].region) +
+                   "): porous regions must not overlap");
       }
     }
 
+    const double eps = 1e-9 * s.dx; // coordinates on the domain boundary count as inside
+    const std::string inside = inside_text();
     std::map<std::string, std::size_t> first_probe;
     for (std::size_t i = 0; i < s.probes.size(); ++i) {
       const std::string prefix = "probes[" + std::to_string(i) + "]";
@@ -740,6 +897,12 @@ private:
         fluid += polygon_area(region.vertices) / (s.dx * s.dx);
       }
     }
+    // Water inside a porous region sits at porosity times the open-water density. Porous
+    // regions do not overlap each other, so each fluid-porous overlap is taken off once.
+    for (const Region& region : s.fluid)
+      for (const PorousRegion& p : s.porous)
+        fluid -= (1.0 - p.porosity) * common_cells(region, p.region, s.domain_lo, s.dx);
+    fluid = std::max(fluid, 0.0); // lattice counts of polygon overlaps can exceed their area
     const double layers = wall_layers(s);
     double walls = 0.0;
     for (const std::string& face : s.wall_faces) {

@@ -41,6 +41,11 @@ std::vector<SchemaSection> make_sections() {
       {"fluid", true, 1,
        "Regions filled with water at t = 0, on the lattice domain.lo + (i + 1/2) dx. At least one "
        "region; each must lie inside the domain and contain at least one lattice point."},
+      {"porous", true, 0,
+       "Porous regions (rubble mound, porous layer) where water obeys the extended "
+       "Darcy-Forchheimer equation; water particles inside sit on a lattice of spacing "
+       "dx * porosity^(-1/dim). Shapes follow [[fluid]]; regions must not overlap each other but "
+       "need not lie inside a fluid region (a dry part of a mound is allowed)."},
       {"walls", false, 0, "Solid walls on faces of the domain."},
       {"physics", false, 0, "Body force and fluid properties."},
       {"solver", false, 0, "Options of the incompressible SPH scheme."},
@@ -156,6 +161,43 @@ std::vector<SchemaKey> make_keys() {
           .describe("Polygon corners [[x, y], ...] in either orientation; non-zero area, inside "
                     "the domain."),
 
+      key("porous[].shape", string, "-")
+          .defaults("\"box\"")
+          .choices({"box", "polygon"})
+          .describe("Region shape; polygons are 2D only."),
+      key("porous[].lo", real_vector, "m")
+          .required_when("shape = \"box\"")
+          .describe("Lower corner of a box region; inside the domain."),
+      key("porous[].hi", real_vector, "m")
+          .required_when("shape = \"box\"")
+          .describe("Upper corner of a box region; greater than lo, inside the domain."),
+      key("porous[].vertices", point_list, "m")
+          .required_when("shape = \"polygon\"")
+          .describe("Polygon corners [[x, y], ...] in either orientation; non-zero area, inside "
+                    "the domain."),
+      key("porous[].porosity", real, "-")
+          .required()
+          .range(left_open(0, 1))
+          .describe("Porosity eps: pore volume / total volume; 1 is open water."),
+      key("porous[].d50", real, "m")
+          .required()
+          .range(above(0))
+          .describe("Median grain diameter D50."),
+      key("porous[].drag_law", string, "-")
+          .defaults("\"irmay\"")
+          .choices({"irmay", "ergun", "van_gent", "custom"})
+          .describe("Drag constants (alpha_c, beta_c) of a = alpha_c nu (1-eps)^2/(eps^3 D50^2), "
+                    "b = beta_c (1-eps)/(eps^3 D50): irmay 100/1.1 (the paper's, after Akbari), "
+                    "ergun 150/1.75, van_gent 1000/1.1, custom: given."),
+      key("porous[].alpha_c", real, "-")
+          .required_when("drag_law = \"custom\"")
+          .range(at_least(0))
+          .describe("Linear (Darcy) drag constant alpha_c of a custom drag law."),
+      key("porous[].beta_c", real, "-")
+          .required_when("drag_law = \"custom\"")
+          .range(at_least(0))
+          .describe("Nonlinear (Forchheimer) drag constant beta_c of a custom drag law."),
+
       key("walls.faces", string_list, "-")
           .defaults("[]")
           .choices({"x-", "x+", "y-", "y+", "z-", "z+"})
@@ -177,6 +219,11 @@ std::vector<SchemaKey> make_keys() {
           .defaults("1e-6")
           .range(at_least(0))
           .describe("Kinematic viscosity of water."),
+      key("physics.added_mass_coefficient", real, "-")
+          .defaults("0.34")
+          .range(closed(0, 10))
+          .describe("Added-mass coefficient c of porous regions: Cr = 1 + c (1 - eps)/eps "
+                    "(Van Gent 1995)."),
 
       key("solver.alpha", real, "-")
           .defaults("0.01")
@@ -206,6 +253,16 @@ std::vector<SchemaKey> make_keys() {
           .defaults("0.5")
           .range(closed(0, 10))
           .describe("Shifting diffusion coefficient D = shifting_coefficient * h^2."),
+      key("solver.porosity_profile", string, "-")
+          .defaults("\"sharp\"")
+          .choices({"sharp", "smoothed"})
+          .describe("\"sharp\": eps jumps at the region boundary; \"smoothed\": eps averaged over "
+                    "the kernel support."),
+      key("solver.drag_treatment", string, "-")
+          .defaults("\"implicit\"")
+          .choices({"implicit", "explicit"})
+          .describe("Porous drag at the new velocity (implicit: stable for any a * dt) or at the "
+                    "old one (explicit: for the stability study)."),
 
       key("ppe.backend", string, "-")
           .defaults("\"cholmod\"")
@@ -278,6 +335,13 @@ std::vector<SchemaKey> make_keys() {
   };
 }
 
+// The drag_law choices other than "custom"; the drag_law description quotes the same numbers.
+const std::vector<NamedDragLaw> drag_laws = {
+    {"irmay", 100.0, 1.1},
+    {"ergun", 150.0, 1.75},
+    {"van_gent", 1000.0, 1.1},
+};
+
 std::string md_cell(std::string_view text) {
   // A '|' would end the table cell.
   std::string out;
@@ -325,6 +389,16 @@ std::string_view SchemaKey::name() const {
 const std::vector<SchemaSection>& scene_sections() {
   static const std::vector<SchemaSection> sections = make_sections();
   return sections;
+}
+
+const NamedDragLaw* find_drag_law(std::string_view name) {
+  for (const auto& law : drag_laws)
+    if (law.name == name) return &law;
+  return nullptr;
+}
+
+const std::vector<NamedDragLaw>& named_drag_laws() {
+  return drag_laws;
 }
 
 const std::vector<SchemaKey>& scene_schema() {
@@ -406,10 +480,10 @@ std::string schema_allowed_text(const SchemaKey& key) {
 }
 
 std::string_view scene_example_toml() {
-  return R"(# A 2D dam break: a water column collapses into a tank, beside a wedge of water.
+  return R"(# A 2D dam break: a water column collapses into still water over a rubble mound.
 [scene]
 name = "dam_break"
-title = "2D dam break, column 0.25 m x 0.5 m"
+title = "2D dam break over a porous mound, column 0.25 m x 0.5 m"
 dimension = 2
 
 [domain]
@@ -427,8 +501,16 @@ lo = [0.0, 0.0]
 hi = [0.25, 0.5]
 
 [[fluid]]
+shape = "box"
+lo = [0.4, 0.0]
+hi = [1.0, 0.15]
+
+[[porous]]
 shape = "polygon"
-vertices = [[0.8, 0.0], [1.0, 0.0], [1.0, 0.2]]
+vertices = [[0.6, 0.0], [0.9, 0.0], [0.8, 0.1], [0.7, 0.1]]
+porosity = 0.45
+d50 = 0.01
+drag_law = "irmay"
 
 [walls]
 faces = ["x-", "x+", "y-"]
@@ -436,10 +518,12 @@ faces = ["x-", "x+", "y-"]
 [physics]
 gravity = [0.0, -9.81]
 nu = 1e-6
+added_mass_coefficient = 0.34
 
 [solver]
 alpha = 0.01
 shifting = "fickian"
+drag_treatment = "implicit"
 
 [ppe]
 backend = "cholmod"
@@ -467,8 +551,9 @@ std::string scene_schema_markdown() {
         "The solver validates every key before it allocates anything and stores the scene text "
         "in the run file, so a run can always be traced back to its input.\n\n"
      << "## Structure\n\n"
-     << "Each section below is a TOML table (`[section]`); `[[fluid]]` and `[[probes]]` are "
-        "arrays of tables and may appear several times. All quantities are in SI units. "
+     << "Each section below is a TOML table (`[section]`); `[[fluid]]`, `[[porous]]` and "
+        "`[[probes]]` are arrays of tables and may appear several times. All quantities are in SI "
+        "units. "
         "Arrays typed `float[dim]` have one number per dimension (x, y in 2D; x, y, z in 3D). "
         "Integers are accepted where floats are expected, but strings and booleans are not. "
         "Keys not listed here are errors, so a typo cannot silently fall back to a default.\n\n"
@@ -497,12 +582,17 @@ std::string scene_schema_markdown() {
   md << "## Checks across keys\n\n"
      << "Besides the type and range of each key, a scene is refused when:\n\n"
      << "- `domain.hi` is not greater than `domain.lo` in every direction;\n"
-     << "- a fluid region or a probe lies outside the domain, or a fluid region contains no "
-        "lattice point (`empty region`);\n"
+     << "- a fluid or porous region or a probe lies outside the domain, or a fluid or porous "
+        "region contains no point of the lattice domain.lo + (i + 1/2) dx (`empty region`);\n"
      << "- a polygon region is used in 3D, has fewer than 3 vertices or zero area;\n"
+     << "- two porous regions overlap (boxes are compared exactly; where a polygon is involved, "
+        "the lattice points of the later region are tested against the earlier one);\n"
+     << "- `alpha_c` or `beta_c` of a porous region is missing with `drag_law = \"custom\"`, or "
+        "given with a named law;\n"
      << "- two probes have the same name;\n"
      << "- a wall face is a z face in 2D, is listed twice, or lies on a periodic direction;\n"
-     << "- the estimated particle count (fluid volume / dx^dim plus wall layers) exceeds "
+     << "- the estimated particle count (fluid volume / dx^dim, counting water inside a porous "
+        "region at porosity times that density, plus wall layers) exceeds "
         "`output.max_particles`;\n"
      << "- a fixed `time.dt` exceeds the force limit `force_number * sqrt(h / |g|)` (when "
         "|g| > 0) or the viscous limit `viscous_number * h^2 / nu` (when nu > 0), with "
@@ -515,7 +605,8 @@ std::string scene_schema_markdown() {
      << "`--set key.path=value` changes one key of the scene file for one run, for example "
         "`--set solver.alpha=0.1` or `--set ppe.backend=\"cg_jacobi\"`. The value is TOML; "
         "string keys also take a bare word (`--set ppe.backend=cg_jacobi`). A missing section "
-        "is created. Entries of `[[fluid]]` and `[[probes]]` cannot be overridden. The stored "
+        "is created. Entries of `[[fluid]]`, `[[porous]]` and `[[probes]]` cannot be overridden. "
+        "The stored "
         "scene text is then the re-serialised scene, headed by a comment listing the "
         "overrides.\n\n"
      << "## Exit codes\n\n"

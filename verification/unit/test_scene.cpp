@@ -67,6 +67,13 @@ shape = "box"
 lo = [0.0, 0.0, 0.0]
 hi = [0.5, 0.5, 0.4]
 
+[[porous]]
+lo = [0.2, 0.0, 0.0]
+hi = [0.6, 0.5, 0.2]
+porosity = 0.4
+d50 = 0.02
+drag_law = "ergun"
+
 [walls]
 faces = ["x-", "x+", "z-"]
 layers = 2
@@ -74,6 +81,7 @@ layers = 2
 [physics]
 rho = 998.2
 nu = 0
+added_mass_coefficient = 0.5
 
 [solver]
 alpha = 0.1
@@ -83,6 +91,8 @@ eddy_viscosity = "smagorinsky"
 smagorinsky_cs = 0.15
 shifting = "fickian"
 shifting_coefficient = 1
+porosity_profile = "smoothed"
+drag_treatment = "explicit"
 
 [ppe]
 backend = "cg_ichol"
@@ -111,6 +121,49 @@ position = [0.2, 0.25, 0.1]
 [[probes]]
 name = "right"
 position = [0.8, 0.25, 0.1]
+)";
+
+// Porous regions for kScene2D (domain [0, 1] x [0, 0.5], fluid [0, 0.5] x [0, 0.3]): a box with
+// the default law, a trapezoid touching it only at (0.3, 0), a dry custom box and a van_gent box.
+const std::string kPorous2D = R"(
+[[porous]]
+lo = [0.1, 0.0]
+hi = [0.3, 0.1]
+porosity = 0.4
+d50 = 0.02
+
+[[porous]]
+shape = "polygon"
+vertices = [[0.3, 0.0], [0.6, 0.0], [0.5, 0.1], [0.4, 0.1]]
+porosity = 0.45
+d50 = 0.01
+drag_law = "ergun"
+
+[[porous]]
+shape = "box"
+lo = [0.7, 0.0]
+hi = [1.0, 0.05]
+porosity = 1
+d50 = 0.005
+drag_law = "custom"
+alpha_c = 200
+beta_c = 0
+
+[[porous]]
+lo = [0.6, 0.4]
+hi = [0.8, 0.5]
+porosity = 0.3
+d50 = 0.1
+drag_law = "van_gent"
+)";
+
+// kScene2D with one porous box; error tests change one thing in it.
+const std::string kPorousBox = R"(
+[[porous]]
+lo = [0.1, 0.0]
+hi = [0.3, 0.1]
+porosity = 0.4
+d50 = 0.02
 )";
 
 // Replaces the first `from` in text; a missing `from` fails the test so no case passes vacuously.
@@ -185,11 +238,24 @@ void expect_same_scene(const seep::Scene& a, const seep::Scene& b) {
     EXPECT_EQ(a.fluid[i].hi, b.fluid[i].hi);
     EXPECT_EQ(a.fluid[i].vertices, b.fluid[i].vertices);
   }
+  ASSERT_EQ(a.porous.size(), b.porous.size());
+  for (std::size_t i = 0; i < a.porous.size(); ++i) {
+    EXPECT_EQ(a.porous[i].region.shape, b.porous[i].region.shape);
+    EXPECT_EQ(a.porous[i].region.lo, b.porous[i].region.lo);
+    EXPECT_EQ(a.porous[i].region.hi, b.porous[i].region.hi);
+    EXPECT_EQ(a.porous[i].region.vertices, b.porous[i].region.vertices);
+    EXPECT_EQ(a.porous[i].porosity, b.porous[i].porosity);
+    EXPECT_EQ(a.porous[i].d50, b.porous[i].d50);
+    EXPECT_EQ(a.porous[i].drag_law, b.porous[i].drag_law);
+    EXPECT_EQ(a.porous[i].alpha_c, b.porous[i].alpha_c);
+    EXPECT_EQ(a.porous[i].beta_c, b.porous[i].beta_c);
+  }
   EXPECT_EQ(a.wall_faces, b.wall_faces);
   EXPECT_EQ(a.wall_layers, b.wall_layers);
   EXPECT_EQ(a.gravity, b.gravity);
   EXPECT_EQ(a.rho, b.rho);
   EXPECT_EQ(a.nu, b.nu);
+  EXPECT_EQ(a.added_mass_coefficient, b.added_mass_coefficient);
   EXPECT_EQ(a.alpha, b.alpha);
   EXPECT_EQ(a.beta, b.beta);
   EXPECT_EQ(a.pressure_gradient, b.pressure_gradient);
@@ -197,6 +263,8 @@ void expect_same_scene(const seep::Scene& a, const seep::Scene& b) {
   EXPECT_EQ(a.smagorinsky_cs, b.smagorinsky_cs);
   EXPECT_EQ(a.shifting, b.shifting);
   EXPECT_EQ(a.shifting_coefficient, b.shifting_coefficient);
+  EXPECT_EQ(a.porosity_profile, b.porosity_profile);
+  EXPECT_EQ(a.drag_treatment, b.drag_treatment);
   EXPECT_EQ(a.ppe_backend, b.ppe_backend);
   EXPECT_EQ(a.ppe_tolerance, b.ppe_tolerance);
   EXPECT_EQ(a.ppe_max_iterations, b.ppe_max_iterations);
@@ -239,6 +307,7 @@ TEST(SceneParse, Valid2DSceneGetsValuesAndDefaults) {
   ASSERT_EQ(s.probes.size(), 1u);
   EXPECT_EQ(s.probes[0].name, "p0");
   EXPECT_EQ(s.probes[0].position, (std::vector<double>{0.25, 0.1}));
+  EXPECT_TRUE(s.porous.empty());
 
   // Defaults: dimension-dependent ones explicitly, the rest must agree with Scene's initialisers.
   EXPECT_EQ(s.title, "");
@@ -252,6 +321,7 @@ TEST(SceneParse, Valid2DSceneGetsValuesAndDefaults) {
   EXPECT_EQ(s.wall_layers, d.wall_layers);
   EXPECT_EQ(s.rho, d.rho);
   EXPECT_EQ(s.nu, d.nu);
+  EXPECT_EQ(s.added_mass_coefficient, d.added_mass_coefficient);
   EXPECT_EQ(s.alpha, d.alpha);
   EXPECT_EQ(s.beta, d.beta);
   EXPECT_EQ(s.pressure_gradient, d.pressure_gradient);
@@ -259,6 +329,8 @@ TEST(SceneParse, Valid2DSceneGetsValuesAndDefaults) {
   EXPECT_EQ(s.smagorinsky_cs, d.smagorinsky_cs);
   EXPECT_EQ(s.shifting, d.shifting);
   EXPECT_EQ(s.shifting_coefficient, d.shifting_coefficient);
+  EXPECT_EQ(s.porosity_profile, d.porosity_profile);
+  EXPECT_EQ(s.drag_treatment, d.drag_treatment);
   EXPECT_EQ(s.ppe_backend, d.ppe_backend);
   EXPECT_EQ(s.ppe_tolerance, d.ppe_tolerance);
   EXPECT_EQ(s.ppe_max_iterations, d.ppe_max_iterations);
@@ -289,6 +361,16 @@ TEST(SceneParse, Valid3DSceneGetsEveryValue) {
   EXPECT_EQ(s.gravity, (std::vector<double>{0.0, 0.0, -9.81})); // the 3D default
   EXPECT_EQ(s.rho, 998.2);
   EXPECT_EQ(s.nu, 0.0);
+  EXPECT_EQ(s.added_mass_coefficient, 0.5);
+  ASSERT_EQ(s.porous.size(), 1u);
+  EXPECT_EQ(s.porous[0].region.shape, seep::Region::Shape::box);
+  EXPECT_EQ(s.porous[0].region.lo, (std::vector<double>{0.2, 0.0, 0.0}));
+  EXPECT_EQ(s.porous[0].region.hi, (std::vector<double>{0.6, 0.5, 0.2}));
+  EXPECT_EQ(s.porous[0].porosity, 0.4);
+  EXPECT_EQ(s.porous[0].d50, 0.02);
+  EXPECT_EQ(s.porous[0].drag_law, "ergun");
+  EXPECT_EQ(s.porous[0].alpha_c, 150.0);
+  EXPECT_EQ(s.porous[0].beta_c, 1.75);
   EXPECT_EQ(s.alpha, 0.1);
   EXPECT_EQ(s.beta, 0.9);
   EXPECT_EQ(s.pressure_gradient, "symmetric");
@@ -296,6 +378,8 @@ TEST(SceneParse, Valid3DSceneGetsEveryValue) {
   EXPECT_EQ(s.smagorinsky_cs, 0.15);
   EXPECT_EQ(s.shifting, "fickian");
   EXPECT_EQ(s.shifting_coefficient, 1.0);
+  EXPECT_EQ(s.porosity_profile, "smoothed");
+  EXPECT_EQ(s.drag_treatment, "explicit");
   EXPECT_EQ(s.ppe_backend, "cg_ichol");
   EXPECT_EQ(s.ppe_tolerance, 1e-6);
   EXPECT_EQ(s.ppe_max_iterations, 200);
@@ -332,6 +416,76 @@ TEST(SceneParse, PolygonRegion) {
   EXPECT_EQ(s.fluid[0].shape, seep::Region::Shape::polygon);
   using Point = std::array<double, 2>;
   EXPECT_EQ(s.fluid[0].vertices, (std::vector<Point>{{0.0, 0.0}, {0.5, 0.0}, {0.0, 0.3}}));
+}
+
+TEST(SceneParse, PorousRegions) {
+  const seep::Scene s = seep::parse_scene(kScene2D + kPorous2D, kFile);
+  ASSERT_EQ(s.porous.size(), 4u);
+  using Point = std::array<double, 2>;
+
+  // Defaults: shape "box", drag_law "irmay" with its constants, as PorousRegion's initialisers.
+  const seep::PorousRegion d;
+  const seep::PorousRegion& box = s.porous[0];
+  EXPECT_EQ(box.region.shape, seep::Region::Shape::box);
+  EXPECT_EQ(box.region.lo, (std::vector<double>{0.1, 0.0}));
+  EXPECT_EQ(box.region.hi, (std::vector<double>{0.3, 0.1}));
+  EXPECT_EQ(box.porosity, 0.4);
+  EXPECT_EQ(box.d50, 0.02);
+  EXPECT_EQ(box.drag_law, "irmay");
+  EXPECT_EQ(box.drag_law, d.drag_law);
+  EXPECT_EQ(box.alpha_c, 100.0);
+  EXPECT_EQ(box.beta_c, 1.1);
+  EXPECT_EQ(box.alpha_c, d.alpha_c);
+  EXPECT_EQ(box.beta_c, d.beta_c);
+
+  const seep::PorousRegion& mound = s.porous[1];
+  EXPECT_EQ(mound.region.shape, seep::Region::Shape::polygon);
+  EXPECT_EQ(mound.region.vertices,
+            (std::vector<Point>{{0.3, 0.0}, {0.6, 0.0}, {0.5, 0.1}, {0.4, 0.1}}));
+  EXPECT_EQ(mound.porosity, 0.45);
+  EXPECT_EQ(mound.d50, 0.01);
+  EXPECT_EQ(mound.drag_law, "ergun");
+  EXPECT_EQ(mound.alpha_c, 150.0);
+  EXPECT_EQ(mound.beta_c, 1.75);
+
+  const seep::PorousRegion& custom = s.porous[2];
+  EXPECT_EQ(custom.porosity, 1.0); // 1 is allowed: open water
+  EXPECT_EQ(custom.d50, 0.005);
+  EXPECT_EQ(custom.drag_law, "custom");
+  EXPECT_EQ(custom.alpha_c, 200.0);
+  EXPECT_EQ(custom.beta_c, 0.0);
+
+  const seep::PorousRegion& dry = s.porous[3]; // above the water: a dry region is allowed
+  EXPECT_EQ(dry.drag_law, "van_gent");
+  EXPECT_EQ(dry.alpha_c, 1000.0);
+  EXPECT_EQ(dry.beta_c, 1.1);
+
+  // The new [physics] and [solver] keys.
+  const seep::Scene t = seep::parse_scene(kScene2D + kPorousBox +
+                                              "\n[physics]\nadded_mass_coefficient = 0\n"
+                                              "\n[solver]\nporosity_profile = \"smoothed\"\n"
+                                              "drag_treatment = \"explicit\"\n",
+                                          kFile);
+  EXPECT_EQ(t.added_mass_coefficient, 0.0);
+  EXPECT_EQ(t.porosity_profile, "smoothed");
+  EXPECT_EQ(t.drag_treatment, "explicit");
+}
+
+TEST(SceneParse, TouchingPorousRegionsAreAccepted) {
+  // Boxes sharing a face.
+  EXPECT_NO_THROW(
+      seep::parse_scene(kScene2D + kPorousBox +
+                            "[[porous]]\nlo = [0.3, 0.0]\nhi = [0.5, 0.1]\nporosity = 0.5\n"
+                            "d50 = 0.01\n",
+                        kFile));
+  // A box and a triangle sharing an edge along the lattice row y = 0.105, in either order.
+  const std::string box =
+      "[[porous]]\nlo = [0.1, 0.0]\nhi = [0.3, 0.105]\nporosity = 0.4\nd50 = 0.02\n";
+  const std::string triangle = "[[porous]]\nshape = \"polygon\"\n"
+                               "vertices = [[0.1, 0.105], [0.3, 0.105], [0.2, 0.2]]\n"
+                               "porosity = 0.5\nd50 = 0.01\n";
+  EXPECT_NO_THROW(seep::parse_scene(kScene2D + box + triangle, kFile));
+  EXPECT_NO_THROW(seep::parse_scene(kScene2D + triangle + box, kFile));
 }
 
 TEST(SceneParse, EmptyProbeListIsAccepted) {
@@ -543,6 +697,133 @@ TEST(SceneErrors, TooManyParticles) {
   EXPECT_NO_THROW(seep::parse_scene(kScene2D + "\n[output]\nmax_particles = 2200\n", kFile));
 }
 
+TEST(SceneErrors, PorosityOutOfRange) {
+  expect_error(kScene2D + replaced(kPorousBox, "porosity = 0.4", "porosity = 1.5"),
+               {"scenes/tank.toml: porous[0].porosity = 1.5: must be in (0, 1]"});
+  expect_error(kScene2D + replaced(kPorousBox, "porosity = 0.4", "porosity = 0"),
+               {"porous[0].porosity = 0: must be in (0, 1]"});
+  expect_error(kScene2D + replaced(kPorousBox, "porosity = 0.4", "porosity = -0.3"),
+               {"porous[0].porosity = -0.3: must be in (0, 1]"});
+  expect_error(kScene2D + replaced(kPorousBox, "porosity = 0.4\n", ""),
+               {"porous[0].porosity: missing required key (float, in (0, 1])"});
+}
+
+TEST(SceneErrors, D50NotPositive) {
+  expect_error(kScene2D + replaced(kPorousBox, "d50 = 0.02", "d50 = 0"),
+               {"porous[0].d50 = 0: must be > 0"});
+  expect_error(kScene2D + replaced(kPorousBox, "d50 = 0.02", "d50 = -0.01"),
+               {"porous[0].d50 = -0.01: must be > 0"});
+  expect_error(kScene2D + replaced(kPorousBox, "d50 = 0.02\n", ""),
+               {"porous[0].d50: missing required key"});
+}
+
+TEST(SceneErrors, DragLaw) {
+  expect_error(kScene2D + kPorousBox + "drag_law = \"darcy\"\n",
+               {"porous[0].drag_law = \"darcy\": must be one of \"irmay\", \"ergun\", "
+                "\"van_gent\", \"custom\""});
+  // A custom law needs both constants.
+  expect_error(kScene2D + kPorousBox + "drag_law = \"custom\"\nbeta_c = 1.1\n",
+               {"porous[0].alpha_c: missing required key when drag_law = \"custom\""});
+  expect_error(kScene2D + kPorousBox + "drag_law = \"custom\"\nalpha_c = 120\n",
+               {"porous[0].beta_c: missing required key when drag_law = \"custom\""});
+  expect_error(kScene2D + kPorousBox + "drag_law = \"custom\"\nalpha_c = -5\nbeta_c = 1\n",
+               {"porous[0].alpha_c = -5: must be >= 0"});
+  // A named law sets them, explicitly or by default.
+  expect_error(kScene2D + kPorousBox + "drag_law = \"ergun\"\nalpha_c = 120\n",
+               {"porous[0].alpha_c = 120: only allowed when drag_law = \"custom\""});
+  expect_error(kScene2D + kPorousBox + "beta_c = 2.5\n",
+               {"porous[0].beta_c = 2.5: only allowed when drag_law = \"custom\""});
+}
+
+TEST(SceneErrors, UnknownKeyInPorous) {
+  expect_error(kScene2D + kPorousBox + "d_50 = 0.01\n",
+               {"porous[0].d_50: unknown key (allowed in [[porous]]: shape, lo, hi, vertices, "
+                "porosity, d50, drag_law, alpha_c, beta_c)"});
+}
+
+TEST(SceneErrors, OverlappingPorousRegions) {
+  // Boxes, compared exactly.
+  expect_error(kScene2D + kPorousBox +
+                   "[[porous]]\nlo = [0.25, 0.05]\nhi = [0.5, 0.2]\nporosity = 0.5\nd50 = 0.01\n",
+               {"porous[1]: overlaps porous[0]", "porous[1].lo = [0.25, 0.05]",
+                "porous[1].hi = [0.5, 0.2]", "porous[0].lo = [0.1, 0.0]",
+                "porous[0].hi = [0.3, 0.1]", "must not overlap"});
+  // A polygon against a box, by lattice points; also a polygon inside a polygon.
+  expect_error(kScene2D + kPorousBox +
+                   "[[porous]]\nshape = \"polygon\"\nvertices = [[0.2, 0.05], [0.4, 0.05], "
+                   "[0.3, 0.2]]\nporosity = 0.5\nd50 = 0.01\n",
+               {"porous[1]: overlaps porous[0]",
+                "porous[1].vertices = [[0.2, 0.05], [0.4, 0.05], [0.3, 0.2]]",
+                "porous[0].lo = [0.1, 0.0]"});
+  const std::string big = "[[porous]]\nshape = \"polygon\"\nvertices = [[0.0, 0.0], [0.6, 0.0], "
+                          "[0.3, 0.3]]\nporosity = 0.5\nd50 = 0.01\n";
+  const std::string small = "[[porous]]\nshape = \"polygon\"\nvertices = [[0.28, 0.1], [0.32, "
+                            "0.1], [0.3, 0.15]]\nporosity = 0.4\nd50 = 0.02\n";
+  expect_error(kScene2D + big + small,
+               {"porous[1]: overlaps porous[0]", "[[0.28, 0.1], [0.32, 0.1], [0.3, 0.15]]"});
+  expect_error(kScene2D + small + big, {"porous[1]: overlaps porous[0]"});
+  // 3D boxes.
+  expect_error(kScene3D + "[[porous]]\nlo = [0.5, 0.0, 0.1]\nhi = [0.9, 0.5, 0.3]\nporosity = 0.5\n"
+                          "d50 = 0.01\n",
+               {"porous[1]: overlaps porous[0]", "porous[1].lo = [0.5, 0.0, 0.1]"});
+}
+
+TEST(SceneErrors, PorousPolygonIn3D) {
+  expect_error(kScene3D + "[[porous]]\nshape = \"polygon\"\n"
+                          "vertices = [[0.6, 0.0], [0.9, 0.0], [0.8, 0.1]]\n"
+                          "porosity = 0.5\nd50 = 0.01\n",
+               {"porous[1].shape = \"polygon\"", "2D only (scene.dimension = 3)"});
+}
+
+TEST(SceneErrors, PorousRegionOutsideDomain) {
+  expect_error(kScene2D + replaced(kPorousBox, "hi = [0.3, 0.1]", "hi = [1.5, 0.1]"),
+               {"porous[0].hi = [1.5, 0.1]", "must lie inside the domain"});
+  expect_error(kScene2D + replaced(kPorousBox, "lo = [0.1, 0.0]", "lo = [0.1, -0.2]"),
+               {"porous[0].lo = [0.1, -0.2]", "must lie inside the domain"});
+  expect_error(kScene2D + "[[porous]]\nshape = \"polygon\"\n"
+                          "vertices = [[0.6, 0.0], [1.2, 0.0], [0.8, 0.1]]\n"
+                          "porosity = 0.5\nd50 = 0.01\n",
+               {"porous[0].vertices = [[0.6, 0.0], [1.2, 0.0], [0.8, 0.1]]",
+                "vertex 1 must lie inside the domain"});
+  // The other region checks of [[fluid]] apply too.
+  expect_error(kScene2D + replaced(kPorousBox, "hi = [0.3, 0.1]", "hi = [0.1, 0.1]"),
+               {"porous[0].hi = [0.1, 0.1]", "must be greater than lo"});
+  expect_error(kScene2D + replaced(kPorousBox, "hi = [0.3, 0.1]", "hi = [0.3, 0.004]"),
+               {"porous[0]: empty region", "hi = [0.3, 0.004]"});
+  expect_error(kScene2D + replaced(kPorousBox, "lo = [0.1, 0.0]\nhi = [0.3, 0.1]",
+                                   "shape = \"polygon\"\nvertices = [[0.1, 0.0], [0.2, 0.0], "
+                                   "[0.3, 0.0]]"),
+               {"porous[0].vertices = [[0.1, 0.0], [0.2, 0.0], [0.3, 0.0]]", "non-zero area"});
+}
+
+TEST(SceneErrors, PorousSolverAndPhysicsKeys) {
+  expect_error(kScene2D + "\n[physics]\nadded_mass_coefficient = 11\n",
+               {"physics.added_mass_coefficient = 11: must be in [0, 10]"});
+  expect_error(kScene2D + "\n[physics]\nadded_mass_coefficient = -0.1\n",
+               {"physics.added_mass_coefficient = -0.1: must be in [0, 10]"});
+  expect_error(kScene2D + "\n[solver]\nporosity_profile = \"linear\"\n",
+               {"solver.porosity_profile = \"linear\": must be \"sharp\" or \"smoothed\""});
+  expect_error(kScene2D + "\n[solver]\ndrag_treatment = \"semi\"\n",
+               {"solver.drag_treatment = \"semi\": must be \"implicit\" or \"explicit\""});
+}
+
+TEST(SceneErrors, TooManyParticlesCountsPorousWaterAtPorosity) {
+  // Porous boxes take (1 - eps) of their overlap with the fluid off the 1500 fluid points:
+  // 0.5 * 25 x 30 and 0.5 * 10 x 10 (only [0.4, 0.5] x [0, 0.1] of the second is wet).
+  const std::string boxes =
+      "[[porous]]\nlo = [0.0, 0.0]\nhi = [0.25, 0.3]\nporosity = 0.5\nd50 = 0.01\n"
+      "[[porous]]\nlo = [0.4, 0.0]\nhi = [0.7, 0.1]\nporosity = 0.5\nd50 = 0.01\n";
+  expect_error(kScene2D + boxes + "\n[output]\nmax_particles = 1000\n",
+               {"output.max_particles = 1000: scene needs about 1729 particles (fluid 1075, "
+                "walls 654)"});
+  // A polygon by lattice counting: the triangle holds 755 lattice points, all wet.
+  const std::string triangle = "[[porous]]\nshape = \"polygon\"\n"
+                               "vertices = [[0.0, 0.0], [0.5, 0.0], [0.0, 0.3]]\n"
+                               "porosity = 0.6\nd50 = 0.01\n";
+  expect_error(kScene2D + triangle + "\n[output]\nmax_particles = 1000\n",
+               {"scene needs about 1852 particles (fluid 1198, walls 654)"});
+}
+
 TEST(SceneErrors, MissingFile) {
   const std::string path = "/nonexistent-seep-dir/tank.toml";
   try {
@@ -579,6 +860,17 @@ TEST(SceneOverrides, ChangeValuesAndAppearInText) {
 
   // The text is a complete record: it parses back to the same scene.
   expect_same_scene(seep::parse_scene(s.text, path), s);
+}
+
+TEST(SceneOverrides, PorousSceneRoundTrips) {
+  const std::string path = write_temp_scene("porous.toml", kScene2D + kPorous2D);
+  const seep::Scene s = seep::load_scene(path, {"solver.drag_treatment=explicit"});
+  EXPECT_EQ(s.drag_treatment, "explicit");
+  ASSERT_EQ(s.porous.size(), 4u);
+  expect_contains(s.text, {"[[porous]]\nshape = \"polygon\"\n", "alpha_c = 200\n"});
+  expect_same_scene(seep::parse_scene(s.text, path), s);
+  expect_message(error_of_overrides(path, {"porous[0].porosity=0.5"}),
+                 {"--set porous[0].porosity", "entries of [[porous]] cannot be overridden"});
 }
 
 TEST(SceneOverrides, BareStringsForStringKeys) {
@@ -637,6 +929,26 @@ TEST(SceneSchema, AllowedTextFollowsRanges) {
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("ppe", "backend")),
             "one of \"cholmod\", \"cg_jacobi\", \"cg_ichol\"");
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("output", "head_datum")), "");
+  EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("porous", "porosity")), "in (0, 1]");
+  EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("porous", "alpha_c")), ">= 0");
+}
+
+// The drag_law choices are the named laws and "custom"; the constants are the documented ones.
+TEST(SceneSchema, DragLawsMatchChoices) {
+  std::vector<std::string_view> names;
+  for (const seep::NamedDragLaw& law : seep::named_drag_laws())
+    names.push_back(law.name);
+  names.push_back("custom");
+  EXPECT_EQ(seep::find_schema_key("porous", "drag_law")->choices, names);
+  const std::map<std::string_view, std::pair<double, double>> documented = {
+      {"irmay", {100.0, 1.1}}, {"ergun", {150.0, 1.75}}, {"van_gent", {1000.0, 1.1}}};
+  for (const auto& [name, constants] : documented) {
+    const seep::NamedDragLaw* law = seep::find_drag_law(name);
+    ASSERT_NE(law, nullptr) << name;
+    EXPECT_EQ(law->alpha_c, constants.first) << name;
+    EXPECT_EQ(law->beta_c, constants.second) << name;
+  }
+  EXPECT_EQ(seep::find_drag_law("custom"), nullptr);
 }
 
 // Writing every default explicitly must give the scene that leaving them out gives: the defaults
@@ -668,7 +980,16 @@ TEST(SceneSchema, WrittenDefaultsEqualOmittedDefaults) {
       }
     }
     const std::string fluid = "[[fluid]]\nlo = " + zero + "\nhi = " + one + "\n";
-    expect_same_scene(seep::parse_scene(written + fluid), seep::parse_scene(omitted + fluid));
+    // Array entries too: one [[porous]] entry with its defaults written out or left out.
+    const std::string porous =
+        "[[porous]]\nlo = " + zero + "\nhi = " + one + "\nporosity = 0.5\nd50 = 0.01\n";
+    std::string porous_defaults;
+    for (const seep::SchemaKey* key : seep::schema_keys("porous"))
+      if (key->presence == seep::Presence::defaulted)
+        porous_defaults +=
+            std::string(key->name()) + " = " + std::string(key->default_value) + "\n";
+    expect_same_scene(seep::parse_scene(written + fluid + porous + porous_defaults),
+                      seep::parse_scene(omitted + fluid + porous));
   }
 }
 
@@ -676,7 +997,10 @@ TEST(SceneDocs, ExampleSceneParses) {
   const seep::Scene s = seep::parse_scene(std::string(seep::scene_example_toml()), "example");
   EXPECT_EQ(s.name, "dam_break");
   ASSERT_EQ(s.fluid.size(), 2u);
-  EXPECT_EQ(s.fluid[1].shape, seep::Region::Shape::polygon);
+  ASSERT_EQ(s.porous.size(), 1u);
+  EXPECT_EQ(s.porous[0].region.shape, seep::Region::Shape::polygon);
+  EXPECT_EQ(s.porous[0].porosity, 0.45);
+  EXPECT_EQ(s.porous[0].d50, 0.01);
   EXPECT_EQ(s.probes.size(), 1u);
 }
 

@@ -16,18 +16,11 @@
 
 namespace seep {
 
-/// Drag-law constants of a = alpha_c nu (1-eps)^2/(eps^3 D50^2), b = beta_c (1-eps)/(eps^3 D50).
+/// Drag-law constants of a = alpha_c nu (1-eps)^2/(eps^3 D50^2), b = beta_c (1-eps)/(eps^3 D50);
+/// the named laws' values live with the scene schema (find_drag_law).
 struct DragLaw {
   double alpha_c = 100.0;
   double beta_c = 1.1;
-
-  /// The named laws: irmay (Irmay 1958, the paper's via Akbari), ergun, van_gent.
-  static DragLaw named(const std::string& name) {
-    if (name == "irmay") return {100.0, 1.1};
-    if (name == "ergun") return {150.0, 1.75};
-    if (name == "van_gent") return {1000.0, 1.1};
-    throw std::invalid_argument("unknown drag law '" + name + "'");
-  }
 };
 
 /// Local coefficients of the unified equation at porosity eps.

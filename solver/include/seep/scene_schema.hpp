@@ -60,6 +60,18 @@ struct SchemaSection {
   std::string_view description; // one or two sentences
 };
 
+/// Constants of a named porous drag law (porous[].drag_law other than "custom"):
+/// a = alpha_c nu (1-eps)^2/(eps^3 D50^2), b = beta_c (1-eps)/(eps^3 D50).
+struct NamedDragLaw {
+  std::string_view name; // "irmay"
+  double alpha_c = 0.0;
+  double beta_c = 0.0;
+};
+
+/// irmay, ergun, van_gent; nullptr for "custom" or an unknown name.
+const NamedDragLaw* find_drag_law(std::string_view name);
+const std::vector<NamedDragLaw>& named_drag_laws();
+
 /// Sections in file order; validation and docs follow this order.
 const std::vector<SchemaSection>& scene_sections();
 
