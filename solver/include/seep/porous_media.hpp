@@ -92,6 +92,11 @@ public:
     for (auto& s : stencil)
       s.second /= wsum;
 
+    // The density target is the porosity the particle lattice represents.
+    std::vector<double> lattice_porosity;
+    for (const auto& r : regions_)
+      lattice_porosity.push_back(pore_lattice<Dim>(scene, r).porosity(scene.dx));
+
 #pragma omp parallel for schedule(dynamic, 64)
     for (long node = 0; node < total; ++node) {
       const Vec<Dim> x = node_position(node);
@@ -100,8 +105,12 @@ public:
       for (const auto& [r, w] : stencil) {
         Vec<Dim> y = x + r;
         box_.wrap(y);
+        // Beyond the domain (walls) the porosity continues that at the domain's edge: the
+        // wall lattice stands in for water at the local pore-water density.
+        for (int d = 0; d < Dim; ++d)
+          if (!box_.periodic[d]) y[d] = std::clamp(y[d], box_.lo[d], box_.hi[d]);
         const int reg = region_at(y);
-        sum += w * (reg >= 0 ? regions_[reg].porosity : 1.0);
+        sum += w * (reg >= 0 ? lattice_porosity[reg] : 1.0);
         if (reg >= 0) weight[reg] += w;
       }
       table_[node] = sum;

@@ -66,6 +66,42 @@ template <int Dim> PeriodicBox<Dim> periodic_box(const Scene& s) {
   return box;
 }
 
+/// The lattice of pore water in a porous region: first point lo + step/2, n points per
+/// direction. The spacing is dx eps^(-1/dim), fitted to the region's bounding box so that
+/// particles meet the region's faces (and close on themselves across periodic directions).
+template <int Dim> struct PoreLattice {
+  Vec<Dim> lo;
+  Vec<Dim> step;
+  std::array<long, Dim> n;
+  /// The porosity the lattice really represents, dx^dim / prod(step): the target of the
+  /// density-invariance term (eps up to the fitting, an O(dx) difference).
+  double porosity(double dx) const {
+    double cell = 1.0;
+    for (int d = 0; d < Dim; ++d) cell *= step[d] / dx;
+    return 1.0 / cell;
+  }
+};
+
+template <int Dim> PoreLattice<Dim> pore_lattice(const Scene& s, const PorousRegion& pr) {
+  Vec<Dim> lo, hi;
+  if (pr.region.shape == Region::Shape::box) {
+    for (int d = 0; d < Dim; ++d) lo[d] = pr.region.lo[d], hi[d] = pr.region.hi[d];
+  } else {
+    lo.setConstant(1e300);
+    hi.setConstant(-1e300);
+    for (const auto& v : pr.region.vertices)
+      for (int d = 0; d < Dim; ++d) lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
+  }
+  PoreLattice<Dim> lattice;
+  lattice.lo = lo;
+  const double target = s.dx * std::pow(pr.porosity, -1.0 / Dim);
+  for (int d = 0; d < Dim; ++d) {
+    lattice.n[d] = std::max(1L, std::lround((hi[d] - lo[d]) / target));
+    lattice.step[d] = (hi[d] - lo[d]) / lattice.n[d];
+  }
+  return lattice;
+}
+
 /// Fills the store: fluid first (pore water, then open water), then boundary particles. Every
 /// particle gets mass m = rho/n_0.
 template <int Dim> ParticleStore<Dim> build_particles(const Scene& s, double n0) {
@@ -100,35 +136,27 @@ template <int Dim> ParticleStore<Dim> build_particles(const Scene& s, double n0)
       if (region_contains<Dim>(r, x)) return true;
     return false;
   };
+  // Open-water lattice points on a porous region's boundary stay: the pore-water lattice
+  // inside starts half a spacing in, so the two lattices meet without a gap.
   auto in_any_porous = [&](const Vec<Dim>& x) {
-    for (const auto& r : s.porous)
-      if (region_contains<Dim>(r.region, x)) return true;
+    for (const auto& r : s.porous) {
+      if (r.region.shape != Region::Shape::box) {
+        if (region_contains<Dim>(r.region, x)) return true;
+        continue;
+      }
+      bool inside = true;
+      for (int d = 0; d < Dim; ++d)
+        inside = inside && x[d] > r.region.lo[d] + 0.25 * dx && x[d] < r.region.hi[d] - 0.25 * dx;
+      if (inside) return true;
+    }
     return false;
   };
 
   ParticleStore<Dim> fluid, boundary;
-  // Pore water: the same particle mass at eps times the number density, i.e. a lattice of
-  // spacing dx eps^(-1/dim) (docs/method.md, "Porous regions"), fitted to the region's extent
-  // so that a box (or a periodic direction) holds a whole number of spacings.
+  // Pore water: the same particle mass at eps times the number density (docs/method.md,
+  // "Porous regions").
   for (const auto& pr : s.porous) {
-    Vec<Dim> lo, hi;
-    if (pr.region.shape == Region::Shape::box) {
-      for (int d = 0; d < Dim; ++d)
-        lo[d] = pr.region.lo[d], hi[d] = pr.region.hi[d];
-    } else {
-      lo.setConstant(1e300);
-      hi.setConstant(-1e300);
-      for (const auto& v : pr.region.vertices)
-        for (int d = 0; d < Dim; ++d)
-          lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
-    }
-    const double target = dx * std::pow(pr.porosity, -1.0 / Dim);
-    std::array<long, Dim> n;
-    Vec<Dim> step;
-    for (int d = 0; d < Dim; ++d) {
-      n[d] = std::max(1L, std::lround((hi[d] - lo[d]) / target));
-      step[d] = (hi[d] - lo[d]) / n[d];
-    }
+    const auto [lo, step, n] = pore_lattice<Dim>(s, pr);
     std::array<long, Dim> k{};
     while (true) {
       Vec<Dim> x;

@@ -85,14 +85,18 @@ public:
     }
     auto t1 = clock::now();
     pairs_.compute(list_, p.position, search_.box(), kernel_, h_);
-    // n_i = W(0) + sum over water of W_ij + eps_W,i * sum over boundary of W_ij: the wall lattice
-    // stands in for missing water at the local pore-water density eps_W n_0.
+    // n_i = W(0) + sum over water of W_ij + eps_W,i * sum over boundary of W(r_ij, h_i): the
+    // wall lattice (density n_0) stands in for missing water at the pore-water density eps_W n_0.
     n_.resize(n);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      double water = h_.empty() ? kernel_.value(0.0) : kernel_.value(0.0, h_[i]), wall = 0.0;
-      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
-        (p.type[list_.index[k]] == ParticleType::fluid ? water : wall) += pairs_.w[k];
+      const double hi = h_.empty() ? kernel_.h() : h_[i];
+      double water = kernel_.value(0.0, hi), wall = 0.0;
+      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
+        if (p.type[list_.index[k]] == ParticleType::fluid) water += pairs_.w[k];
+        // The wall stands in for water at i's own resolution: kernel at h_i, not h_ij.
+        else wall += kernel_.value(pairs_.distance[k], hi);
+      }
       n_[i] = water + eps_w_[i] * wall;
     }
     volume_.resize(n);
@@ -162,7 +166,7 @@ public:
     timings_.ppe_assembly += seconds(t1, t2);
     Eigen::VectorXd x(unknown_particle_.size());
     for (std::size_t u = 0; u < unknown_particle_.size(); ++u)
-      x[u] = p.pressure[unknown_particle_[u]]; // warm start
+      x[u] = p.pressure[unknown_particle_[u]] - hydro_[unknown_particle_[u]]; // warm start
     if (x.size() > 0) {
       const auto r = solver_->solve(A_, b_, x);
       report.ppe_iterations = r.iterations;
@@ -172,7 +176,7 @@ public:
     timings_.ppe_solve += seconds(t2, t3);
     std::fill(p.pressure.begin(), p.pressure.end(), 0.0);
     for (std::size_t u = 0; u < unknown_particle_.size(); ++u)
-      p.pressure[unknown_particle_[u]] = x[u];
+      p.pressure[unknown_particle_[u]] = x[u] + hydro_[unknown_particle_[u]];
 
     // 3. Corrector and 4. move.
     if (s_.corrected_gradient) correction_ = gradient_correction(list_, pairs_, volume_);
@@ -239,12 +243,13 @@ private:
   // c_ij = V_ij k_ij w_ij (w_ij the Morris weight) are symmetric: V_ij the mean target volume
   // 1/(eps_W n_0) of the pair (1/n_0 for wall pairs), k_ij the harmonic mean (k of the water
   // particle for wall pairs). In open water c_ij = w_ij / n_0.
-  //   fluid i:    sum_j c_ij (P_i - P_j)
-  //                 = -[rho/dt div v*_i + alpha (eps_W,i rho - <rho_bar_i>)/dt^2]
-  //               over fluid and boundary neighbors j (surface neighbors: P_j = 0);
-  //   boundary i: sum_j c_ij (P_i - P_j) = rho/dt sum_j V_ij w_ij (v*_j - v_i) . r_ij over fluid
-  //               neighbors j: the projection's Neumann condition k dP/dn = rho/dt (v* - v_w).n
-  //               (rho g.n in still water), which extrapolates pressure into the wall.
+  //   fluid i:    sum_j c_ij (P'_i - P'_j)
+  //                 = -[rho/dt div v*'_i + alpha (eps_W,i rho - <rho_bar_i>)/dt^2]
+  //               over fluid and boundary neighbors j (surface neighbors: P'_j known);
+  //   boundary i: sum_j c_ij (P'_i - P'_j) = rho/dt sum_j V_ij w_ij (v*'_j - v_i) . r_ij over
+  //               fluid neighbors j: the projection's Neumann condition
+  //               k dP/dn = rho/dt (v* - v_w).n (rho g.n in still water), which extrapolates
+  //               pressure into the wall.
   // No boundary-boundary couplings, so A is a weighted graph Laplacian plus Dirichlet terms:
   // symmetric positive definite whenever each connected part touches the free surface.
   void assemble_ppe(const ParticleStore<Dim>& p, double dt, StepReport& report) {
@@ -268,8 +273,22 @@ private:
     const auto nu = static_cast<int>(unknown_particle_.size());
     report.ppe_unknowns = nu;
 
+    // The PPE is solved for P' = P - rho g_s . x, g_s the gravity along non-periodic
+    // directions, with the source from v*' = v* - dt k g_s: the same corrector, but gravity
+    // enters as the Dirichlet value P' = -rho g_s . x at the surface instead of as div(k g)
+    // in the source, whose discretisation differs from that of div(k grad P) where k jumps
+    // (porosity), which drove spurious flow at a mound's face in still water.
+    Vec<Dim> g_s = s_.gravity;
+    for (int d = 0; d < Dim; ++d)
+      if (search_.box().periodic[d]) g_s[d] = 0.0;
+    hydro_.resize(n);
+    vdyn_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      hydro_[i] = s_.rho0 * g_s.dot(p.position[i]);
+      vdyn_[i] = is_fluid(i) ? Vec<Dim>(vstar_[i] - dt * k_[i] * g_s) : vstar_[i];
+    }
     const double v0 = 1.0 / s_.n0;
-    const std::span<const Vec<Dim>> vstar(vstar_);
+    const std::span<const Vec<Dim>> vstar(vdyn_);
     auto pair_weight = [&](std::int64_t i, std::int64_t j, double w, double& volume) {
       if (!is_fluid(i) || !is_fluid(j)) {
         volume = v0;
@@ -284,7 +303,7 @@ private:
     for (int u = 0; u < nu; ++u) {
       const std::int64_t i = unknown_particle_[u];
       const bool fluid_row = is_fluid(i);
-      double diag = 0.0, rhs = 0.0;
+      double diag = 0.0, rhs = 0.0, known = 0.0;
       auto& row = local[u];
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
@@ -296,6 +315,7 @@ private:
           rhs += s_.rho0 / dt * volume * morris * (vstar[j] - p.velocity[i]).dot(pairs_.r[k]);
         diag += w;
         if (unknown_of_[j] >= 0) row.emplace_back(u, unknown_of_[j], -w);
+        else if (is_fluid(j)) known -= w * hydro_[j]; // surface: P = 0, so P' = -rho g_s . x
       }
       if (fluid_row) {
         // Divergence over water neighbors only: the wall's flux condition is the boundary
@@ -308,7 +328,7 @@ private:
         rhs = -(s_.rho0 / dt * div + s_.alpha * (eps_w_[i] * s_.rho0 - p.density[i]) / (dt * dt));
       }
       row.emplace_back(u, u, diag);
-      b_[u] = rhs;
+      b_[u] = rhs + known;
     }
     std::vector<Eigen::Triplet<double>> triplets;
     std::size_t total = 0;
@@ -370,7 +390,8 @@ private:
   std::vector<double> n_, volume_, k_, eps_w_, h_;
   std::vector<PorousCoefficients> coef_;
   std::vector<std::uint8_t> surface_;
-  std::vector<Vec<Dim>> vstar_;
+  std::vector<Vec<Dim>> vstar_, vdyn_;
+  std::vector<double> hydro_;
   std::vector<Mat<Dim>> correction_;
   std::vector<int> unknown_of_;
   std::vector<std::int32_t> unknown_particle_;

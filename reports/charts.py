@@ -1,0 +1,250 @@
+"""The report's charts, drawn with matplotlib (Agg) and returned as PNG bytes.
+
+accuracy_vs_cost, convergence, stability_map, gauge_plot, history_trends.
+"""
+import io
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib import ticker  # noqa: E402
+from matplotlib.colors import ListedColormap  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+
+import stability  # noqa: E402
+from variants import group_label  # noqa: E402
+
+# Okabe-Ito: readable for colour-blind readers and in print.
+PALETTE = ["#0072B2", "#E69F00", "#009E73", "#D55E00", "#CC79A7", "#56B4E9", "#000000",
+           "#F0E442"]
+MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*"]
+STYLE = {
+    "font.size": 10, "axes.titlesize": 11, "axes.labelsize": 10, "legend.fontsize": 9,
+    "axes.spines.top": False, "axes.spines.right": False, "axes.grid": True,
+    "grid.alpha": 0.35, "grid.linewidth": 0.6, "axes.axisbelow": True,
+    "figure.dpi": 110, "savefig.dpi": 110, "font.family": "DejaVu Sans",
+}
+
+
+def _png(fig):
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", bbox_inches="tight", facecolor="white")
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def _style(i):
+    return {"color": PALETTE[i % len(PALETTE)], "marker": MARKERS[i % len(MARKERS)]}
+
+
+def metric_axis_label(metric):
+    """Error metrics named *_rel are relative (dimensionless)."""
+    return f"{metric} [–]" if "_rel" in metric or "order" in metric else metric
+
+
+def _legend_below(fig, handles, labels):
+    """The legend under the whole figure, clear of the axis labels."""
+    if not handles:
+        return
+    fig.tight_layout()
+    fig.legend(handles, labels, loc="upper center", ncol=min(len(labels), 3), frameon=False,
+               bbox_to_anchor=(0.5, 0.0))
+
+
+def _plain(x, _pos=None):
+    """1, 20, 500, 2000 ... for axes in seconds or counts."""
+    return f"{x:,.0f}".replace(",", "\u2009") if x >= 1 else f"{x:g}"
+
+
+def _sci(x, _pos=None):
+    """2×10⁻⁵ (mathtext); 10⁻⁵ for a power of ten."""
+    if x <= 0 or not math.isfinite(x):
+        return ""
+    e = math.floor(math.log10(x) + 1e-9)
+    m = x / 10 ** e
+    if abs(m - round(m)) < 1e-6:
+        m = round(m)
+    if m == 1:
+        return f"$10^{{{e}}}$"
+    return f"${m:g}\\times10^{{{e}}}$"
+
+
+def log_axis(ax, which, data, plain=False):
+    """A log axis that shows at least two labelled ticks: 1-2-5 steps when the data span
+    less than three decades. plain: numbers (seconds, counts) instead of 2×10^k."""
+    axis = ax.xaxis if which == "x" else ax.yaxis
+    (ax.set_xscale if which == "x" else ax.set_yscale)("log")
+    vals = [v for v in data if v is not None and v > 0 and math.isfinite(v)]
+    span = math.log10(max(vals) / min(vals)) if vals else 99
+    subs = (1.0, 2.0, 5.0) if span < 1.6 else (1.0, 3.0) if span < 3 else None
+    if subs:
+        axis.set_major_locator(ticker.LogLocator(base=10, subs=subs))
+        axis.set_minor_locator(ticker.LogLocator(base=10, subs=tuple(range(1, 10))))
+        axis.set_minor_formatter(ticker.NullFormatter())
+    axis.set_major_formatter(ticker.FuncFormatter(_plain if plain else _sci))
+
+
+def accuracy_vs_cost(case, metric, groups):
+    """groups: {group: DataFrame(resolution, wall_s, n_particles, value)}, coarse to fine.
+    Two log-log panels: error against wall time and against particle count."""
+    with plt.rc_context(STYLE):
+        fig, axes = plt.subplots(1, 2, figsize=(10, 3.9), sharey=True)
+        handles, labels = [], []
+        annotate = len(groups) <= 3
+        for i, (group, pts) in enumerate(groups.items()):
+            st = _style(i)
+            for ax, xcol in zip(axes, ("wall_s", "n_particles")):
+                (line,) = ax.plot(pts[xcol], pts["value"], lw=1.6, ms=6, **st)
+                if annotate:
+                    for x, y, lab in zip(pts[xcol], pts["value"], pts["resolution"]):
+                        ax.annotate(lab, (x, y), textcoords="offset points", xytext=(5, 5),
+                                    fontsize=8, color=st["color"])
+            handles.append(line)
+            labels.append(group_label(group))
+        ys = [v for p in groups.values() for v in p["value"]]
+        for ax, xcol in zip(axes, ("wall_s", "n_particles")):
+            log_axis(ax, "x", [v for p in groups.values() for v in p[xcol]], plain=True)
+            log_axis(ax, "y", ys)
+            ax.grid(True, which="minor", alpha=0.12)
+        axes[0].set_xlabel("wall time of the run [s]")
+        axes[1].set_xlabel("number of particles [–]")
+        axes[0].set_ylabel(metric_axis_label(metric))
+        axes[0].set_title("error against wall time")
+        axes[1].set_title("error against particle count")
+        fig.suptitle(f"{case}: {metric}", fontweight="bold")
+        _legend_below(fig, handles, labels)
+        return _png(fig)
+
+
+def convergence(case, group, series_list):
+    """Error against spacing for every error metric of one variant group, log-log, with
+    reference slopes 1 and 2 through the coarsest point of the first metric."""
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(6.8, 4.4))
+        spacing = series_list[0].spacing
+        for i, s in enumerate(series_list):
+            p = s.points
+            ax.plot(p["h"], p["value"], lw=1.6, ms=6,
+                    label=f"{s.metric} (fitted p = {s.fitted_order:.2f})", **_style(i))
+        p0 = series_list[0].points
+        # Reference slopes start half a step below the first metric's coarsest point so
+        # they do not hide a series of the same order.
+        h0, e0 = p0["h"].iloc[0], 0.5 * p0["value"].iloc[0]
+        hmin = min(s.points["h"].min() for s in series_list)
+        for order, ls in ((1, "--"), (2, ":")):
+            xs = [h0, hmin]
+            ax.plot(xs, [e0 * (x / h0) ** order for x in xs], color="0.35", ls=ls, lw=1.1,
+                    label=f"slope {order}")
+        hs = sorted({v for s in series_list for v in s.points["h"]})
+        log_axis(ax, "x", hs, plain=True)
+        if len(hs) <= 8:   # tick the spacings that were run
+            ax.set_xticks(hs, [_plain(h) for h in hs])
+            ax.xaxis.set_minor_formatter(ticker.NullFormatter())
+        log_axis(ax, "y", [v for s in series_list for v in s.points["value"]] + [e0])
+        ax.grid(True, which="minor", alpha=0.12)
+        ax.set_xlabel("particle spacing dx [m]" if spacing == "dx"
+                      else "relative spacing h (from the resolution key) [–]")
+        ax.set_ylabel("error [–]")
+        ax.set_title(f"{case}: {group_label(group)}", fontweight="bold")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1), frameon=False)
+        return _png(fig)
+
+
+def stability_map(m):
+    """A grid coloured stable / degraded / unstable / no result with a letter in each cell
+    (S, D, U, -) so the map reads without colour too."""
+    classes = [None, 0, 1, 2]
+    cmap = ListedColormap([stability.COLOURS[c] for c in classes])
+    index = {c: i for i, c in enumerate(classes)}
+    ys = m.y_values or [""]
+    grid = [[index[m.cells.get((x, y), (None, ""))[0]] for x in m.x_values] for y in ys]
+    with plt.rc_context({**STYLE, "axes.grid": False}):
+        w = min(11, 1.6 + 0.75 * len(m.x_values))
+        h = min(8, 1.4 + 0.55 * len(ys))
+        fig, ax = plt.subplots(figsize=(max(w, 4.8), max(h, 2.2)))
+        ax.imshow(grid, cmap=cmap, vmin=-0.5, vmax=len(classes) - 0.5, aspect="auto",
+                  origin="lower")
+        for j, y in enumerate(ys):
+            for i, x in enumerate(m.x_values):
+                cls = m.cells.get((x, y), (None, ""))[0]
+                ax.text(i, j, stability.LETTERS[cls], ha="center", va="center",
+                        fontsize=9, fontweight="bold",
+                        color="white" if cls in (0, 2) else "black")
+        ax.set_xticks(range(len(m.x_values)), m.x_values)
+        ax.set_yticks(range(len(ys)), ys)
+        ax.set_xlabel(m.x_key)
+        ax.set_ylabel(m.y_key or "")
+        ax.set_xticks([i - 0.5 for i in range(1, len(m.x_values))], minor=True)
+        ax.set_yticks([j - 0.5 for j in range(1, len(ys))], minor=True)
+        ax.grid(which="minor", color="white", lw=2)
+        ax.tick_params(which="minor", length=0)
+        for side in ("top", "right", "left", "bottom"):
+            ax.spines[side].set_visible(False)
+        title = f"{m.case}: stability" + (f" ({m.fixed})" if m.fixed else "")
+        ax.set_title(title, fontweight="bold")
+        handles = [Patch(color=stability.COLOURS[c],
+                         label=f"{stability.LETTERS[c]} {stability.CLASSES[c]}")
+                   for c in (0, 1, 2, None)]
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1),
+                  frameon=False)
+        return _png(fig)
+
+
+def gauge_plot(gs):
+    """Simulated values per variant against the reference with its uncertainty band."""
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(9, 4.2))
+        profile = gs.has_profile()
+        pos = {g: (gs.x[g] if profile else i) for i, g in enumerate(gs.gauges)}
+        ref = [(pos[g], gs.ref[g], gs.gci.get(g)) for g in gs.gauges
+               if gs.ref.get(g) is not None]
+        if ref:
+            xs, ys, band = zip(*ref)
+            err = [abs(y) * b if b is not None else 0 for y, b in zip(ys, band)]
+            ax.errorbar(xs, ys, yerr=err, fmt="s", color="black", mfc="white", mew=1.5,
+                        ms=9, capsize=5, lw=1.3, zorder=3,
+                        label="reference ± uncertainty" if any(err) else "reference")
+        markers = ["o", "^", "D", "v", "P", "X", "*"]
+        for i, (variant, vals) in enumerate(gs.sim.items()):
+            pts = [(pos[g], vals[g]) for g in gs.gauges if vals.get(g) is not None]
+            if pts:
+                xs, ys = zip(*pts)
+                ax.plot(xs, ys, lw=1.4 if profile else 0, ms=6, label=variant or "(default)",
+                        color=PALETTE[i % len(PALETTE)], marker=markers[i % len(markers)],
+                        zorder=4)
+        unit = f" [{gs.unit}]" if gs.unit else ""
+        ax.set_ylabel(f"{gs.quantity}{unit}")
+        if profile:
+            ax.set_xlabel("position x [m]")
+        else:
+            ax.set_xticks(range(len(gs.gauges)), gs.gauges)
+            ax.set_xlabel("gauge")
+            ax.set_xlim(-0.5, len(gs.gauges) - 0.5)
+        ax.set_title(f"{gs.case}: {gs.quantity} at the gauges", fontweight="bold")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), frameon=False)
+        return _png(fig)
+
+
+def history_trends(title, runs, series, ylabel, log=True, limit=None, plain=False):
+    """runs: x labels in time order; series: {label: [value or None per run]}."""
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(10, 4))
+        x = list(range(len(runs)))
+        for i, (label, vals) in enumerate(series.items()):
+            pts = [(xi, v) for xi, v in zip(x, vals) if v is not None and v > 0 or
+                   (not log and v is not None)]
+            if pts:
+                xs, ys = zip(*pts)
+                ax.plot(xs, ys, lw=1.5, ms=5, label=label, **_style(i))
+        if limit is not None:
+            ax.axhline(limit, color="#cf222e", lw=1.2, ls="--", label="tolerance")
+        if log:
+            log_axis(ax, "y", [v for vals in series.values() for v in vals if v is not None]
+                     + ([limit] if limit else []), plain=plain)
+        ax.set_xticks(x, runs, rotation=30, ha="right", fontsize=8)
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontweight="bold")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), frameon=False)
+        return _png(fig)

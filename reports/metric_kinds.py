@@ -1,0 +1,52 @@
+"""What kind of figure a metric record holds, from its name (and tolerance).
+
+- order:      `observed_order*` - an order of convergence the case computed itself
+- stability:  `stability_class` - one point of a stability sweep (0 stable, 1 degraded,
+              2 unstable; the message names the rule that classified it)
+- gauge:      `gauge_<quantity>:<gauge>` - a simulated value at a gauge or profile point
+- reference:  `reference_<quantity>:<gauge>`, `reference_gci:<gauge>` - the reference value
+              at that point and its relative uncertainty
+- error:      judged with `<=` against a tolerance, or named like an error
+              (`err`, `L1`, `L2`, `Linf`, `_rel`, `_abs`); these get convergence tables and
+              accuracy-versus-cost charts
+- other:      anything else (e.g. cost figures such as particle_steps_per_s)
+"""
+import math
+import re
+
+ORDER_PREFIX = "observed_order"
+STABILITY = "stability_class"
+_ERROR_NAME = re.compile(r"(err|(^|_)L(1|2|inf)(_|$)|_rel(_|$)|_abs(_|$))", re.IGNORECASE)
+_COST_NAME = re.compile(r"(per_s$|^wall|^time_|_time$|^memory|^steps$|^iterations)")
+
+
+def kind(metric, tolerance=None, comparison="<="):
+    m = str(metric)
+    if m.startswith(ORDER_PREFIX):
+        return "order"
+    if m == STABILITY:
+        return "stability"
+    if m.startswith("gauge_") and ":" in m:
+        return "gauge"
+    if m.startswith("reference_") and ":" in m:
+        return "reference"
+    if _COST_NAME.search(m):
+        return "other"
+    judged = tolerance is not None and not (isinstance(tolerance, float) and math.isnan(tolerance))
+    if (judged and comparison == "<=") or _ERROR_NAME.search(m):
+        return "error"
+    return "other"
+
+
+def is_error(metric, tolerance=None, comparison="<="):
+    return kind(metric, tolerance, comparison) == "error"
+
+
+def error_metrics(df):
+    """The error metrics of a records frame, in order of first appearance. A metric counts
+    as an error when any of its records classifies it so."""
+    out = []
+    for m, t, c in zip(df["metric"], df["tolerance"], df["comparison"]):
+        if m not in out and is_error(m, t, c):
+            out.append(m)
+    return out

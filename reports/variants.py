@@ -1,0 +1,109 @@
+"""Variant strings: what differs between runs of a case, as comma-separated `key=value` pairs,
+e.g. `ppe=cg_jacobi,alpha=0.010,H/dx=25`. A bare token (no `=`, e.g. `order`) is kept as a
+key without value.
+
+parse_variant(text) -> [(key, value or None)], split_resolution(text) -> Resolution,
+format_variant(pairs) -> text, number(text) -> float or None.
+"""
+import math
+import re
+from dataclasses import dataclass
+
+# Keys that say how fine the run is; removing them from a variant leaves the variant group
+# (the series of runs that differ only in resolution).
+RESOLUTION_KEYS = ("H/dx", "nx", "dx", "grid")
+
+
+def parse_variant(text):
+    """'a=1,b=x,order' -> [('a', '1'), ('b', 'x'), ('order', None)]. Blank parts are dropped;
+    spaces around keys and values are stripped."""
+    pairs = []
+    for part in str(text or "").split(","):
+        part = part.strip()
+        if not part:
+            continue
+        key, sep, value = part.partition("=")
+        pairs.append((key.strip(), value.strip() if sep else None))
+    return pairs
+
+
+def format_variant(pairs):
+    return ",".join(k if v is None else f"{k}={v}" for k, v in pairs)
+
+
+def number(text):
+    """The value as a float when it reads as one (finite), else None."""
+    try:
+        x = float(text)
+    except (TypeError, ValueError):
+        return None
+    return x if math.isfinite(x) else None
+
+
+def _h_from_key(key, value):
+    """A length proportional to the particle spacing, from one resolution key, or None.
+    H/dx=N and nx=N give 1/N; dx=v gives v; grid=NxM(xK) gives (N*M*K)^(-1/dims)."""
+    if value is None:
+        return None
+    if key == "dx":
+        x = number(value)
+        return x if x and x > 0 else None
+    if key in ("H/dx", "nx"):
+        x = number(value)
+        return 1.0 / x if x and x > 0 else None
+    if key == "grid":
+        parts = [number(p) for p in re.split(r"[x×*]", value)]
+        if parts and all(p and p > 0 for p in parts):
+            return math.prod(parts) ** (-1.0 / len(parts))
+    return None
+
+
+@dataclass(frozen=True)
+class Resolution:
+    group: str    # the variant without its resolution keys ('' when nothing else is left)
+    label: str    # the resolution keys as written, e.g. 'H/dx=25' ('' when there are none)
+    h_key: float  # spacing from the keys (relative units), or None when they give none
+
+
+def split_resolution(text):
+    """Splits a variant into its group and its resolution part.
+
+    >>> split_resolution('ppe=cg_jacobi,alpha=0.010,H/dx=25')
+    Resolution(group='ppe=cg_jacobi,alpha=0.010', label='H/dx=25', h_key=0.04)
+    """
+    pairs = parse_variant(text)
+    res = [(k, v) for k, v in pairs if k in RESOLUTION_KEYS]
+    rest = [(k, v) for k, v in pairs if k not in RESOLUTION_KEYS]
+    h = None
+    for k, v in res:
+        h = _h_from_key(k, v)
+        if h is not None:
+            break
+    return Resolution(format_variant(rest), format_variant(res), h)
+
+
+def group_label(group):
+    """How a variant group is named in tables and legends."""
+    return group if group else "(default)"
+
+
+def varying_keys(variants):
+    """Keys, in order of first appearance, whose value differs between the given variants
+    (a key absent from some variants counts as differing)."""
+    seen, values = [], {}
+    parsed = [dict(parse_variant(v)) for v in variants]
+    for p in parsed:
+        for k in p:
+            if k not in values:
+                seen.append(k)
+                values[k] = set()
+    for p in parsed:
+        for k in seen:
+            values[k].add(p.get(k, "\0absent"))
+    return [k for k in seen if len(values[k]) > 1]
+
+
+def sort_key(value):
+    """Sorts numbers numerically before other text."""
+    x = number(value)
+    return (0, x, "") if x is not None else (1, 0.0, str(value))
