@@ -34,3 +34,4 @@ add_test(NAME unit.cli
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py
                  $<TARGET_FILE:seepsph> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(unit.cli PROPERTIES LABELS "unit;quick")
+add_subdirectory(porous)

@@ -116,7 +116,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
       s, kernel, periodic_box<Dim>(scene),
       make_ppe_solver(scene.ppe_backend, scene.ppe_tolerance, scene.ppe_max_iterations),
       PorosityField<Dim>(scene, kernel));
-  stepper_->update_geometry(particles_); // porosity, densities and flags of the initial state
+  stepper_->calibrate_density(particles_); // also sets the initial geometry
 }
 
 template <int Dim> Simulation<Dim>::~Simulation() = default;

@@ -142,7 +142,58 @@ public:
   }
 
   /// Kernel-averaged porosity eps_W(x).
-  double averaged(Vec<Dim> x) const {
+  double averaged(const Vec<Dim>& x) const {
+    return interpolate(table_, x);
+  }
+
+  /// Target of the density-invariance term and the free-surface test: eps_W(x) times the
+  /// calibration factor (1 unless calibrate() was called).
+  double density_target(const Vec<Dim>& x) const {
+    if (calibration_.empty()) return averaged(x);
+    return averaged(x) * interpolate(calibration_, x);
+  }
+
+  /// Calibrates the density target near porosity jumps to the initial particle arrangement:
+  /// where two particle lattices meet, their summation density is off eps_W n_0 by a few
+  /// percent, which the alpha term would otherwise turn into flow in still water. ratio[i] =
+  /// n_i / (eps_W,i n_0) of water particle i at t = 0 (use[i] false for the free surface and
+  /// its neighbours); each grid node within the support of a jump takes the Shepard mean (kernel
+  /// of h/2) of the ratios around it, clamped to [0.8, 1.25]; elsewhere the factor stays 1.
+  void calibrate(const std::vector<Vec<Dim>>& x, const std::vector<double>& ratio,
+                 const std::vector<std::uint8_t>& use, const Kernel<Dim>& kernel) {
+    if (regions_.empty()) return;
+    calibration_.assign(table_.size(), 1.0);
+    const long total = static_cast<long>(table_.size());
+    // Grid nodes near a jump, as query points appended to the particles.
+    std::vector<Vec<Dim>> all = x;
+    std::vector<long> nodes;
+    for (long node = 0; node < total; ++node)
+      if (table_[node] < 1.0 - 1e-9) {
+        nodes.push_back(node);
+        all.push_back(node_position(node));
+      }
+    // A narrow kernel (h/2): the ratios change over a particle spacing at corners.
+    const Kernel<Dim> narrow(kernel.type(), 0.5 * kernel.h());
+    CellListSearch<Dim> search(narrow.support(), box_);
+    const auto list = search.build(all);
+    const std::size_t n = x.size();
+#pragma omp parallel for schedule(static)
+    for (std::int64_t q = 0; q < static_cast<std::int64_t>(nodes.size()); ++q) {
+      const std::size_t me = n + static_cast<std::size_t>(q);
+      double wsum = 0.0, sum = 0.0;
+      for (std::int64_t k = list.begin(me); k < list.end(me); ++k) {
+        const auto j = static_cast<std::size_t>(list.index[k]);
+        if (j >= n || !use[j]) continue;
+        const double w = narrow.value(box_.separation(all[me], x[j]).norm());
+        wsum += w;
+        sum += w * ratio[j];
+      }
+      if (wsum > 0) calibration_[nodes[q]] = std::clamp(sum / wsum, 0.8, 1.25);
+    }
+  }
+
+private:
+  double interpolate(const std::vector<double>& table, Vec<Dim> x) const {
     if (regions_.empty()) return 1.0;
     box_.wrap(x);
     // Multilinear interpolation in the background grid.
@@ -162,11 +213,12 @@ public:
         w *= bit ? frac[d] : 1.0 - frac[d];
         node = node * count_[d] + base[d] + bit;
       }
-      value += w * table_[node];
+      value += w * table[node];
     }
     return value;
   }
 
+public:
   /// Coefficients of the momentum equation at x, for the scene's porosity profile.
   PorousCoefficients coefficients(Vec<Dim> x) const {
     if (regions_.empty()) return {};
@@ -208,7 +260,7 @@ private:
   double spacing_ = 1.0;
   Vec<Dim> origin_ = Vec<Dim>::Zero();
   std::array<long, Dim> count_{};
-  std::vector<double> table_;
+  std::vector<double> table_, calibration_;
   std::vector<int> region_;
 };
 

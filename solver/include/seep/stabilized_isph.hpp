@@ -63,12 +63,14 @@ public:
     const std::size_t n = p.size();
     coef_.assign(n, PorousCoefficients{});
     eps_w_.assign(n, 1.0);
+    target_.assign(n, 1.0);
     if (!porosity_.empty()) {
 #pragma omp parallel for schedule(static)
       for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
         if (p.type[i] == ParticleType::fluid) {
           coef_[i] = porosity_.coefficients(p.position[i]);
           eps_w_[i] = porosity_.averaged(p.position[i]);
+          target_[i] = porosity_.density_target(p.position[i]);
         }
     }
     list_ = search_.build(p.position);
@@ -95,9 +97,10 @@ public:
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         if (p.type[list_.index[k]] == ParticleType::fluid) water += pairs_.w[k];
         // The wall stands in for water at i's own resolution: kernel at h_i, not h_ij.
-        else wall += kernel_.value(pairs_.distance[k], hi);
+        else
+          wall += kernel_.value(pairs_.distance[k], hi);
       }
-      n_[i] = water + eps_w_[i] * wall;
+      n_[i] = water + target_[i] * wall;
     }
     volume_.resize(n);
     surface_.assign(n, 0);
@@ -107,7 +110,7 @@ public:
       const bool fluid = p.type[i] == ParticleType::fluid;
       // Boundary particles keep their lattice volume: their own support is cut off outside.
       volume_[i] = fluid ? p.mass[i] / p.density[i] : 1.0 / s_.n0;
-      surface_[i] = fluid && (n_[i] / (eps_w_[i] * s_.n0) < s_.beta);
+      surface_[i] = fluid && (n_[i] / (target_[i] * s_.n0) < s_.beta);
     }
     timings_.neighbors += seconds(t0, t1);
     timings_.kernel_pairs += seconds(t1, clock::now());
@@ -228,6 +231,31 @@ public:
   const std::vector<double>& averaged_porosity() const {
     return eps_w_;
   }
+  /// Density target n_i / n_0 of each particle (eps_W, calibrated near porosity jumps).
+  const std::vector<double>& density_target() const {
+    return target_;
+  }
+
+  /// Calibrates the density target near porosity jumps to the current (initial) arrangement,
+  /// so that still water starts in equilibrium (PorosityField::calibrate); leaves the geometry
+  /// updated.
+  void calibrate_density(ParticleStore<Dim>& p) {
+    update_geometry(p);
+    if (porosity_.empty()) return;
+    const std::size_t n = p.size();
+    std::vector<double> ratio(n, 1.0);
+    std::vector<std::uint8_t> use(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.type[i] != ParticleType::fluid || surface_[i]) continue;
+      bool near_surface = false;
+      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
+        near_surface = near_surface || surface_[list_.index[k]];
+      use[i] = !near_surface;
+      ratio[i] = n_[i] / (eps_w_[i] * s_.n0);
+    }
+    porosity_.calibrate(p.position, ratio, use, kernel_);
+    update_geometry(p);
+  }
   const SparseMatrix& ppe_matrix() const {
     return A_;
   }
@@ -314,8 +342,10 @@ private:
         if (!fluid_row)
           rhs += s_.rho0 / dt * volume * morris * (vstar[j] - p.velocity[i]).dot(pairs_.r[k]);
         diag += w;
-        if (unknown_of_[j] >= 0) row.emplace_back(u, unknown_of_[j], -w);
-        else if (is_fluid(j)) known -= w * hydro_[j]; // surface: P = 0, so P' = -rho g_s . x
+        if (unknown_of_[j] >= 0)
+          row.emplace_back(u, unknown_of_[j], -w);
+        else if (is_fluid(j))
+          known -= w * hydro_[j]; // surface: P = 0, so P' = -rho g_s . x
       }
       if (fluid_row) {
         // Divergence over water neighbors only: the wall's flux condition is the boundary
@@ -325,7 +355,7 @@ private:
           const auto j = list_.index[k];
           if (is_fluid(j)) div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w[k]);
         }
-        rhs = -(s_.rho0 / dt * div + s_.alpha * (eps_w_[i] * s_.rho0 - p.density[i]) / (dt * dt));
+        rhs = -(s_.rho0 / dt * div + s_.alpha * (target_[i] * s_.rho0 - p.density[i]) / (dt * dt));
       }
       row.emplace_back(u, u, diag);
       b_[u] = rhs + known;
@@ -387,7 +417,7 @@ private:
 
   NeighborList list_;
   PairData<Dim> pairs_;
-  std::vector<double> n_, volume_, k_, eps_w_, h_;
+  std::vector<double> n_, volume_, k_, eps_w_, target_, h_;
   std::vector<PorousCoefficients> coef_;
   std::vector<std::uint8_t> surface_;
   std::vector<Vec<Dim>> vstar_, vdyn_;

@@ -1,0 +1,2 @@
+add_executable(porous_column_case porous_column_case.cpp)
+target_link_libraries(porous_column_case PRIVATE seep seep_warnings CLI11::CLI11)

@@ -1,0 +1,231 @@
+// Porous column: steady flow through a porous layer between two open-water reservoirs, in a
+// channel periodic in x and y and driven by a constant acceleration f along x (the scene's
+// gravity). With h = P/(rho g) - f x/g the head of the flow, each reservoir has constant head
+// and the layer takes the whole drop f L/g; continuity makes the Darcy velocity the same
+// upstream, inside and downstream; the model (method-notes section 1) gives, inside the layer,
+//   -dh/dx = (eps/g) (a v + b v|v|),   so   eps (a v + b v^2) = f L / L_layer.
+// Measured, averaged over the last quarter of the run: the Darcy velocity in three slabs, the
+// head along the layer (least-squares line through the particles of its middle part).
+//
+// Tolerances (from the issue, the model being exact): linearity of the head drop within 1% of
+// the head difference; flux within 2% of the exact one; mass-flux continuity within 2%;
+// head loss within 2% of (eps/g)(a v + b v|v|) at the measured v.
+#include "../common/case_records.hpp"
+#include "../common/convergence.hpp"
+#include "seep/porous_media.hpp"
+#include "seep/scene.hpp"
+#include "seep/simulation.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <sstream>
+
+namespace {
+
+using seep::MetricRecord;
+constexpr double g_ref = 9.81; // g of the head h = P/(rho g) - f x/g (any constant works)
+
+struct ColumnFigures {
+  double v_up = 0, v_in = 0, v_down = 0; // mean Darcy velocity in three slabs
+  double slope = 0;                      // dh/dx in the layer, fitted
+  double linearity = 0;                  // max |h - fit| in the layer's middle, / head drop
+  double head_drop = 0;                  // f L / g
+};
+
+// Mean x-velocity of water particles with x in [a, b), and a line fit of h(x) in [c, d).
+struct Sampler {
+  double a, b;
+  double sum = 0;
+  long n = 0;
+  void add(double x, double v) {
+    if (x >= a && x < b) sum += v, ++n;
+  }
+  double mean() const { return n ? sum / n : std::nan(""); }
+};
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Porous column verification case (Darcy and Forchheimer)"};
+  std::string scene_path, results = "results", label = "porous_column";
+  std::vector<double> dxs;
+  std::vector<double> forcings;
+  double order_expected = 1.0, order_margin = 0.5;
+  app.add_option("scene", scene_path, "Scene file")->required();
+  app.add_option("--dx", dxs, "Particle spacings (>= 3 for an observed order)");
+  app.add_option("--forcing", forcings, "Driving accelerations f (default: the scene's)");
+  app.add_option("--results", results, "Folder for metrics.jsonl");
+  app.add_option("--case", label, "Case name in the records");
+  app.add_option("--order-expected", order_expected, "Expected order of the flux error");
+  CLI11_PARSE(app, argc, argv);
+
+  seep::verification::CaseRecords records(results);
+  try {
+    const seep::Scene base = seep::load_scene(scene_path);
+    if (base.porous.size() != 1 || base.dim != 2)
+      throw seep::SceneError(scene_path +
+                             ": the column case needs a 2D scene with one porous layer");
+    if (dxs.empty()) dxs.push_back(base.dx);
+    if (forcings.empty()) forcings.push_back(base.gravity[0]);
+    const auto& layer = base.porous[0];
+    const double L = base.domain_hi[0] - base.domain_lo[0];
+    const double x0 = layer.region.lo[0], x1 = layer.region.hi[0], Lm = x1 - x0;
+    const auto coef =
+        seep::porous_coefficients(layer.porosity, layer.d50, {layer.alpha_c, layer.beta_c}, base.nu,
+                                  base.added_mass_coefficient);
+    const double eps = coef.eps, a = coef.a, b = coef.b;
+
+    std::vector<double> flux_errors;
+    for (double f : forcings) {
+      // Exact Darcy velocity: eps (a v + b v^2) = f L / Lm.
+      const double rhs = f * L / Lm;
+      const double v_exact =
+          b > 0 ? (-eps * a + std::sqrt(eps * eps * a * a + 4 * eps * b * rhs)) / (2 * eps * b)
+                : rhs / (eps * a);
+      flux_errors.clear();
+      for (double dx : dxs) {
+        std::vector<std::string> set{"discretisation.dx=" + fmt(dx),
+                                     "physics.gravity=[" + fmt(f) + ", 0.0]"};
+        const seep::Scene scene = seep::load_scene(scene_path, set);
+        seep::Simulation<2> sim(scene);
+        const double h = scene.h_over_dx * dx * std::pow(eps, -0.5);
+        // Average the last quarter of the run, sampled every step.
+        const double t_avg = 0.75 * scene.t_end;
+        ColumnFigures fig;
+        fig.head_drop = f * L / g_ref;
+        double t = 0, slope_sum = 0, lin_max = 0, vu = 0, vi = 0, vd = 0;
+        long samples = 0, steps = 0;
+        seep::RunStatus status = seep::RunStatus::ok;
+        std::string message;
+        const auto start = std::chrono::steady_clock::now();
+        try {
+          while (t < scene.t_end * (1 - 1e-12)) {
+            const double dt = std::min(sim.stable_dt(), scene.t_end - t);
+            sim.advance(dt);
+            t += dt;
+            ++steps;
+            if (t < t_avg) continue;
+            const auto& p = sim.particles();
+            Sampler up{x0 - 0.5 * (L - Lm) + 2 * h, x0 - 2 * h}, in{x0 + 2 * h, x1 - 2 * h},
+                down{x1 + 2 * h, x1 + 0.5 * (L - Lm) - 2 * h};
+            double sx = 0, sy = 0, sxx = 0, sxy = 0;
+            long n = 0;
+            std::vector<std::pair<double, double>> pts;
+            for (std::size_t i = 0; i < p.size(); ++i) {
+              const double x = p.position[i][0], v = p.velocity[i][0];
+              if (!std::isfinite(v) || !std::isfinite(p.pressure[i])) {
+                status = seep::RunStatus::diverged;
+                message = "non-finite state at t = " + fmt(t);
+              }
+              up.add(x, v);
+              in.add(x, v);
+              down.add(x, v);
+              if (x >= x0 + 2 * h && x < x1 - 2 * h) {
+                const double head = p.pressure[i] / (scene.rho * g_ref) - f * x / g_ref;
+                sx += x, sy += head, sxx += x * x, sxy += x * head, ++n;
+                pts.push_back({x, head});
+              }
+            }
+            if (status != seep::RunStatus::ok) break;
+            const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+            const double icpt = (sy - slope * sx) / n;
+            for (const auto& [x, head] : pts)
+              lin_max = std::max(lin_max, std::abs(head - (icpt + slope * x)) / fig.head_drop);
+            slope_sum += slope;
+            vu += up.mean(), vi += in.mean(), vd += down.mean();
+            ++samples;
+          }
+        } catch (const seep::PpeError& e) {
+          status = seep::RunStatus::diverged;
+          message = e.what();
+        }
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (samples > 0) {
+          fig.slope = slope_sum / samples;
+          fig.linearity = lin_max;
+          fig.v_up = vu / samples, fig.v_in = vi / samples, fig.v_down = vd / samples;
+        } else if (status == seep::RunStatus::ok) {
+          status = seep::RunStatus::failed;
+          message = "no samples";
+        }
+
+        MetricRecord r;
+        r.suite = "verification";
+        r.case_name = label;
+        r.variant = "f=" + fmt(f) + ",drag=" + scene.drag_treatment + ",dx=" + fmt(dx);
+        r.dim = 2;
+        r.dx = dx;
+        r.n_particles = static_cast<long>(sim.particles().size());
+        r.steps = steps;
+        r.dt = steps ? t / steps : 0;
+        r.t_end = t;
+        r.wall_s = wall;
+        r.threads = seep::omp_threads();
+        r.status = seep::to_string(status);
+        r.message = message;
+        auto add = [&](const std::string& metric, double value, std::optional<double> tol) {
+          MetricRecord m = r;
+          m.metric = metric;
+          if (status == seep::RunStatus::ok) m.value = value;
+          m.tolerance = tol;
+          records.add(m);
+        };
+        const double v_mean = (fig.v_up + fig.v_in + fig.v_down) / 3.0;
+        const double loss_model =
+            (eps / g_ref) * (a * fig.v_in + b * fig.v_in * std::abs(fig.v_in));
+        const double flux_error = std::abs(fig.v_in - v_exact) / v_exact;
+        add("flux_rel_error", flux_error, 0.02);
+        add("continuity_rel_error",
+            std::max({std::abs(fig.v_up - fig.v_in), std::abs(fig.v_down - fig.v_in),
+                      std::abs(fig.v_up - fig.v_down)}) /
+                std::abs(v_mean),
+            0.02);
+        add("head_linearity_rel", fig.linearity, 0.01);
+        add("head_loss_rel_error", std::abs(-fig.slope - loss_model) / loss_model, 0.02);
+        add("forchheimer_number", b * std::abs(fig.v_in) / a, std::nullopt);
+        add("darcy_velocity", fig.v_in, std::nullopt);
+        if (status == seep::RunStatus::ok) flux_errors.push_back(flux_error);
+        std::printf("f = %g dx = %g: v_up %.6g v_in %.6g v_down %.6g exact %.6g, slope %.6g "
+                    "model %.6g, linearity %.3g, %.1f s\n",
+                    f, dx, fig.v_up, fig.v_in, fig.v_down, v_exact, -fig.slope, loss_model,
+                    fig.linearity, wall);
+      }
+      if (dxs.size() >= 3) {
+        MetricRecord r;
+        r.suite = "verification";
+        r.case_name = label;
+        r.variant = "f=" + fmt(f) + ",order";
+        r.metric = "observed_order_flux";
+        r.comparison = ">=";
+        r.tolerance = order_expected - order_margin;
+        if (flux_errors.size() == dxs.size()) {
+          r.value = seep::verification::fitted_order(dxs, flux_errors);
+          std::ostringstream pairs;
+          for (double q : seep::verification::pairwise_orders(dxs, flux_errors))
+            pairs << q << " ";
+          r.message = "pairwise " + pairs.str();
+        } else {
+          r.status = "failed";
+          r.message = "a resolution did not run";
+        }
+        records.add(r);
+      }
+    }
+  } catch (const seep::SceneError& e) {
+    std::fprintf(stderr, "porous_column_case: %s\n", e.what());
+    return 2;
+  }
+  return records.finish();
+}
