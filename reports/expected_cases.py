@@ -1,6 +1,6 @@
 """The cases a ctest tier must produce records for, from the build's test list: every test
 labelled verification or validation (and with one of --tier's labels, when given) named
-`<suite>.<case>` gives `<case>`. One name per line.
+`<suite>.<case>` or `<suite>.<case>.<variant>` gives `<case>`. One name per line.
 
 Usage: /usr/bin/python3 reports/expected_cases.py BUILD_DIR [--tier quick nightly]
 Exit status: 0 (also with no cases), 2 when ctest cannot list the tests.
@@ -21,7 +21,8 @@ def cases(tests, tiers=()):
         for p in t.get("properties", []):
             if p.get("name") == "LABELS":
                 labels.update(p.get("value") or [])
-        suite, _, case = t.get("name", "").partition(".")
+        suite, _, rest = t.get("name", "").partition(".")
+        case = rest.partition(".")[0]  # <suite>.<case>[.<variant>]
         if suite in SUITES and suite in labels and case and (
                 not tiers or labels.intersection(tiers)) and case not in out:
             out.append(case)

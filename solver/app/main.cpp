@@ -32,9 +32,10 @@ int run_command(const std::string& scene_path, const std::string& out_dir,
               s.wall_seconds > 0 ? s.steps * static_cast<double>(s.particles) / s.wall_seconds
                                  : 0.0);
   std::printf("time: neighbors %.2f s, kernel pairs %.2f s, PPE assembly %.2f s, PPE solve %.2f "
-              "s, update %.2f s\n",
+              "s (%.1f iterations per solve, worst residual %.2g), update %.2f s\n",
               s.timings.neighbors, s.timings.kernel_pairs, s.timings.ppe_assembly,
-              s.timings.ppe_solve, s.timings.update);
+              s.timings.ppe_solve, s.steps ? static_cast<double>(s.ppe_iterations) / s.steps : 0.0,
+              s.ppe_residual_max, s.timings.update);
   std::printf("run file: %s\n", options.run_file->c_str());
   if (s.status == seep::RunStatus::diverged) {
     std::fprintf(stderr, "seepsph: diverged: %s\n", s.message.c_str());

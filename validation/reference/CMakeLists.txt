@@ -89,24 +89,26 @@ gtest_discover_tests(seep_reference_unit_tests TEST_PREFIX reference. PROPERTIES
 add_executable(seep_reference_convergence_tests tests/test_manufactured_convergence.cpp)
 target_link_libraries(seep_reference_convergence_tests PRIVATE seep_reference
                       ${reference_warnings} GTest::gtest GTest::gtest_main)
-add_test(NAME verification.reference_manufactured_convergence
+# Asserts its orders itself (GoogleTest) and writes no metric records: a unit test.
+add_test(NAME unit.reference_manufactured_convergence
          COMMAND seep_reference_convergence_tests)
 # CHOLMOD runs on OpenMP and OpenBLAS threads; one each keeps parallel ctest jobs off each
 # other (and is faster at these sizes).
 set(reference_single_thread "OMP_NUM_THREADS=1;OPENBLAS_NUM_THREADS=1")
-set_tests_properties(verification.reference_manufactured_convergence PROPERTIES
-                     LABELS "verification;quick" TIMEOUT 300
+set_tests_properties(unit.reference_manufactured_convergence PROPERTIES
+                     LABELS "unit" TIMEOUT 300
                      ENVIRONMENT "${reference_single_thread}")
 
 # The Kasama-type mound (shared/docs/kasama-type-scene.md) at the two extreme head differences:
 # gauge heads and gradients with their GCI, appended as metric records (suite validation).
 foreach(dh 0.040 0.145)
-  add_test(NAME validation.kasama_reference_dh${dh}
+  # Named <suite>.<case>.<variant>: the records' case is kasama_reference.
+  add_test(NAME validation.kasama_reference.dh${dh}
            COMMAND seep_seepage_reference ${seep_reference_repo}/scenes/reference/kasama_reference.toml
                    --head sea=${dh} --variant dh=${dh}
                    --output ${CMAKE_CURRENT_BINARY_DIR}/kasama_reference_dh${dh}.json
                    --results ${SEEP_RESULTS_DIR})
-  set_tests_properties(validation.kasama_reference_dh${dh} PROPERTIES
-                       LABELS "validation;verification;quick" TIMEOUT 300
+  set_tests_properties(validation.kasama_reference.dh${dh} PROPERTIES
+                       LABELS "validation;quick" TIMEOUT 300
                        ENVIRONMENT "${reference_single_thread}")
 endforeach()

@@ -1,2 +1,28 @@
 add_executable(porous_column_case porous_column_case.cpp)
 target_link_libraries(porous_column_case PRIVATE seep seep_warnings CLI11::CLI11)
+add_executable(riccati_case riccati_case.cpp)
+target_link_libraries(riccati_case PRIVATE seep seep_warnings CLI11::CLI11)
+
+# Quick tier: Riccati start-up at three time steps (order in dt), the porous hydrostatic tank.
+add_test(NAME verification.riccati_box_2d
+         COMMAND riccati_case ${PROJECT_SOURCE_DIR}/scenes/riccati_box_2d.toml
+                 --dt 0.0024 0.0012 0.0006 --case riccati_box_2d --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.riccati_box_2d PROPERTIES LABELS "verification;quick" TIMEOUT 600)
+
+# Nightly, and failing today (porous-flow issue, open): the porous hydrostatic tank drifts at
+# the block's faces in long runs, and the columns' open-water reservoirs do not settle, so
+# continuity and head linearity miss their tolerances. They stay here so the report shows it.
+add_test(NAME verification.porous_hydrostatic_2d
+         COMMAND hydrostatic_case ${PROJECT_SOURCE_DIR}/scenes/porous_hydrostatic_2d.toml
+                 --resolutions 25 50 100 --case porous_hydrostatic_2d
+                 --results ${SEEP_RESULTS_DIR})
+add_test(NAME verification.darcy_column_2d
+         COMMAND porous_column_case ${PROJECT_SOURCE_DIR}/scenes/darcy_column_2d.toml
+                 --dx 0.01 0.005 0.0025 --case darcy_column_2d --results ${SEEP_RESULTS_DIR})
+add_test(NAME verification.forchheimer_column_2d
+         COMMAND porous_column_case ${PROJECT_SOURCE_DIR}/scenes/forchheimer_column_2d.toml
+                 --dx 0.01 --forcing 0.05 0.2 0.5 1.0 2.0 --case forchheimer_column_2d
+                 --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.porous_hydrostatic_2d verification.darcy_column_2d
+                     verification.forchheimer_column_2d
+                     PROPERTIES LABELS "verification;nightly" TIMEOUT 3600 PROCESSORS 2)

@@ -77,7 +77,8 @@ template <int Dim> struct PoreLattice {
   /// density-invariance term (eps up to the fitting, an O(dx) difference).
   double porosity(double dx) const {
     double cell = 1.0;
-    for (int d = 0; d < Dim; ++d) cell *= step[d] / dx;
+    for (int d = 0; d < Dim; ++d)
+      cell *= step[d] / dx;
     return 1.0 / cell;
   }
 };
@@ -85,12 +86,14 @@ template <int Dim> struct PoreLattice {
 template <int Dim> PoreLattice<Dim> pore_lattice(const Scene& s, const PorousRegion& pr) {
   Vec<Dim> lo, hi;
   if (pr.region.shape == Region::Shape::box) {
-    for (int d = 0; d < Dim; ++d) lo[d] = pr.region.lo[d], hi[d] = pr.region.hi[d];
+    for (int d = 0; d < Dim; ++d)
+      lo[d] = pr.region.lo[d], hi[d] = pr.region.hi[d];
   } else {
     lo.setConstant(1e300);
     hi.setConstant(-1e300);
     for (const auto& v : pr.region.vertices)
-      for (int d = 0; d < Dim; ++d) lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
+      for (int d = 0; d < Dim; ++d)
+        lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
   }
   PoreLattice<Dim> lattice;
   lattice.lo = lo;

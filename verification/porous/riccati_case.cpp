@@ -1,0 +1,147 @@
+// Riccati start-up: uniform flow from rest in a porous box periodic in every direction, driven
+// by a constant acceleration f (the scene's gravity). The unified equation reduces to
+//   Cr dv/dt = f - eps a v - eps b v|v|,
+// with the closed form v(t) = v+ (1 - e^(-kt)) / (1 - (v+/v-) e^(-kt)), v+- the roots of
+// f - A v - B v^2 (A = eps a, B = eps b), k = B (v+ - v-)/Cr; for b = 0, v = (f/A)(1 - e^(-At/Cr)).
+// It checks Cr, a and b and the drag's time integration. Measured: the largest deviation of
+// the mean Darcy velocity from v(t) over the whole run, relative to the terminal velocity, at
+// each dt; the observed order in dt (drag at the new velocity: backward Euler, order 1).
+// Tolerance: 1% over the whole curve (the issue's); order >= 1 - 0.3.
+#include "../common/case_records.hpp"
+#include "../common/convergence.hpp"
+#include "seep/porous_media.hpp"
+#include "seep/scene.hpp"
+#include "seep/simulation.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Riccati start-up in a periodic porous box"};
+  std::string scene_path, results = "results", label = "riccati_box";
+  std::vector<double> dts;
+  std::vector<std::string> overrides;
+  app.add_option("scene", scene_path, "Scene file")->required();
+  app.add_option("--dt", dts, "Time steps (>= 3 for an observed order)");
+  app.add_option("--results", results, "Folder for metrics.jsonl");
+  app.add_option("--case", label, "Case name in the records");
+  app.add_option("--set", overrides, "Scene overrides key.path=value");
+  CLI11_PARSE(app, argc, argv);
+
+  seep::verification::CaseRecords records(results);
+  try {
+    const seep::Scene base = seep::load_scene(scene_path, overrides);
+    if (base.porous.size() != 1)
+      throw seep::SceneError(scene_path + ": the Riccati case needs one porous region");
+    if (dts.empty()) dts.push_back(base.dt.value_or(1e-3));
+    const auto& pr = base.porous[0];
+    const auto c = seep::porous_coefficients(pr.porosity, pr.d50, {pr.alpha_c, pr.beta_c}, base.nu,
+                                             base.added_mass_coefficient);
+    const double f = base.gravity[0];
+    const double A = c.eps * c.a, B = c.eps * c.b;
+    auto exact = [&](double t) {
+      if (B == 0) return f / A * (1 - std::exp(-A * t / c.cr));
+      const double root = std::sqrt(A * A + 4 * B * f);
+      const double vp = (-A + root) / (2 * B), vm = (-A - root) / (2 * B);
+      const double e = std::exp(-B * (vp - vm) / c.cr * t);
+      return vp * (1 - e) / (1 - vp / vm * e);
+    };
+    const double v_terminal = exact(1e9);
+
+    std::vector<double> errors;
+    for (double dt : dts) {
+      auto set = overrides;
+      set.push_back("time.dt=" + fmt(dt));
+      const seep::Scene scene = seep::load_scene(scene_path, set);
+      seep::Simulation<2> sim(scene);
+      const auto start = std::chrono::steady_clock::now();
+      double t = 0, worst = 0;
+      long steps = 0;
+      std::string status = "ok", message;
+      try {
+        while (t < scene.t_end * (1 - 1e-12)) {
+          sim.advance(dt);
+          t += dt;
+          ++steps;
+          const auto& p = sim.particles();
+          double sum = 0;
+          long n = 0;
+          for (std::size_t i = 0; i < p.size(); ++i)
+            if (p.type[i] == seep::ParticleType::fluid) sum += p.velocity[i][0], ++n;
+          const double err = std::abs(sum / n - exact(t)) / v_terminal;
+          if (!std::isfinite(err)) {
+            status = "diverged";
+            message = "non-finite velocity at t = " + fmt(t);
+            break;
+          }
+          worst = std::max(worst, err);
+        }
+      } catch (const seep::PpeError& e) {
+        status = "diverged";
+        message = e.what();
+      }
+      seep::MetricRecord r;
+      r.suite = "verification";
+      r.case_name = label;
+      r.variant = "drag=" + scene.drag_treatment + ",dt=" + fmt(dt);
+      r.dim = 2;
+      r.dx = scene.dx;
+      r.n_particles = static_cast<long>(sim.particles().size());
+      r.steps = steps;
+      r.dt = dt;
+      r.t_end = t;
+      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      r.threads = seep::omp_threads();
+      r.status = status;
+      r.message = message;
+      r.metric = "velocity_max_rel_error";
+      if (status == "ok") r.value = worst;
+      r.tolerance = 0.01;
+      records.add(r);
+      if (status == "ok") errors.push_back(worst);
+      std::printf("dt = %g: max |v - v_exact| / v_terminal = %.4g over %ld steps (terminal %.6g "
+                  "m/s, k dt = %.3g)\n",
+                  dt, worst, steps, v_terminal,
+                  B > 0 ? B * 2 * v_terminal / c.cr * dt : A / c.cr * dt);
+    }
+    if (dts.size() >= 3) {
+      seep::MetricRecord r;
+      r.suite = "verification";
+      r.case_name = label;
+      r.variant = "drag=" + base.drag_treatment + ",order";
+      r.metric = "observed_order_dt";
+      r.comparison = ">=";
+      r.tolerance = 0.7;
+      if (errors.size() == dts.size()) {
+        r.value = seep::verification::fitted_order(dts, errors);
+        std::ostringstream pairs;
+        for (double q : seep::verification::pairwise_orders(dts, errors))
+          pairs << q << " ";
+        r.message = "pairwise " + pairs.str();
+      } else {
+        r.status = "failed";
+        r.message = "a time step did not run";
+      }
+      records.add(r);
+    }
+  } catch (const seep::SceneError& e) {
+    std::fprintf(stderr, "riccati_case: %s\n", e.what());
+    return 2;
+  }
+  return records.finish();
+}
