@@ -1,17 +1,20 @@
 """The report's charts, drawn with matplotlib (Agg) and returned as PNG bytes.
 
-accuracy_vs_cost, convergence, stability_map, gauge_plot, history_trends.
+accuracy_vs_cost, convergence, stability_map, gauge_plot, piping_map, history_trends.
 """
 import io
 import math
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib import ticker  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
+from mpl_toolkits.axes_grid1 import make_axes_locatable  # noqa: E402
 
 import stability  # noqa: E402
 from variants import group_label  # noqa: E402
@@ -20,6 +23,10 @@ from variants import group_label  # noqa: E402
 PALETTE = ["#0072B2", "#E69F00", "#009E73", "#D55E00", "#CC79A7", "#56B4E9", "#000000",
            "#F0E442"]
 MARKERS = ["o", "s", "^", "D", "v", "P", "X", "*"]
+# Onset times: viridis without its pale yellow end, so late markers still show on white;
+# early onsets are dark.
+ONSET_CMAP = ListedColormap(matplotlib.colormaps["viridis"](np.linspace(0.0, 0.85, 256)),
+                            name="onset")
 STYLE = {
     "font.size": 10, "axes.titlesize": 11, "axes.labelsize": 10, "legend.fontsize": 9,
     "axes.spines.top": False, "axes.spines.right": False, "axes.grid": True,
@@ -224,6 +231,106 @@ def gauge_plot(gs):
             ax.set_xlim(-0.5, len(gs.gauges) - 0.5)
         ax.set_title(f"{gs.case}: {gs.quantity} at the gauges", fontweight="bold")
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), frameon=False)
+        return _png(fig)
+
+
+def _spacing(points):
+    """The median distance from a marker to its nearest neighbour (m), or None."""
+    if len(points) < 2:
+        return None
+    p = np.asarray(points, dtype=float)
+    d = np.hypot(p[:, None, 0] - p[None, :, 0], p[:, None, 1] - p[None, :, 1])
+    d[d == 0] = np.inf            # itself, and markers written twice at one place
+    near = d.min(axis=1)
+    near = near[np.isfinite(near)]
+    return float(np.median(near)) if near.size else None
+
+
+def piping_map(m, s):
+    """The mound markers of one variant at (x, z), equal aspect: fixed markers as small
+    grey dots, movable ones coloured by onset time, the reference's predicted zone as open
+    circles around its markers (so both read at once), the earliest onset starred."""
+    placed = {n: m.position(n) for n in m.markers if m.position(n) is not None}
+    ref = [m.position(n) for n, v in m.reference.items() if v and m.position(n)]
+    pts = list(placed.values()) + [p for n, p in m.ref_xz.items() if n not in placed]
+    xs, zs = [p[0] for p in pts] or [0.0], [p[1] for p in pts] or [0.0]
+    span_x, span_z = max(xs) - min(xs) or 1.0, max(zs) - min(zs) or 1.0
+    pad = 0.5 * (_spacing(pts) or 0.05 * max(span_x, span_z))
+    mov = [k for k in m.markers.values() if k.movable and k.name in placed]
+    fixed = [placed[k.name] for k in m.markers.values()
+             if k.ok and not k.movable and k.name in placed]
+    none = [placed[k.name] for k in m.markers.values() if not k.ok and k.name in placed]
+    with plt.rc_context(STYLE):
+        width = 9.0
+        # The height follows the mound's aspect (equal scales), within readable bounds.
+        aspect = (span_z + 2 * pad) / (span_x + 2 * pad)
+        fig, ax = plt.subplots(figsize=(width, min(7.5, max(2.6, 1.8 + 0.8 * width * aspect))))
+        ax.set_aspect("equal", adjustable="box")
+        ax.set_xlim(min(xs) - pad, max(xs) + pad)
+        ax.set_ylim(min(zs) - pad, max(zs) + pad)
+        # A colour bar as tall as the axes (fig.colorbar would span the figure, taller than
+        # axes the equal aspect keeps flat); made first, since it narrows the axes.
+        cax = make_axes_locatable(ax).append_axes("right", size=0.15, pad=0.12) if mov \
+            else None
+        # Marker sizes from the markers' spacing on the page, so that neighbouring circles
+        # do not overlap whether the mound has 20 markers or 2000.
+        ax.apply_aspect()
+        per_m = (ax.get_window_extent().width / (ax.get_xlim()[1] - ax.get_xlim()[0])
+                 * 72.0 / fig.dpi)
+        d = min(14.0, max(3.0, 0.8 * 2 * pad * per_m))     # points
+        if fixed:
+            ax.scatter(*zip(*fixed), s=(0.45 * d) ** 2, color="0.65", edgecolors="none",
+                       zorder=2)
+        if none:
+            ax.scatter(*zip(*none), s=(0.6 * d) ** 2, marker="x", color="0.35", lw=1.0,
+                       zorder=2)
+        if mov:
+            onsets = [k.onset for k in mov]
+            lo, hi = min(onsets), max(onsets)
+            if hi <= lo:   # one onset time: a range around it so the colour bar reads
+                lo, hi = lo - 0.5, hi + 0.5
+            sc = ax.scatter([placed[k.name][0] for k in mov], [placed[k.name][1] for k in mov],
+                            s=(0.7 * d) ** 2, c=onsets, cmap=ONSET_CMAP, vmin=lo, vmax=hi,
+                            edgecolors="none", zorder=3)
+            fig.colorbar(sc, cax=cax).set_label("onset time [s]")
+        else:
+            ax.text(0.99, 0.97, "no marker became movable", transform=ax.transAxes,
+                    ha="right", va="top", fontsize=9, color="0.3")
+        if ref:
+            ax.scatter(*zip(*ref), s=(1.15 * d) ** 2, facecolors="none", edgecolors="black",
+                       linewidths=1.1, zorder=4)
+        first = s.earliest
+        if first is not None and first.name in placed:
+            # An outline, so the marker's own colour (the earliest time) still shows.
+            ax.scatter(*zip(placed[first.name]), s=(1.7 * d) ** 2, marker="*",
+                       facecolors="none", edgecolors="#D55E00", linewidths=1.4, zorder=5)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("z [m]")
+        ax.grid(True, alpha=0.2)
+        ax.set_title(f"{m.case}: piping map — {m.variant or '(default)'}", fontweight="bold")
+        ld = max(d, 6.0)    # legend symbols stay readable when the markers are tiny
+        handles = []
+        if fixed:
+            handles.append(Line2D([], [], ls="", marker="o", ms=0.45 * ld, color="0.65",
+                                  mec="none", label=r"fixed ($|i| \leq i_c$)"))
+        if mov:
+            handles.append(Line2D([], [], ls="", marker="o", ms=0.7 * ld, color=ONSET_CMAP(0.5),
+                                  mec="none", label=r"movable ($|i| > i_c$), by onset time"))
+        if m.ref_variant is not None:
+            handles.append(Line2D([], [], ls="", marker="o", ms=1.15 * ld, mfc="none",
+                                  mec="black", mew=1.1, label=r"reference: $|i| > i_c$"))
+        if first is not None:
+            handles.append(Line2D([], [], ls="", marker="*", ms=1.3 * ld, mfc="none",
+                                  mec="#D55E00", mew=1.4,
+                                  label=f"first onset ({first.name}, t = {first.onset:.3g} s)"))
+        if none:
+            handles.append(Line2D([], [], ls="", marker="x", ms=0.6 * ld, color="0.35",
+                                  label="no result (run not ok)"))
+        # borderaxespad (in font sizes) clears the tick labels and the x label at any height.
+        if handles:
+            ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0),
+                      borderaxespad=3.0, ncol=2 if len(handles) == 4 else min(3, len(handles)),
+                      frameon=False, handletextpad=0.4)
         return _png(fig)
 
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 import pandas as pd
 
+from metric_kinds import kind
 from variants import number
 
 UNITS = {"head": "m", "eta": "m", "level": "m", "depth": "m", "h": "m", "elevation": "m",
@@ -69,7 +70,7 @@ def gauge_sets(df):
     for _, r in df.iterrows():
         metric = str(r["metric"])
         name, _, gauge = metric.partition(":")
-        if not gauge:
+        if not gauge or kind(metric) == "piping":   # reference_piping: is not a gauge
             continue
         key = (r["suite"], r["case"])
         tok = tokens(r["message"])

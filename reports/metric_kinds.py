@@ -6,6 +6,8 @@
 - gauge:      `gauge_<quantity>:<gauge>` - a simulated value at a gauge or profile point
 - reference:  `reference_<quantity>:<gauge>`, `reference_gci:<gauge>` - the reference value
               at that point and its relative uncertainty
+- piping:     `piping_onset:<marker>`, `reference_piping:<marker>` - when a mound marker
+              became movable, and whether the reference predicts it does (a piping map)
 - error:      judged with `<=` against a tolerance, or named like an error
               (`err`, `L1`, `L2`, `Linf`, `_rel`, `_abs`); these get convergence tables and
               accuracy-versus-cost charts
@@ -16,6 +18,8 @@ import re
 
 ORDER_PREFIX = "observed_order"
 STABILITY = "stability_class"
+PIPING_ONSET = "piping_onset"
+REFERENCE_PIPING = "reference_piping"
 _ERROR_NAME = re.compile(r"(err|(^|_)L(1|2|inf)(_|$)|_rel(_|$)|_abs(_|$))", re.IGNORECASE)
 _COST_NAME = re.compile(r"(per_s$|^wall|^time_|_time$|^memory|^steps$|^iterations)")
 
@@ -26,6 +30,10 @@ def kind(metric, tolerance=None, comparison="<="):
         return "order"
     if m == STABILITY:
         return "stability"
+    # Before the gauge kinds: `reference_piping:M1` would otherwise read as a reference
+    # value of a quantity "piping".
+    if m.partition(":")[0] in (PIPING_ONSET, REFERENCE_PIPING) and ":" in m:
+        return "piping"
     if m.startswith("gauge_") and ":" in m:
         return "gauge"
     if m.startswith("reference_") and ":" in m:

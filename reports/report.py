@@ -1,6 +1,6 @@
 """The V&V report: builds DIR/<date>_<commit>/ from metric records, with a self-contained
 index.html (front page with the verdict, accuracy tables, convergence and GCI, accuracy
-versus cost, stability maps, gauges, history), every table as Markdown and CSV in tables/,
+versus cost, stability maps, gauges, piping maps, history), every table as Markdown and CSV in tables/,
 every chart as PNG in charts/, report.md, and a copy of the records as metrics.jsonl.
 
 Usage: /usr/bin/python3 reports/report.py RESULTS.jsonl [MORE.jsonl ...] [--out DIR]
@@ -29,6 +29,7 @@ import frontpage  # noqa: E402
 import gauge_section  # noqa: E402
 import history  # noqa: E402
 import output  # noqa: E402
+import piping_section  # noqa: E402
 import stability_section  # noqa: E402
 from html_report import Html, Section, esc  # noqa: E402
 from machine import machine_info  # noqa: E402
@@ -111,7 +112,7 @@ def about_section(argv, files):
     return Section("about", "About this report", [Html(
         "<p>Built by <code>reports/report.py</code> from the metric records "
         "(<code>docs/metric-records.md</code>); the conventions for order records, stability "
-        "sweeps and gauges are in <code>reports/README.md</code>. Files beside this page: "
+        "sweeps, gauges and piping maps are in <code>reports/README.md</code>. Files beside this page: "
         "<a href=\"report.md\">report.md</a> (every table in Markdown), <code>tables/</code> "
         "(each table as .md and .csv, full precision in the CSV), <code>charts/</code> "
         "(every chart as PNG), <a href=\"metrics.jsonl\">metrics.jsonl</a> (a copy of the "
@@ -148,7 +149,8 @@ def build(args, argv=()):
     sections.append(accuracy.section(table, superseded))
     sections.append(convergence_section.section(df))
     sections.append(cost_section.section(df))
-    for optional in (stability_section.section(df), gauge_section.section(df)):
+    for optional in (stability_section.section(df), gauge_section.section(df),
+                     piping_section.section(df)):
         if optional is not None:
             sections.append(optional)
     if args.history:

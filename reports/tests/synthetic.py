@@ -8,9 +8,12 @@
 - dam_break_2d: a run that failed (status failed, message).
 - stability_alpha_cfl: a sweep over alpha x cfl with stability_class records.
 - kasama_gauges: gauge_head:G1..G4 against reference_head with reference_gci.
+- caisson_piping: piping_onset:<marker> over a rubble mound for two resolutions against
+  reference_piping:<marker>.
 Pass --expect porous_dam_break to see a missing case.
 """
 import json
+import math
 import sys
 
 GIT = "85e9613abc12"
@@ -100,8 +103,45 @@ def gauges():
     return out
 
 
+def mound_markers(spacing=0.4):
+    """Markers on a grid inside a trapezoidal rubble mound (crest z = 2 m over |x| <= 4 m,
+    slopes 1:2 down to z = 0): [(name, x, z)]."""
+    out, n = [], 0
+    for j in range(int(2.0 / spacing)):
+        z = (j + 0.5) * spacing
+        half = 4.0 + 2.0 * (2.0 - z)
+        for i in range(-int(half / spacing), int(half / spacing) + 1):
+            x = i * spacing
+            if abs(x) <= half - 0.5 * spacing:
+                n += 1
+                out.append((f"M{n}", round(x, 3), round(z, 3)))
+    return out
+
+
+def _gradient(x, z, x0, width, peak):
+    """|i|/i_c of the demo: highest under the harbour-side heel of the caisson."""
+    return peak * math.exp(-((x - x0) / width) ** 2 - ((z - 2.0) / 1.1) ** 2)
+
+
+def piping():
+    out = []
+    markers = mound_markers()
+    for name, x, z in markers:
+        pred = _gradient(x, z, 3.6, 2.0, 1.7) > 1.0
+        out.append(record("caisson_piping", "reference", f"reference_piping:{name}",
+                          1.0 if pred else 0.0, suite="validation", message=f"x={x},z={z}"))
+    for dx, x0, peak in (("0.02", 4.6, 1.5), ("0.01", 4.2, 1.8)):
+        for name, x, z in markers:
+            i = _gradient(x, z, x0, 1.8, peak)
+            onset = round(2.0 + 12.0 * (peak - i) / (peak - 1.0), 3) if i > 1.0 else None
+            out.append(record("caisson_piping", f"dh=0.145,dx={dx}", f"piping_onset:{name}",
+                              onset, suite="validation", dx=float(dx),
+                              message=f"x={x},z={z},i_max={i:.3f}"))
+    return out
+
+
 def all_records():
-    return manufactured() + failed_case() + stability_sweep() + gauges()
+    return manufactured() + failed_case() + stability_sweep() + gauges() + piping()
 
 
 def write(path, records=None):

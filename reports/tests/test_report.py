@@ -120,7 +120,7 @@ class Smoke(Base):
         self.assertEqual(os.path.basename(self.folder), "2026-12-15_85e9613abc12")
         # Sections, with anchors, and the verdict at the top.
         for anchor in ("verdict", "failures", "overview", "accuracy", "convergence", "cost",
-                       "stability", "gauges"):
+                       "stability", "gauges", "piping"):
             self.assertHas(page, f'id="{anchor}"')
         self.assertLess(page.index('id="verdict"'), page.index('id="overview"'))
         self.assertHas(page, "FAILED")
@@ -163,7 +163,8 @@ class Smoke(Base):
                          "accuracy_verification_manufactured-2d",
                          "gci_verification_manufactured-2d_ppe-cholmod-alpha-0-010",
                          "convergence_verification_manufactured-2d_ppe-cholmod-alpha-0-010",
-                         "gauges_kasama-gauges_head"):
+                         "gauges_kasama-gauges_head",
+                         "piping_caisson-piping_dh-0-145-dx-0-01"):
             self.assertIn(expected, names)
         gci = pd.read_csv(os.path.join(
             tables, "gci_verification_manufactured-2d_ppe-cholmod-alpha-0-010.csv"))
@@ -188,6 +189,7 @@ class Smoke(Base):
         self.assertHas(page, "Nightly &lt;x&gt;")
         self.assertHasNot(page, 'id="stability"')
         self.assertHasNot(page, 'id="gauges"')
+        self.assertHasNot(page, 'id="piping"')
         self.assertHasNot(page, 'id="failures"')
 
     def test_commit_falls_back_to_git(self):

@@ -77,6 +77,9 @@ class Kinds(unittest.TestCase):
         self.assertEqual(k("gauge_head:G1"), "gauge")
         self.assertEqual(k("reference_head:G1"), "reference")
         self.assertEqual(k("reference_gci:G1"), "reference")
+        self.assertEqual(k("piping_onset:M1"), "piping")
+        self.assertEqual(k("reference_piping:M1"), "piping")
+        self.assertEqual(k("piping_onset"), "other")            # no marker
         self.assertEqual(k("pressure_L2_rel", 0.02), "error")
         self.assertEqual(k("velocity_Linf"), "error")          # by name, no tolerance
         self.assertEqual(k("front_position_err"), "error")

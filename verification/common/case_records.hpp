@@ -2,13 +2,39 @@
 // append them as metric records, print them as a table, and turn the verdict into an exit code.
 #pragma once
 
+#include "convergence.hpp"
 #include "seep/metric_records.hpp"
 
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
+#include <string>
 #include <vector>
 
 namespace seep::verification {
+
+/// The record of an observed order: the least-squares slope of log(error) against log(step)
+/// over all runs, judged >= min_order, with the pairwise orders in the message. `runs` is the
+/// number of runs asked for: if fewer produced an error, the record says failed.
+inline MetricRecord observed_order_record(MetricRecord base, const std::string& metric,
+                                          const std::vector<double>& steps,
+                                          const std::vector<double>& errors, std::size_t runs,
+                                          double min_order) {
+  base.metric = metric;
+  base.comparison = ">=";
+  base.tolerance = min_order;
+  if (errors.size() == runs && steps.size() == runs) {
+    base.value = fitted_order(steps, errors);
+    std::ostringstream pairs;
+    for (double p : pairwise_orders(steps, errors))
+      pairs << p << " ";
+    base.message = "pairwise " + pairs.str();
+  } else {
+    base.status = "failed";
+    base.message = "a run did not produce an error";
+  }
+  return base;
+}
 
 class CaseRecords {
 public:

@@ -162,20 +162,9 @@ int main(int argc, char** argv) {
       r.case_name = label;
       r.variant = "ppe=" + base.ppe_backend + ",order";
       r.dim = dim;
-      r.metric = "observed_order_pressure_L2";
-      r.comparison = ">=";
-      r.tolerance = order_expected - order_margin;
-      if (dxs.size() == resolutions.size()) {
-        r.value = seep::verification::fitted_order(dxs, errors);
-        std::ostringstream pairs;
-        for (double p : seep::verification::pairwise_orders(dxs, errors))
-          pairs << p << " ";
-        r.message = "pairwise " + pairs.str();
-      } else {
-        r.status = "failed";
-        r.message = "a resolution did not run";
-      }
-      records.add(r);
+      records.add(seep::verification::observed_order_record(r, "observed_order_pressure_L2", dxs,
+                                                            errors, resolutions.size(),
+                                                            order_expected - order_margin));
     }
   } catch (const seep::SceneError& e) {
     std::fprintf(stderr, "hydrostatic_case: %s\n", e.what());

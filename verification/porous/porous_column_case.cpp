@@ -207,20 +207,8 @@ int main(int argc, char** argv) {
         r.suite = "verification";
         r.case_name = label;
         r.variant = "f=" + fmt(f) + ",order";
-        r.metric = "observed_order_flux";
-        r.comparison = ">=";
-        r.tolerance = order_expected - order_margin;
-        if (flux_errors.size() == dxs.size()) {
-          r.value = seep::verification::fitted_order(dxs, flux_errors);
-          std::ostringstream pairs;
-          for (double q : seep::verification::pairwise_orders(dxs, flux_errors))
-            pairs << q << " ";
-          r.message = "pairwise " + pairs.str();
-        } else {
-          r.status = "failed";
-          r.message = "a resolution did not run";
-        }
-        records.add(r);
+        records.add(seep::verification::observed_order_record(
+            r, "observed_order_flux", dxs, flux_errors, dxs.size(), order_expected - order_margin));
       }
     }
   } catch (const seep::SceneError& e) {

@@ -124,20 +124,8 @@ int main(int argc, char** argv) {
       r.suite = "verification";
       r.case_name = label;
       r.variant = "drag=" + base.drag_treatment + ",order";
-      r.metric = "observed_order_dt";
-      r.comparison = ">=";
-      r.tolerance = 0.7;
-      if (errors.size() == dts.size()) {
-        r.value = seep::verification::fitted_order(dts, errors);
-        std::ostringstream pairs;
-        for (double q : seep::verification::pairwise_orders(dts, errors))
-          pairs << q << " ";
-        r.message = "pairwise " + pairs.str();
-      } else {
-        r.status = "failed";
-        r.message = "a time step did not run";
-      }
-      records.add(r);
+      records.add(seep::verification::observed_order_record(r, "observed_order_dt", dts, errors,
+                                                            dts.size(), 0.7));
     }
   } catch (const seep::SceneError& e) {
     std::fprintf(stderr, "riccati_case: %s\n", e.what());
