@@ -7,6 +7,7 @@
 // profile is linear and the corrected gradient reproduces it to round-off.
 #include "../common/case_records.hpp"
 #include "../common/convergence.hpp"
+#include "../common/number_text.hpp"
 #include "seep/scene.hpp"
 #include "seep/simulation.hpp"
 
@@ -89,10 +90,7 @@ int main(int argc, char** argv) {
     const double H = base.fluid.at(0).hi.at(dim - 1) - base.domain_lo.at(dim - 1);
     for (int res : resolutions) {
       auto with_dx = overrides;
-      std::ostringstream dx_text;
-      dx_text.precision(17);
-      dx_text << "discretisation.dx=" << H / res;
-      with_dx.push_back(dx_text.str());
+      with_dx.push_back("discretisation.dx=" + seep::verification::number_text(H / res, 17));
       const seep::Scene scene = seep::load_scene(scene_path, with_dx);
       seep::RunOptions opt;
       if (!runs_dir.empty()) {

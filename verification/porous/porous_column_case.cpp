@@ -12,6 +12,7 @@
 // head loss within 2% of (eps/g)(a v + b v|v|) at the measured v.
 #include "../common/case_records.hpp"
 #include "../common/convergence.hpp"
+#include "../common/number_text.hpp"
 #include "seep/porous_media.hpp"
 #include "seep/scene.hpp"
 #include "seep/simulation.hpp"
@@ -25,6 +26,8 @@
 #include <sstream>
 
 namespace {
+
+using seep::verification::number_text;
 
 using seep::MetricRecord;
 constexpr double g_ref = 9.81; // g of the head h = P/(rho g) - f x/g (any constant works)
@@ -46,13 +49,6 @@ struct Sampler {
   }
   double mean() const { return n ? sum / n : std::nan(""); }
 };
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
 
 } // namespace
 
@@ -95,8 +91,8 @@ int main(int argc, char** argv) {
                 : rhs / (eps * a);
       flux_errors.clear();
       for (double dx : dxs) {
-        std::vector<std::string> set{"discretisation.dx=" + fmt(dx),
-                                     "physics.gravity=[" + fmt(f) + ", 0.0]"};
+        std::vector<std::string> set{"discretisation.dx=" + number_text(dx),
+                                     "physics.gravity=[" + number_text(f) + ", 0.0]"};
         const seep::Scene scene = seep::load_scene(scene_path, set);
         seep::Simulation<2> sim(scene);
         const double h = scene.h_over_dx * dx * std::pow(eps, -0.5);
@@ -126,7 +122,7 @@ int main(int argc, char** argv) {
               const double x = p.position[i][0], v = p.velocity[i][0];
               if (!std::isfinite(v) || !std::isfinite(p.pressure[i])) {
                 status = seep::RunStatus::diverged;
-                message = "non-finite state at t = " + fmt(t);
+                message = "non-finite state at t = " + number_text(t);
               }
               up.add(x, v);
               in.add(x, v);
@@ -164,7 +160,8 @@ int main(int argc, char** argv) {
         MetricRecord r;
         r.suite = "verification";
         r.case_name = label;
-        r.variant = "f=" + fmt(f) + ",drag=" + scene.drag_treatment + ",dx=" + fmt(dx);
+        r.variant =
+            "f=" + number_text(f) + ",drag=" + scene.drag_treatment + ",dx=" + number_text(dx);
         r.dim = 2;
         r.dx = dx;
         r.n_particles = static_cast<long>(sim.particles().size());
@@ -206,7 +203,7 @@ int main(int argc, char** argv) {
         MetricRecord r;
         r.suite = "verification";
         r.case_name = label;
-        r.variant = "f=" + fmt(f) + ",order";
+        r.variant = "f=" + number_text(f) + ",order";
         records.add(seep::verification::observed_order_record(
             r, "observed_order_flux", dxs, flux_errors, dxs.size(), order_expected - order_margin));
       }

@@ -9,6 +9,7 @@
 // Tolerance: 1% over the whole curve (the issue's); order >= 1 - 0.3.
 #include "../common/case_records.hpp"
 #include "../common/convergence.hpp"
+#include "../common/number_text.hpp"
 #include "seep/porous_media.hpp"
 #include "seep/scene.hpp"
 #include "seep/simulation.hpp"
@@ -22,12 +23,7 @@
 
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+using seep::verification::number_text;
 
 } // namespace
 
@@ -66,7 +62,7 @@ int main(int argc, char** argv) {
     std::vector<double> errors;
     for (double dt : dts) {
       auto set = overrides;
-      set.push_back("time.dt=" + fmt(dt));
+      set.push_back("time.dt=" + number_text(dt));
       const seep::Scene scene = seep::load_scene(scene_path, set);
       seep::Simulation<2> sim(scene);
       const auto start = std::chrono::steady_clock::now();
@@ -86,7 +82,7 @@ int main(int argc, char** argv) {
           const double err = std::abs(sum / n - exact(t)) / v_terminal;
           if (!std::isfinite(err)) {
             status = "diverged";
-            message = "non-finite velocity at t = " + fmt(t);
+            message = "non-finite velocity at t = " + number_text(t);
             break;
           }
           worst = std::max(worst, err);
@@ -98,7 +94,7 @@ int main(int argc, char** argv) {
       seep::MetricRecord r;
       r.suite = "verification";
       r.case_name = label;
-      r.variant = "drag=" + scene.drag_treatment + ",dt=" + fmt(dt);
+      r.variant = "drag=" + scene.drag_treatment + ",dt=" + number_text(dt);
       r.dim = 2;
       r.dx = scene.dx;
       r.n_particles = static_cast<long>(sim.particles().size());
