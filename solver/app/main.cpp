@@ -20,7 +20,6 @@ int run_command(const std::string& scene_path, const std::string& out_dir,
   const seep::Scene scene = seep::load_scene(scene_path, overrides);
   const std::filesystem::path dir = out_dir.empty() ? std::filesystem::path("output") / scene.name
                                                     : std::filesystem::path(out_dir);
-  std::filesystem::create_directories(dir);
   seep::RunOptions options;
   options.run_file = dir / (scene.name + ".h5");
   options.progress = !quiet;

@@ -174,7 +174,12 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
   sum.dt_min = 1e300;
 
   std::unique_ptr<RunFile> file;
-  if (options.run_file) file = std::make_unique<RunFile>(*options.run_file, Dim);
+  if (options.run_file) {
+    // Created only now, after the scene has built: bad input leaves no output folder behind.
+    if (const auto dir = options.run_file->parent_path(); !dir.empty())
+      std::filesystem::create_directories(dir);
+    file = std::make_unique<RunFile>(*options.run_file, Dim);
+  }
 
   ProbeSeries probes;
   probes.dim = Dim;
