@@ -263,6 +263,12 @@ std::vector<SchemaKey> make_keys() {
           .choices({"implicit", "explicit"})
           .describe("Porous drag at the new velocity (implicit: stable for any a * dt) or at the "
                     "old one (explicit: for the stability study)."),
+      key("solver.alpha_at_porosity_jumps", string, "-")
+          .defaults("\"off\"")
+          .choices({"off", "on"})
+          .describe("Whether the alpha density term acts on water whose kernel support crosses a "
+                    "porosity jump (\"on\": the paper's literal form, unstable in still water; "
+                    "docs/method.md, section 10)."),
 
       key("ppe.backend", string, "-")
           .defaults("\"cholmod\"")

@@ -97,6 +97,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.shifting = scene.shifting == "fickian";
   s.shifting_coefficient = scene.shifting_coefficient;
   s.implicit_drag = scene.drag_treatment == "implicit";
+  s.alpha_at_jumps = scene.alpha_at_porosity_jumps == "on";
 
   if (scene.velocity_scale) {
     velocity_scale_ = *scene.velocity_scale;

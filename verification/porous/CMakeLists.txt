@@ -8,14 +8,17 @@ add_test(NAME verification.riccati_box_2d
          COMMAND riccati_case ${PROJECT_SOURCE_DIR}/scenes/riccati_box_2d.toml
                  --dt 0.0024 0.0012 0.0006 --case riccati_box_2d --results ${SEEP_RESULTS_DIR})
 set_tests_properties(verification.riccati_box_2d PROPERTIES LABELS "verification;quick" TIMEOUT 600)
-
-# Nightly, and failing today (porous-flow issue, open): the porous hydrostatic tank drifts at
-# the block's faces in long runs, and the columns' open-water reservoirs do not settle, so
-# continuity and head linearity miss their tolerances. They stay here so the report shows it.
 add_test(NAME verification.porous_hydrostatic_2d
          COMMAND hydrostatic_case ${PROJECT_SOURCE_DIR}/scenes/porous_hydrostatic_2d.toml
                  --resolutions 25 50 100 --case porous_hydrostatic_2d
                  --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.porous_hydrostatic_2d PROPERTIES LABELS "verification;quick"
+                     TIMEOUT 1500 PROCESSORS 2)
+
+# Nightly, and failing today (porous-flow issue, open): the columns' Darcy velocity differs
+# upstream, inside and downstream of the layer by more than 2% (particles crossing between the
+# open-water and pore-water lattices bunch up), so continuity misses its tolerance. They stay
+# here so the report shows it.
 add_test(NAME verification.darcy_column_2d
          COMMAND porous_column_case ${PROJECT_SOURCE_DIR}/scenes/darcy_column_2d.toml
                  --dx 0.01 0.005 0.0025 --case darcy_column_2d --results ${SEEP_RESULTS_DIR})
@@ -23,6 +26,5 @@ add_test(NAME verification.forchheimer_column_2d
          COMMAND porous_column_case ${PROJECT_SOURCE_DIR}/scenes/forchheimer_column_2d.toml
                  --dx 0.01 --forcing 0.05 0.2 0.5 1.0 2.0 --case forchheimer_column_2d
                  --results ${SEEP_RESULTS_DIR})
-set_tests_properties(verification.porous_hydrostatic_2d verification.darcy_column_2d
-                     verification.forchheimer_column_2d
+set_tests_properties(verification.darcy_column_2d verification.forchheimer_column_2d
                      PROPERTIES LABELS "verification;nightly" TIMEOUT 3600 PROCESSORS 2)

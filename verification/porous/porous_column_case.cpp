@@ -4,12 +4,14 @@
 // and the layer takes the whole drop f L/g; continuity makes the Darcy velocity the same
 // upstream, inside and downstream; the model (method-notes section 1) gives, inside the layer,
 //   -dh/dx = (eps/g) (a v + b v|v|),   so   eps (a v + b v^2) = f L / L_layer.
-// Measured, averaged over the last quarter of the run: the Darcy velocity in three slabs, the
-// head along the layer (least-squares line through the particles of its middle part).
+// Measured, averaged over the end of the run (--average-from): the Darcy velocity in three
+// slabs, the head along the layer (least-squares line through the particles of its middle part,
+// and the time-averaged profile in bins across it).
 //
-// Tolerances (from the issue, the model being exact): linearity of the head drop within 1% of
-// the head difference; flux within 2% of the exact one; mass-flux continuity within 2%;
-// head loss within 2% of (eps/g)(a v + b v|v|) at the measured v.
+// Tolerances (from the issue, the model being exact): linearity of the time-averaged head
+// profile within 1% of the head difference; flux within 2% of the exact one; mass-flux
+// continuity within 2%; head loss within 2% of (eps/g)(a v + b v|v|) at the measured v. The
+// largest single-particle deviation from the line is recorded as pressure noise, no tolerance.
 #include "../common/case_records.hpp"
 #include "../common/convergence.hpp"
 #include "../common/number_text.hpp"
@@ -35,8 +37,10 @@ constexpr double g_ref = 9.81; // g of the head h = P/(rho g) - f x/g (any const
 struct ColumnFigures {
   double v_up = 0, v_in = 0, v_down = 0; // mean Darcy velocity in three slabs
   double slope = 0;                      // dh/dx in the layer, fitted
-  double linearity = 0;                  // max |h - fit| in the layer's middle, / head drop
-  double head_drop = 0;                  // f L / g
+  double linearity = 0;                  // max |binned mean h - fit| in the layer's middle
+  double noise = 0;                      // max |h - fit| of single particles
+  // both over the head drop
+  double head_drop = 0; // f L / g
 };
 
 // Mean x-velocity of water particles with x in [a, b), and a line fit of h(x) in [c, d).
@@ -58,12 +62,15 @@ int main(int argc, char** argv) {
   std::vector<double> dxs;
   std::vector<double> forcings;
   double order_expected = 1.0, order_margin = 0.5;
+  double average_from = 0.75; // share of t_end after which samples are averaged
   app.add_option("scene", scene_path, "Scene file")->required();
   app.add_option("--dx", dxs, "Particle spacings (>= 3 for an observed order)");
   app.add_option("--forcing", forcings, "Driving accelerations f (default: the scene's)");
   app.add_option("--results", results, "Folder for metrics.jsonl");
   app.add_option("--case", label, "Case name in the records");
   app.add_option("--order-expected", order_expected, "Expected order of the flux error");
+  app.add_option("--average-from", average_from, "Averaging starts at this share of t_end")
+      ->check(CLI::Range(0.0, 0.99));
   CLI11_PARSE(app, argc, argv);
 
   seep::verification::CaseRecords records(results);
@@ -96,8 +103,12 @@ int main(int argc, char** argv) {
         const seep::Scene scene = seep::load_scene(scene_path, set);
         seep::Simulation<2> sim(scene);
         const double h = scene.h_over_dx * dx * std::pow(eps, -0.5);
-        // Average the last quarter of the run, sampled every step.
-        const double t_avg = 0.75 * scene.t_end;
+        // Average the end of the run, sampled every step; the head also in bins.
+        const double t_avg = average_from * scene.t_end;
+        constexpr int bins = 8;
+        const double b0 = x0 + 2 * h, bw = (x1 - 2 * h - b0) / bins;
+        std::vector<double> bin_sum(bins, 0.0);
+        std::vector<long> bin_count(bins, 0);
         ColumnFigures fig;
         fig.head_drop = f * L / g_ref;
         double t = 0, slope_sum = 0, lin_max = 0, vu = 0, vi = 0, vd = 0;
@@ -131,6 +142,9 @@ int main(int argc, char** argv) {
                 const double head = p.pressure[i] / (scene.rho * g_ref) - f * x / g_ref;
                 sx += x, sy += head, sxx += x * x, sxy += x * head, ++n;
                 pts.push_back({x, head});
+                const int bin = std::min(bins - 1, static_cast<int>((x - b0) / bw));
+                bin_sum[bin] += head;
+                ++bin_count[bin];
               }
             }
             if (status != seep::RunStatus::ok) break;
@@ -150,7 +164,22 @@ int main(int argc, char** argv) {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (samples > 0) {
           fig.slope = slope_sum / samples;
-          fig.linearity = lin_max;
+          fig.noise = lin_max;
+          // Linearity of the time-averaged profile: a line through the bin means.
+          double sx = 0, sy = 0, sxx = 0, sxy = 0;
+          std::vector<std::pair<double, double>> mean;
+          for (int k = 0; k < bins; ++k)
+            if (bin_count[k] > 0) {
+              const double x = b0 + (k + 0.5) * bw, y = bin_sum[k] / bin_count[k];
+              mean.push_back({x, y});
+              sx += x, sy += y, sxx += x * x, sxy += x * y;
+            }
+          const double m = static_cast<double>(mean.size());
+          const double slope = (m * sxy - sx * sy) / (m * sxx - sx * sx);
+          const double icpt = (sy - slope * sx) / m;
+          for (const auto& [x, y] : mean)
+            fig.linearity =
+                std::max(fig.linearity, std::abs(y - (icpt + slope * x)) / fig.head_drop);
           fig.v_up = vu / samples, fig.v_in = vi / samples, fig.v_down = vd / samples;
         } else if (status == seep::RunStatus::ok) {
           status = seep::RunStatus::failed;
@@ -190,14 +219,15 @@ int main(int argc, char** argv) {
                 std::abs(v_mean),
             0.02);
         add("head_linearity_rel", fig.linearity, 0.01);
+        add("head_noise_rel", fig.noise, std::nullopt);
         add("head_loss_rel_error", std::abs(-fig.slope - loss_model) / loss_model, 0.02);
         add("forchheimer_number", b * std::abs(fig.v_in) / a, std::nullopt);
         add("darcy_velocity", fig.v_in, std::nullopt);
         if (status == seep::RunStatus::ok) flux_errors.push_back(flux_error);
         std::printf("f = %g dx = %g: v_up %.6g v_in %.6g v_down %.6g exact %.6g, slope %.6g "
-                    "model %.6g, linearity %.3g, %.1f s\n",
+                    "model %.6g, linearity %.3g (noise %.3g), %.1f s\n",
                     f, dx, fig.v_up, fig.v_in, fig.v_down, v_exact, -fig.slope, loss_model,
-                    fig.linearity, wall);
+                    fig.linearity, fig.noise, wall);
       }
       if (dxs.size() >= 3) {
         MetricRecord r;

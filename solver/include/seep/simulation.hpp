@@ -50,6 +50,9 @@ public:
 
   const Scene& scene() const { return scene_; }
   const ParticleStore<Dim>& particles() const { return particles_; }
+  /// For cases that set initial fields the scene cannot express (e.g. a Taylor-Green velocity)
+  /// before run() or advance().
+  ParticleStore<Dim>& mutable_particles() { return particles_; }
   const StabilizedIsph<Dim>& stepper() const { return *stepper_; }
   double lattice_number_density() const { return n0_; }
   /// Time step the limits allow for the current state (fixed dt if the scene sets one).

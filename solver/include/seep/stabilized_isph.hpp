@@ -32,6 +32,7 @@ template <int Dim> struct IsphSettings {
   bool shifting = false;             // Fickian shifting (Lind et al. 2012)
   double shifting_coefficient = 0.5; // D = coefficient * h^2
   bool implicit_drag = true;         // drag at the new velocity (stable for any a dt)
+  bool alpha_at_jumps = false;       // density term also where the support crosses an eps jump
 };
 
 /// Seconds spent in each part of the step, accumulated over the run.
@@ -101,6 +102,23 @@ public:
           wall += kernel_.value(pairs_.distance[k], hi);
       }
       n_[i] = water + target_[i] * wall;
+    }
+    // A particle is at a porosity jump when the kernel-averaged porosities of its water
+    // neighbors differ: there two particle lattices meet and n_i is no measure of compression.
+    at_jump_.assign(n, 0);
+    if (!porosity_.empty()) {
+#pragma omp parallel for schedule(static)
+      for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+        if (p.type[i] != ParticleType::fluid) continue;
+        double lo = eps_w_[i], hi = eps_w_[i];
+        for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
+          const auto j = list_.index[k];
+          if (p.type[j] != ParticleType::fluid) continue;
+          lo = std::min(lo, eps_w_[j]);
+          hi = std::max(hi, eps_w_[j]);
+        }
+        at_jump_[i] = hi - lo > 1e-9;
+      }
     }
     volume_.resize(n);
     surface_.assign(n, 0);
@@ -192,7 +210,7 @@ public:
                                 : gradient_symmetric(i, list_, pairs_, p.mass, p.density, P);
       p.velocity[i] = vstar_[i] - dt * k_[i] / s_.rho0 * grad_p;
     }
-    if (s_.shifting) shift(p);
+    if (s_.shifting) shift_open_water(p);
     for (std::size_t i = 0; i < n; ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
       p.position[i] += dt * p.velocity[i] / coef_[i].eps; // pore velocity v_D / eps
@@ -355,7 +373,10 @@ private:
           const auto j = list_.index[k];
           if (is_fluid(j)) div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w[k]);
         }
-        rhs = -(s_.rho0 / dt * div + s_.alpha * (target_[i] * s_.rho0 - p.density[i]) / (dt * dt));
+        // At a porosity jump the alpha term fed a growing flow in still water (docs/method.md,
+        // section 10): there only the divergence condition holds the water.
+        const double alpha = at_jump_[i] && !s_.alpha_at_jumps ? 0.0 : s_.alpha;
+        rhs = -(s_.rho0 / dt * div + alpha * (target_[i] * s_.rho0 - p.density[i]) / (dt * dt));
       }
       row.emplace_back(u, u, diag);
       b_[u] = rhs + known;
@@ -383,7 +404,7 @@ private:
 
   // Fickian shifting (Lind et al. 2012): dr_i = -D grad C_i, C_i = sum_j V_j W_ij, D = c h^2,
   // on interior fluid only (at the surface grad C points out of the water), capped at 0.2 dx.
-  void shift(ParticleStore<Dim>& p) {
+  void shift_open_water(ParticleStore<Dim>& p) {
     const double D = s_.shifting_coefficient * kernel_.h() * kernel_.h();
     const double cap = 0.2 * s_.dx;
     std::vector<Vec<Dim>> dr(p.size(), Vec<Dim>::Zero());
@@ -391,14 +412,14 @@ private:
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(p.size()); ++i) {
       // Not in or near porous regions: there the particles are sparser on purpose.
       if (p.type[i] != ParticleType::fluid || surface_[i] || eps_w_[i] < 1.0) continue;
-      bool near_surface = false;
+      bool skip = false;
       Vec<Dim> grad_c = Vec<Dim>::Zero();
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        near_surface |= static_cast<bool>(surface_[j]);
+        skip |= surface_[j] || eps_w_[j] < 1.0;
         grad_c += volume_[j] * pairs_.grad_w[k];
       }
-      if (near_surface) continue;
+      if (skip) continue;
       Vec<Dim> d = -D * grad_c;
       const double len = d.norm();
       if (len > cap) d *= cap / len;
@@ -419,7 +440,7 @@ private:
   PairData<Dim> pairs_;
   std::vector<double> n_, volume_, k_, eps_w_, target_, h_;
   std::vector<PorousCoefficients> coef_;
-  std::vector<std::uint8_t> surface_;
+  std::vector<std::uint8_t> surface_, at_jump_;
   std::vector<Vec<Dim>> vstar_, vdyn_;
   std::vector<double> hydro_;
   std::vector<Mat<Dim>> correction_;
