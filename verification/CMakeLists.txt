@@ -4,6 +4,7 @@ add_executable(seep_unit_tests
   unit/test_kernels.cpp
   unit/test_neighbor_search.cpp
   unit/test_sph_operators.cpp
+  unit/test_corrected_operators.cpp
   unit/test_ppe.cpp
   unit/test_scene.cpp
   unit/test_run_file.cpp
@@ -35,3 +36,5 @@ add_test(NAME unit.cli
                  $<TARGET_FILE:seepsph> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(unit.cli PROPERTIES LABELS "unit;quick")
 add_subdirectory(porous)
+add_subdirectory(taylor_green)
+add_subdirectory(operators)

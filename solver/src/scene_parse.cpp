@@ -714,6 +714,7 @@ private:
     s.porosity_profile = value(solver, "solver.porosity_profile").as_string()->get();
     s.drag_treatment = value(solver, "solver.drag_treatment").as_string()->get();
     s.alpha_at_porosity_jumps = value(solver, "solver.alpha_at_porosity_jumps").as_string()->get();
+    s.projection_positions = value(solver, "solver.projection_positions").as_string()->get();
 
     const toml::table* ppe = section("ppe");
     s.ppe_backend = value(ppe, "ppe.backend").as_string()->get();

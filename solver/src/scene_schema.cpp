@@ -269,6 +269,12 @@ std::vector<SchemaKey> make_keys() {
           .describe("Whether the alpha density term acts on water whose kernel support crosses a "
                     "porosity jump (\"on\": the paper's literal form, unstable in still water; "
                     "docs/method.md, section 10)."),
+      key("solver.projection_positions", string, "-")
+          .defaults("\"current\"")
+          .choices({"current", "predicted"})
+          .describe("Where the pressure is solved and applied: at the particles' positions "
+                    "x^n, or at the predicted x* = x^n + dt v* (the pressure then acts in the step "
+                    "whose motion calls for it; docs/method.md, section 5)."),
 
       key("ppe.backend", string, "-")
           .defaults("\"cholmod\"")

@@ -98,6 +98,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.shifting_coefficient = scene.shifting_coefficient;
   s.implicit_drag = scene.drag_treatment == "implicit";
   s.alpha_at_jumps = scene.alpha_at_porosity_jumps == "on";
+  s.project_at_predicted = scene.projection_positions == "predicted";
 
   if (scene.velocity_scale) {
     velocity_scale_ = *scene.velocity_scale;

@@ -4,6 +4,7 @@
 
 #include "convergence.hpp"
 #include "seep/metric_records.hpp"
+#include "seep/simulation.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -34,6 +35,19 @@ inline MetricRecord observed_order_record(MetricRecord base, const std::string& 
     base.message = "a run did not produce an error";
   }
   return base;
+}
+
+/// The run fields of a record (particles, steps, mean dt, time, wall time, threads, status and
+/// message) from a run's summary.
+inline void fill_run_fields(MetricRecord& r, const RunSummary& run) {
+  r.n_particles = static_cast<long>(run.particles);
+  r.steps = run.steps;
+  r.dt = run.steps ? run.time / run.steps : 0.0;
+  r.t_end = run.time;
+  r.wall_s = run.wall_seconds;
+  r.threads = omp_threads();
+  r.status = to_string(run.status);
+  r.message = run.message;
 }
 
 class CaseRecords {

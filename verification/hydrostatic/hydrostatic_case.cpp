@@ -122,14 +122,7 @@ int main(int argc, char** argv) {
                   ",H/dx=" + std::to_string(res);
       r.dim = dim;
       r.dx = scene.dx;
-      r.n_particles = static_cast<long>(run.particles);
-      r.steps = run.steps;
-      r.dt = run.steps ? run.time / run.steps : 0.0;
-      r.t_end = run.time;
-      r.wall_s = run.wall_seconds;
-      r.threads = seep::omp_threads();
-      r.status = seep::to_string(run.status);
-      r.message = run.message;
+      seep::verification::fill_run_fields(r, run);
       auto add = [&](const std::string& metric, double value, std::optional<double> tolerance) {
         MetricRecord m = r;
         m.metric = metric;

@@ -1,15 +1,19 @@
 // SPH operators of docs/method.md section 2 on precomputed pair data: summation density,
 // difference and symmetric gradients (with optional kernel-gradient correction), divergence,
-// and the Morris (1997) Laplacian.
+// and the Morris (1997) Laplacian; for disordered particles a corrected divergence and a
+// least-squares (LSMPS) Laplacian, exact for linear and quadratic fields respectively.
 #pragma once
 
 #include "seep/kernels.hpp"
 #include "seep/neighbor_search.hpp"
 #include "seep/particles.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -174,6 +178,97 @@ std::vector<double> smagorinsky_viscosity(const NeighborList& list, const PairDa
     nu_t[i] = length * length * std::sqrt(2.0 * strain.squaredNorm());
   }
   return nu_t;
+}
+
+/// Divergence with the kernel-gradient correction, sum_j V_j (v_j - v_i) . (L_i grad W_ij):
+/// the trace of the corrected velocity gradient, exact for linear fields on any arrangement
+/// where L_i is well defined (gradient_correction).
+template <int Dim>
+double divergence_corrected(std::int64_t i, const NeighborList& list, const PairData<Dim>& pairs,
+                            std::span<const double> volume, std::span<const Vec<Dim>> v,
+                            const Mat<Dim>& L) {
+  Mat<Dim> g = Mat<Dim>::Zero(); // g(d, e) = sum_j V_j dW/dx_d (v_j - v_i)_e
+  for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+    const auto j = list.index[k];
+    g += volume[j] * pairs.grad_w[k] * (v[j] - v[i]).transpose();
+  }
+  return (L * g).trace();
+}
+
+/// Unknowns of the quadratic least-squares fit: Dim gradient and Dim (Dim + 1) / 2 Hessian
+/// entries (5 in 2D, 9 in 3D).
+template <int Dim> inline constexpr int quadratic_fit_size = Dim + Dim*(Dim + 1) / 2;
+
+template <int Dim> using QuadraticBasis = Eigen::Matrix<double, quadratic_fit_size<Dim>, 1>;
+
+/// Monomials of the fit at an offset d: d_a, then d_a^2 / 2, then d_a d_b (a < b), so that
+/// f(x + d) - f(x) = c . p(d) with c = (grad f, H_aa, H_ab) for a quadratic f.
+template <int Dim> QuadraticBasis<Dim> quadratic_monomials(const Vec<Dim>& d) {
+  QuadraticBasis<Dim> p;
+  int m = 0;
+  for (int a = 0; a < Dim; ++a)
+    p[m++] = d[a];
+  for (int a = 0; a < Dim; ++a)
+    p[m++] = 0.5 * d[a] * d[a];
+  for (int a = 0; a < Dim; ++a)
+    for (int b = a + 1; b < Dim; ++b)
+      p[m++] = d[a] * d[b];
+  return p;
+}
+
+/// Least-squares Laplacian weights (LSMPS, Tamai & Koshizuka 2014): for every neighbor entry k
+/// of list, a_k with lap f_i = sum_k a_k (f_j - f_i). At each particle the quadratic
+/// f_j - f_i = g . r + 1/2 r^T H r (r = x_j - x_i) is fitted to its neighbors with weights W_ij
+/// and the Laplacian is trace(H): exact for quadratic fields on any arrangement where the fit
+/// is well posed; the cubic remainder leaves O(h) on disordered particles, O(h^2) on symmetric
+/// lattices (there it enters only the gradient part of the fit). Offsets are scaled by the
+/// farthest neighbor for conditioning. Where the weighted moment matrix is singular or
+/// ill-conditioned (fewer than quadratic_fit_size<Dim> well-spread neighbors) the weights of
+/// that particle are NaN: its Laplacian is NaN, never a silent wrong value.
+template <int Dim>
+std::vector<double> least_squares_laplacian_weights(const NeighborList& list,
+                                                    const PairData<Dim>& pairs) {
+  constexpr int N = quadratic_fit_size<Dim>;
+  using Moment = Eigen::Matrix<double, N, N>;
+  std::vector<double> a(list.index.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
+    double s = 0.0;
+    for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
+      s = std::max(s, pairs.distance[k]);
+    Moment m = Moment::Zero();
+    for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+      const QuadraticBasis<Dim> p = quadratic_monomials<Dim>(-pairs.r[k] / s);
+      m += pairs.w[k] * p * p.transpose();
+    }
+    // trace(H) = e . c with e selecting H_aa; c = m^{-1} sum_k W_k p_k (f_j - f_i) (scaled), so
+    // a_k = W_k (m^{-1} e) . p_k / s^2 (m is symmetric).
+    QuadraticBasis<Dim> e = QuadraticBasis<Dim>::Zero();
+    e.template segment<Dim>(Dim).setOnes();
+    // Cholesky: m is a weighted Gram matrix, positive definite when the fit is well posed.
+    const Eigen::LLT<Moment> llt(m);
+    // Ill-conditioned: the factor's diagonal spans over 1e6 (its squares, the pivots, 1e12).
+    const auto pivots = llt.matrixLLT().diagonal();
+    const bool ok =
+        s > 0 && llt.info() == Eigen::Success && pivots.minCoeff() > 1e-6 * pivots.maxCoeff();
+    const QuadraticBasis<Dim> z =
+        ok ? QuadraticBasis<Dim>(llt.solve(e) / (s * s)) : QuadraticBasis<Dim>::Zero();
+    for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
+      a[k] = ok ? pairs.w[k] * z.dot(quadratic_monomials<Dim>(-pairs.r[k] / s))
+                : std::numeric_limits<double>::quiet_NaN();
+  }
+  return a;
+}
+
+/// Least-squares Laplacian of a scalar field from least_squares_laplacian_weights; NaN where
+/// the fit was ill posed (including particles without neighbors).
+inline double laplacian_least_squares(std::int64_t i, const NeighborList& list,
+                                      std::span<const double> weights, std::span<const double> f) {
+  if (list.begin(i) == list.end(i)) return std::numeric_limits<double>::quiet_NaN();
+  double s = 0.0;
+  for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
+    s += weights[k] * (f[list.index[k]] - f[i]);
+  return s;
 }
 
 } // namespace seep

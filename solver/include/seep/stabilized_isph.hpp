@@ -33,6 +33,7 @@ template <int Dim> struct IsphSettings {
   double shifting_coefficient = 0.5; // D = coefficient * h^2
   bool implicit_drag = true;         // drag at the new velocity (stable for any a dt)
   bool alpha_at_jumps = false;       // density term also where the support crosses an eps jump
+  bool project_at_predicted = false; // PPE and corrector at x* = x + dt v*/eps, not at x
 };
 
 /// Seconds spent in each part of the step, accumulated over the run.
@@ -180,6 +181,23 @@ public:
     auto t1 = clock::now();
     timings_.update += seconds(t0, t1);
 
+    // Pore-velocity divisor of the move, from the porosity at x^n.
+    move_eps_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      move_eps_[i] = coef_[i].eps;
+    // Projection at the predicted positions: the corrected velocity is made divergence-free
+    // where the particles will be, not where they were, so the pressure acts in the step whose
+    // motion calls for it (one step late otherwise: an O(dt) error in a vortex).
+    if (s_.project_at_predicted) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (p.type[i] != ParticleType::fluid) continue;
+        p.position[i] += dt * vstar_[i] / move_eps_[i];
+        search_.box().wrap(p.position[i]);
+      }
+      update_geometry(p);
+      t1 = clock::now();
+    }
+
     // 2. Pressure Poisson equation.
     StepReport report;
     assemble_ppe(p, dt, report);
@@ -213,7 +231,10 @@ public:
     if (s_.shifting) shift_open_water(p);
     for (std::size_t i = 0; i < n; ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
-      p.position[i] += dt * p.velocity[i] / coef_[i].eps; // pore velocity v_D / eps
+      // Pore velocity v_D / eps; at x* already moved by v*.
+      const Vec<Dim> v =
+          s_.project_at_predicted ? Vec<Dim>(p.velocity[i] - vstar_[i]) : p.velocity[i];
+      p.position[i] += dt * v / move_eps_[i];
       search_.box().wrap(p.position[i]);
     }
     timings_.update += seconds(t3, clock::now());
@@ -438,7 +459,7 @@ private:
 
   NeighborList list_;
   PairData<Dim> pairs_;
-  std::vector<double> n_, volume_, k_, eps_w_, target_, h_;
+  std::vector<double> n_, volume_, k_, eps_w_, target_, h_, move_eps_;
   std::vector<PorousCoefficients> coef_;
   std::vector<std::uint8_t> surface_, at_jump_;
   std::vector<Vec<Dim>> vstar_, vdyn_;
