@@ -715,6 +715,8 @@ private:
     s.drag_treatment = value(solver, "solver.drag_treatment").as_string()->get();
     s.alpha_at_porosity_jumps = value(solver, "solver.alpha_at_porosity_jumps").as_string()->get();
     s.projection_positions = value(solver, "solver.projection_positions").as_string()->get();
+    s.velocity_divergence = value(solver, "solver.velocity_divergence").as_string()->get();
+    s.laplacian_normalisation = value(solver, "solver.laplacian_normalisation").as_string()->get();
 
     const toml::table* ppe = section("ppe");
     s.ppe_backend = value(ppe, "ppe.backend").as_string()->get();

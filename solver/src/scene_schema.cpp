@@ -275,6 +275,17 @@ std::vector<SchemaKey> make_keys() {
           .describe("Where the pressure is solved and applied: at the particles' positions "
                     "x^n, or at the predicted x* = x^n + dt v* (the pressure then acts in the step "
                     "whose motion calls for it; docs/method.md, section 5)."),
+      key("solver.velocity_divergence", string, "-")
+          .defaults("\"plain\"")
+          .choices({"plain", "corrected"})
+          .describe("Divergence of v* in the PPE source: the plain SPH sum or the kernel-gradient-"
+                    "corrected one (exact for linear fields on strained particle arrangements)."),
+      key("solver.laplacian_normalisation", string, "-")
+          .defaults("\"none\"")
+          .choices({"none", "lattice"})
+          .describe("\"lattice\": the Morris Laplacian weights (viscous term and PPE) divided by "
+                    "their second moment m2 on the regular lattice, which removes the constant "
+                    "error |1 - m2| (1.9% at h = 1.2 dx, 2D) that does not shrink with dx."),
 
       key("ppe.backend", string, "-")
           .defaults("\"cholmod\"")

@@ -99,6 +99,9 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.implicit_drag = scene.drag_treatment == "implicit";
   s.alpha_at_jumps = scene.alpha_at_porosity_jumps == "on";
   s.project_at_predicted = scene.projection_positions == "predicted";
+  s.corrected_divergence = scene.velocity_divergence == "corrected";
+  if (scene.laplacian_normalisation == "lattice")
+    s.laplacian_scale = 1.0 / lattice_laplacian_moment(kernel, scene.dx);
 
   if (scene.velocity_scale) {
     velocity_scale_ = *scene.velocity_scale;

@@ -20,6 +20,7 @@
 #include "seep/neighbor_search.hpp"
 #include "seep/ppe_solvers.hpp"
 #include "seep/scene.hpp"
+#include "seep/scene_builder.hpp"
 #include "seep/sph_operators.hpp"
 
 #include <CLI/CLI.hpp>
@@ -51,16 +52,7 @@ double exact_lap(const seep::Vec<2>& x) {
 /// n_0 and m2 of the full regular lattice (spacing 1, kernel h = h/dx).
 std::pair<double, double> lattice_sums(double h_over_dx) {
   const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, h_over_dx);
-  const double eta2 = 0.01 * h_over_dx * h_over_dx;
-  const int m = static_cast<int>(std::ceil(kernel.support())) + 1;
-  double n0 = 0, s2 = 0;
-  for (int a = -m; a <= m; ++a)
-    for (int b = -m; b <= m; ++b) {
-      const double d = std::hypot(a, b);
-      n0 += kernel.value(d);
-      if (d > 0) s2 += -2.0 * d * kernel.derivative(d) / (d * d + eta2) * a * a / 2;
-    }
-  return {n0, s2 / n0};
+  return {seep::lattice_number_density(kernel, 1.0), seep::lattice_laplacian_moment(kernel, 1.0)};
 }
 
 struct System {

@@ -267,6 +267,8 @@ void expect_same_scene(const seep::Scene& a, const seep::Scene& b) {
   EXPECT_EQ(a.drag_treatment, b.drag_treatment);
   EXPECT_EQ(a.alpha_at_porosity_jumps, b.alpha_at_porosity_jumps);
   EXPECT_EQ(a.projection_positions, b.projection_positions);
+  EXPECT_EQ(a.velocity_divergence, b.velocity_divergence);
+  EXPECT_EQ(a.laplacian_normalisation, b.laplacian_normalisation);
   EXPECT_EQ(a.ppe_backend, b.ppe_backend);
   EXPECT_EQ(a.ppe_tolerance, b.ppe_tolerance);
   EXPECT_EQ(a.ppe_max_iterations, b.ppe_max_iterations);
@@ -335,6 +337,8 @@ TEST(SceneParse, Valid2DSceneGetsValuesAndDefaults) {
   EXPECT_EQ(s.drag_treatment, d.drag_treatment);
   EXPECT_EQ(s.alpha_at_porosity_jumps, d.alpha_at_porosity_jumps);
   EXPECT_EQ(s.projection_positions, d.projection_positions);
+  EXPECT_EQ(s.velocity_divergence, d.velocity_divergence);
+  EXPECT_EQ(s.laplacian_normalisation, d.laplacian_normalisation);
   EXPECT_EQ(s.ppe_backend, d.ppe_backend);
   EXPECT_EQ(s.ppe_tolerance, d.ppe_tolerance);
   EXPECT_EQ(s.ppe_max_iterations, d.ppe_max_iterations);

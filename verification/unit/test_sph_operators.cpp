@@ -90,11 +90,15 @@ TEST(SphOperators, LinearFieldsExactOnLattice3D) {
   check_linear_exactness<3>();
 }
 
-TEST(SphOperators, LaplacianOfQuadraticOnLattice2D) {
-  // lap(x^2 + y^2) = 4. On a lattice the Morris form is low by the eta regularisation,
-  // r^2/(r^2 + eta^2) ~ 1 - 0.0144 for the nearest neighbors at h/dx = 1.2, plus the lattice
-  // quadrature error: 1.9% measured; 2.5% allowed.
-  Lattice<2> lat;
+// lap(|x|^2) = 2 dim. On a lattice the Morris form is low by the lattice moment m2 (the eta
+// regularisation and the quadrature at fixed h/dx): m2 is exactly that factor, so dividing by
+// it makes the quadratic exact to round-off, in 2D and 3D (m2 = 0.980925 at h = 1.2 dx in 2D,
+// as the PPE manufactured case measures).
+template <int Dim> void laplacian_moment_normalises_quadratic() {
+  Lattice<Dim> lat;
+  const double m2 = seep::lattice_laplacian_moment(lat.kernel, lat.dx);
+  EXPECT_GT(m2, 0.95);
+  EXPECT_LT(m2, 1.0);
   std::vector<double> f(lat.x.size());
   for (std::size_t i = 0; i < f.size(); ++i)
     f[i] = lat.x[i].squaredNorm();
@@ -103,8 +107,17 @@ TEST(SphOperators, LaplacianOfQuadraticOnLattice2D) {
     if (!lat.interior(i)) continue;
     const double lap = seep::laplacian(static_cast<std::int64_t>(i), lat.list, lat.pairs,
                                        lat.volume, std::span<const double>(f), eta2);
-    EXPECT_NEAR(lap, 4.0, 0.1);
+    EXPECT_NEAR(lap / m2, 2.0 * Dim, 1e-10);
   }
+}
+TEST(SphOperators, LatticeLaplacianMomentNormalisesQuadratic2D) {
+  laplacian_moment_normalises_quadratic<2>();
+  EXPECT_NEAR(
+      seep::lattice_laplacian_moment(seep::Kernel<2>(seep::KernelType::cubic_spline, 1.2), 1.0),
+      0.980925, 1e-6);
+}
+TEST(SphOperators, LatticeLaplacianMomentNormalisesQuadratic3D) {
+  laplacian_moment_normalises_quadratic<3>();
 }
 
 TEST(SphOperators, DivergenceOfLinearVelocity2D) {

@@ -87,6 +87,8 @@ struct Scene {
   std::string drag_treatment = "implicit";      // implicit | explicit
   std::string alpha_at_porosity_jumps = "off";  // off | on (the paper's literal form)
   std::string projection_positions = "current"; // current | predicted (x + dt v*)
+  std::string velocity_divergence = "plain";    // plain | corrected (PPE source)
+  std::string laplacian_normalisation = "none"; // none | lattice (Morris weights / m2)
 
   // [ppe]
   std::string ppe_backend = "cholmod"; // cholmod | cg_jacobi | cg_ichol

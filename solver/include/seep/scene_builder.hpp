@@ -30,25 +30,46 @@ template <int Dim> bool region_contains(const Region& r, const Vec<Dim>& x) {
   return inside;
 }
 
-/// Number density of a full, regular lattice of spacing dx: the reference n_0 against which
-/// densities and the free-surface threshold are measured (so still water has <rho> = rho_0
-/// exactly, not a lattice-dependent 1-3% off).
-template <int Dim> double lattice_number_density(const Kernel<Dim>& kernel, double dx) {
+/// Calls f(r) for every offset r of the regular lattice of spacing dx within the kernel's
+/// support (and a cell beyond), the origin included.
+template <int Dim, class F>
+void for_each_lattice_offset(const Kernel<Dim>& kernel, double dx, F&& f) {
   const int m = static_cast<int>(std::ceil(kernel.support() / dx)) + 1;
-  double n = 0.0;
   std::array<int, Dim> k;
   k.fill(-m);
   while (true) {
     Vec<Dim> r;
     for (int d = 0; d < Dim; ++d)
       r[d] = k[d] * dx;
-    n += kernel.value(r.norm());
+    f(r);
     int d = 0;
     while (d < Dim && ++k[d] > m)
       k[d++] = -m;
     if (d == Dim) break;
   }
+}
+
+/// Number density of a full, regular lattice of spacing dx: the reference n_0 against which
+/// densities and the free-surface threshold are measured (so still water has <rho> = rho_0
+/// exactly, not a lattice-dependent 1-3% off).
+template <int Dim> double lattice_number_density(const Kernel<Dim>& kernel, double dx) {
+  double n = 0.0;
+  for_each_lattice_offset(kernel, dx, [&](const Vec<Dim>& r) { n += kernel.value(r.norm()); });
   return n;
+}
+
+/// Second moment m2 = (1/n_0) sum_j w_ij x_j^2 / 2 of the Morris Laplacian weights
+/// (laplacian_weight, eta = 0.1 h) on the full regular lattice: the factor by which that
+/// Laplacian of a quadratic is off at fixed h/dx (0.981 for the cubic spline at h = 1.2 dx in
+/// 2D; Quinlan et al. 2006), constant as dx shrinks.
+template <int Dim> double lattice_laplacian_moment(const Kernel<Dim>& kernel, double dx) {
+  const double eta2 = 0.01 * kernel.h() * kernel.h();
+  double s2 = 0.0;
+  for_each_lattice_offset(kernel, dx, [&](const Vec<Dim>& r) {
+    const double d = r.norm();
+    if (d > 0) s2 += -2.0 * d * kernel.derivative(d) / (d * d + eta2) * r[0] * r[0] / 2;
+  });
+  return s2 / lattice_number_density(kernel, dx);
 }
 
 /// Number of boundary layers that completes the kernel support of fluid at the wall.

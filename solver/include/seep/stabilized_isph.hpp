@@ -34,6 +34,8 @@ template <int Dim> struct IsphSettings {
   bool implicit_drag = true;         // drag at the new velocity (stable for any a dt)
   bool alpha_at_jumps = false;       // density term also where the support crosses an eps jump
   bool project_at_predicted = false; // PPE and corrector at x* = x + dt v*/eps, not at x
+  bool corrected_divergence = false; // PPE source div v* with the kernel-gradient correction
+  double laplacian_scale = 1.0;      // on the Morris weights: 1 / m2 removes the lattice floor
 };
 
 /// Seconds spent in each part of the step, accumulated over the run.
@@ -161,8 +163,8 @@ public:
       Vec<Dim> visc = Vec<Dim>::Zero();
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        visc -= volume_[j] * 0.5 * (nu[i] + nu[j]) * laplacian_weight(pairs_, k, eta2_) *
-                (p.velocity[i] - p.velocity[j]);
+        visc -= volume_[j] * 0.5 * (nu[i] + nu[j]) * s_.laplacian_scale *
+                laplacian_weight(pairs_, k, eta2_) * (p.velocity[i] - p.velocity[j]);
       }
       const auto& c = coef_[i];
       const Vec<Dim>& v = p.velocity[i];
@@ -200,6 +202,8 @@ public:
 
     // 2. Pressure Poisson equation.
     StepReport report;
+    if (s_.corrected_gradient || s_.corrected_divergence)
+      correction_ = gradient_correction(list_, pairs_, volume_);
     assemble_ppe(p, dt, report);
     auto t2 = clock::now();
     timings_.ppe_assembly += seconds(t1, t2);
@@ -218,7 +222,6 @@ public:
       p.pressure[unknown_particle_[u]] = x[u] + hydro_[unknown_particle_[u]];
 
     // 3. Corrector and 4. move.
-    if (s_.corrected_gradient) correction_ = gradient_correction(list_, pairs_, volume_);
     const std::span<const double> P(p.pressure);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
@@ -376,7 +379,7 @@ private:
         const auto j = list_.index[k];
         if (!fluid_row && !is_fluid(j)) continue;
         double volume = v0;
-        const double morris = laplacian_weight(pairs_, k, eta2_);
+        const double morris = s_.laplacian_scale * laplacian_weight(pairs_, k, eta2_);
         const double w = pair_weight(i, j, morris, volume);
         if (!fluid_row)
           rhs += s_.rho0 / dt * volume * morris * (vstar[j] - p.velocity[i]).dot(pairs_.r[k]);
@@ -389,11 +392,19 @@ private:
       if (fluid_row) {
         // Divergence over water neighbors only: the wall's flux condition is the boundary
         // rows' job; counting it here as well would double the wall's push.
+        // Corrected: trace(L_i sum_j V_j grad W_ij (v*_j - v*_i)^T), exact for linear fields on
+        // any arrangement; the plain sum reads a strained lattice's anisotropy as divergence.
         double div = 0.0;
+        Mat<Dim> grad = Mat<Dim>::Zero();
         for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
           const auto j = list_.index[k];
-          if (is_fluid(j)) div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w[k]);
+          if (!is_fluid(j)) continue;
+          if (s_.corrected_divergence)
+            grad += volume_[j] * pairs_.grad_w[k] * (vstar[j] - vstar[i]).transpose();
+          else
+            div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w[k]);
         }
+        if (s_.corrected_divergence) div = (correction_[i] * grad).trace();
         // At a porosity jump the alpha term fed a growing flow in still water (docs/method.md,
         // section 10): there only the divergence condition holds the water.
         const double alpha = at_jump_[i] && !s_.alpha_at_jumps ? 0.0 : s_.alpha;
