@@ -3,6 +3,8 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 
+#include <dlfcn.h>
+
 #include <cmath>
 #include <sstream>
 
@@ -24,9 +26,19 @@ std::string describe_failure(const std::string& backend, const SparseMatrix& A, 
   return s.str();
 }
 
+// CHOLMOD calls BLAS. OpenBLAS (Debian's fast BLAS) runs its own thread pool, whose threads
+// spin beside OpenMP's: on 2 cores they slowed the particle loops of the step up to 10x
+// (neighbor search 15.6 ms against 1.1 ms at 10k particles) while the supernodal solve gained
+// nothing from them (40k: 299 ms against 309 ms). One BLAS thread, when the BLAS is OpenBLAS.
+void use_one_blas_thread() {
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+    set(1);
+}
+
 class CholmodSolver final : public PpeSolver {
 public:
-  explicit CholmodSolver(double tolerance) : tolerance_(tolerance) {}
+  explicit CholmodSolver(double tolerance) : tolerance_(tolerance) { use_one_blas_thread(); }
 
   PpeSolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b,
                        Eigen::VectorXd& x) override {

@@ -1,0 +1,97 @@
+// One stabilized ISPH step of the hydrostatic tank (scenes/hydrostatic_2d.toml, hydrostatic_3d
+// for 3D) at a given particle count, for each PPE backend: particle-steps per second, and where
+// the step's time goes (neighbor search, pair kernels, PPE assembly, PPE solve, the rest) from
+// the stepper's own timings. A second benchmark times the PPE solve alone, cold (from zero), on
+// the matrix of that tank: still water flatters warm starts, dynamic flows sit nearer this.
+#include "seep/scene.hpp"
+#include "seep/simulation.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <string>
+
+#ifndef SEEP_SOURCE_DIR
+#error "SEEP_SOURCE_DIR must name the repository (for the scenes)"
+#endif
+
+namespace {
+
+const std::vector<std::string> backends = seep::ppe_backend_names();
+
+// The tank's water fills lo..hi of its scene: choose dx for about n water particles.
+template <int Dim> seep::Scene tank(long n, const std::string& backend) {
+  const std::string path =
+      std::string(SEEP_SOURCE_DIR) + "/scenes/hydrostatic_" + std::to_string(Dim) + "d.toml";
+  const seep::Scene base = seep::load_scene(path);
+  double volume = 1.0;
+  for (int d = 0; d < Dim; ++d)
+    volume *= base.fluid[0].hi[d] - base.fluid[0].lo[d];
+  const double dx = std::pow(volume / static_cast<double>(n), 1.0 / Dim);
+  return seep::load_scene(path, {"discretisation.dx=" + std::to_string(dx),
+                                 "ppe.backend=" + backend, "output.interval=0"});
+}
+
+template <int Dim> void isph_step(benchmark::State& state) {
+  const auto& backend = backends[static_cast<std::size_t>(state.range(1))];
+  seep::Simulation<Dim> sim(tank<Dim>(state.range(0), backend));
+  const double dt = sim.stable_dt();
+  for (int k = 0; k < 2; ++k)
+    sim.advance(dt); // warm start and caches as in a running simulation
+  const seep::StepTimings before = sim.stepper().timings();
+  long iterations = 0;
+  for (auto _ : state)
+    iterations += sim.advance(dt).ppe_iterations;
+  const seep::StepTimings& after = sim.stepper().timings();
+  const double steps = static_cast<double>(state.iterations());
+  const auto fluid = static_cast<double>(sim.particles().count(seep::ParticleType::fluid));
+  state.SetLabel(backend);
+  state.counters["fluid_particles"] = fluid;
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(fluid * steps, benchmark::Counter::kIsRate);
+  state.counters["ppe_iterations"] = static_cast<double>(iterations) / steps;
+  state.counters["neighbors_ms"] = 1e3 * (after.neighbors - before.neighbors) / steps;
+  state.counters["kernel_pairs_ms"] = 1e3 * (after.kernel_pairs - before.kernel_pairs) / steps;
+  state.counters["assembly_ms"] = 1e3 * (after.ppe_assembly - before.ppe_assembly) / steps;
+  state.counters["solve_ms"] = 1e3 * (after.ppe_solve - before.ppe_solve) / steps;
+  state.counters["update_ms"] = 1e3 * (after.update - before.update) / steps;
+}
+
+template <int Dim> void ppe_solve_cold(benchmark::State& state) {
+  const auto& backend = backends[static_cast<std::size_t>(state.range(1))];
+  const seep::Scene scene = tank<Dim>(state.range(0), backend);
+  seep::Simulation<Dim> sim(scene);
+  sim.advance(sim.stable_dt());
+  const seep::SparseMatrix& A = sim.stepper().ppe_matrix();
+  // A smooth right-hand side of the matrix's own scale.
+  const Eigen::VectorXd b = A * Eigen::VectorXd::LinSpaced(A.rows(), 0.0, 1.0);
+  auto solver = seep::make_ppe_solver(backend, scene.ppe_tolerance, scene.ppe_max_iterations);
+  long iterations = 0;
+  for (auto _ : state) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
+    iterations += solver->solve(A, b, x).iterations;
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.SetLabel(backend);
+  state.counters["unknowns"] = static_cast<double>(A.rows());
+  state.counters["iterations"] =
+      static_cast<double>(iterations) / static_cast<double>(state.iterations());
+}
+
+void sizes_2d(benchmark::internal::Benchmark* b) {
+  for (long n : {10'000L, 40'000L, 160'000L})
+    for (long k = 0; k < static_cast<long>(backends.size()); ++k)
+      b->Args({n, k});
+}
+void sizes_3d(benchmark::internal::Benchmark* b) {
+  for (long k = 0; k < static_cast<long>(backends.size()); ++k)
+    b->Args({40'000L, k});
+}
+
+BENCHMARK(isph_step<2>)->Apply(sizes_2d)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(isph_step<3>)->Apply(sizes_3d)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(ppe_solve_cold<2>)->Apply(sizes_2d)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+} // namespace
+
+BENCHMARK_MAIN();
