@@ -11,6 +11,7 @@
 
 #include <Eigen/SparseCore>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -413,11 +414,6 @@ private:
       row.emplace_back(u, u, diag);
       b_[u] = rhs + known;
     }
-    std::vector<Eigen::Triplet<double>> triplets;
-    std::size_t total = 0;
-    for (const auto& r : local)
-      total += r.size();
-    triplets.reserve(total);
     // Closed or periodic water with no free surface: the operator has the constants as null
     // space. Make the source compatible (zero sum, the discrete Gauss theorem), then pin the
     // first pressure to 0 by an identity row and column, which keeps A symmetric.
@@ -426,12 +422,44 @@ private:
       b_.array() -= b_.mean();
       b_[0] = 0.0;
     }
-    for (const auto& r : local)
-      for (const auto& t : r)
-        if (!pin || (t.row() != 0 && t.col() != 0)) triplets.push_back(t);
-    if (pin) triplets.emplace_back(0, 0, 1.0);
+    // A is symmetric, so row u's entries are column u's: the compressed columns are filled
+    // directly and in parallel, each row sorted and its repeated columns (a neighbor met twice
+    // across a small periodic box) summed, as setFromTriplets would. (setFromTriplets scatters
+    // through a transposed copy: 201 ms at 160k unknowns, 14x its cost at 40k.)
+#pragma omp parallel for schedule(static)
+    for (int u = 0; u < nu; ++u) {
+      auto& r = local[u];
+      if (pin && u == 0) {
+        r.assign(1, Eigen::Triplet<double>(0, 0, 1.0));
+        continue;
+      }
+      std::sort(r.begin(), r.end(), [](const auto& a, const auto& b) { return a.col() < b.col(); });
+      std::size_t m = 0;
+      for (std::size_t q = 0; q < r.size(); ++q) {
+        if (pin && r[q].col() == 0) continue;
+        if (m > 0 && r[m - 1].col() == r[q].col())
+          r[m - 1] = Eigen::Triplet<double>(u, r[q].col(), r[m - 1].value() + r[q].value());
+        else
+          r[m++] = r[q];
+      }
+      r.resize(m);
+    }
+    std::vector<int> start(static_cast<std::size_t>(nu) + 1, 0);
+    for (int u = 0; u < nu; ++u)
+      start[u + 1] = start[u] + static_cast<int>(local[u].size());
     A_.resize(nu, nu);
-    A_.setFromTriplets(triplets.begin(), triplets.end());
+    A_.resizeNonZeros(start[nu]);
+    std::copy(start.begin(), start.end(), A_.outerIndexPtr());
+    int* rows = A_.innerIndexPtr();
+    double* values = A_.valuePtr();
+#pragma omp parallel for schedule(static)
+    for (int u = 0; u < nu; ++u) {
+      int at = start[u];
+      for (const auto& t : local[u]) {
+        rows[at] = t.col();
+        values[at++] = t.value();
+      }
+    }
   }
 
   // Fickian shifting (Lind et al. 2012): dr_i = -D grad C_i, C_i = sum_j V_j W_ij, D = c h^2,
