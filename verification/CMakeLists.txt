@@ -8,6 +8,7 @@ add_executable(seep_unit_tests
   unit/test_ppe.cpp
   unit/test_scene.cpp
   unit/test_run_file.cpp
+  unit/test_thread_determinism.cpp
 )
 target_link_libraries(seep_unit_tests PRIVATE seep seep_warnings HDF5::HDF5 GTest::gtest GTest::gtest_main)
 target_compile_definitions(seep_unit_tests PRIVATE
