@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -58,6 +59,17 @@ public:
   void add(MetricRecord r) {
     judge(r);
     records_.push_back(std::move(r));
+  }
+
+  /// Adds a metric of the run that `run` describes (run fields and status filled): its value
+  /// counts only when the run ended ok, so a diverged run records its status, not a number.
+  void add_metric(const MetricRecord& run, const std::string& metric, double value,
+                  std::optional<double> tolerance) {
+    MetricRecord m = run;
+    m.metric = metric;
+    if (run.status == "ok") m.value = value;
+    m.tolerance = tolerance;
+    add(std::move(m));
   }
 
   /// Appends all records, prints them, and returns 0 if none failed, 1 otherwise.

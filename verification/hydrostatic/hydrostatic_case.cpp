@@ -123,25 +123,19 @@ int main(int argc, char** argv) {
       r.dim = dim;
       r.dx = scene.dx;
       seep::verification::fill_run_fields(r, run);
-      auto add = [&](const std::string& metric, double value, std::optional<double> tolerance) {
-        MetricRecord m = r;
-        m.metric = metric;
-        if (run.status == seep::RunStatus::ok) m.value = value;
-        m.tolerance = tolerance;
-        records.add(m);
-      };
       // Tolerances: the known offset dx/(2H) plus 0.25% for the discretisation (so the issue's
       // bound of 1% at H/100 is met with room: 0.75%); the profile against the actual surface
       // is linear, reproduced exactly by the corrected gradient: 0.1% allows for the
       // free-surface rows.
-      add("pressure_L2_rel", f.pressure_l2_rel, scene.dx / (2 * H) + 0.0025);
-      add("pressure_L2_rel_surface", f.pressure_l2_rel_surface, 1e-3);
-      add("max_speed_rel", f.max_speed_rel, 1e-3);
-      add("surface_drift_rel", f.surface_drift_rel, 0.1);
-      add("particle_steps_per_s",
-          run.wall_seconds > 0 ? run.steps * static_cast<double>(run.particles) / run.wall_seconds
-                               : 0.0,
-          std::nullopt);
+      records.add_metric(r, "pressure_L2_rel", f.pressure_l2_rel, scene.dx / (2 * H) + 0.0025);
+      records.add_metric(r, "pressure_L2_rel_surface", f.pressure_l2_rel_surface, 1e-3);
+      records.add_metric(r, "max_speed_rel", f.max_speed_rel, 1e-3);
+      records.add_metric(r, "surface_drift_rel", f.surface_drift_rel, 0.1);
+      records.add_metric(r, "particle_steps_per_s",
+                         run.wall_seconds > 0
+                             ? run.steps * static_cast<double>(run.particles) / run.wall_seconds
+                             : 0.0,
+                         std::nullopt);
       if (run.status == seep::RunStatus::ok) {
         dxs.push_back(scene.dx);
         errors.push_back(f.pressure_l2_rel);

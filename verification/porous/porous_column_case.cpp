@@ -201,28 +201,22 @@ int main(int argc, char** argv) {
         r.threads = seep::omp_threads();
         r.status = seep::to_string(status);
         r.message = message;
-        auto add = [&](const std::string& metric, double value, std::optional<double> tol) {
-          MetricRecord m = r;
-          m.metric = metric;
-          if (status == seep::RunStatus::ok) m.value = value;
-          m.tolerance = tol;
-          records.add(m);
-        };
         const double v_mean = (fig.v_up + fig.v_in + fig.v_down) / 3.0;
         const double loss_model =
             (eps / g_ref) * (a * fig.v_in + b * fig.v_in * std::abs(fig.v_in));
         const double flux_error = std::abs(fig.v_in - v_exact) / v_exact;
-        add("flux_rel_error", flux_error, 0.02);
-        add("continuity_rel_error",
-            std::max({std::abs(fig.v_up - fig.v_in), std::abs(fig.v_down - fig.v_in),
-                      std::abs(fig.v_up - fig.v_down)}) /
-                std::abs(v_mean),
-            0.02);
-        add("head_linearity_rel", fig.linearity, 0.01);
-        add("head_noise_rel", fig.noise, std::nullopt);
-        add("head_loss_rel_error", std::abs(-fig.slope - loss_model) / loss_model, 0.02);
-        add("forchheimer_number", b * std::abs(fig.v_in) / a, std::nullopt);
-        add("darcy_velocity", fig.v_in, std::nullopt);
+        records.add_metric(r, "flux_rel_error", flux_error, 0.02);
+        records.add_metric(r, "continuity_rel_error",
+                           std::max({std::abs(fig.v_up - fig.v_in), std::abs(fig.v_down - fig.v_in),
+                                     std::abs(fig.v_up - fig.v_down)}) /
+                               std::abs(v_mean),
+                           0.02);
+        records.add_metric(r, "head_linearity_rel", fig.linearity, 0.01);
+        records.add_metric(r, "head_noise_rel", fig.noise, std::nullopt);
+        records.add_metric(r, "head_loss_rel_error", std::abs(-fig.slope - loss_model) / loss_model,
+                           0.02);
+        records.add_metric(r, "forchheimer_number", b * std::abs(fig.v_in) / a, std::nullopt);
+        records.add_metric(r, "darcy_velocity", fig.v_in, std::nullopt);
         if (status == seep::RunStatus::ok) flux_errors.push_back(flux_error);
         std::printf("f = %g dx = %g: v_up %.6g v_in %.6g v_down %.6g exact %.6g, slope %.6g "
                     "model %.6g, linearity %.3g (noise %.3g), %.1f s\n",

@@ -92,18 +92,13 @@ int main(int argc, char** argv) {
       r.dim = 2;
       r.dx = scene.dx;
       seep::verification::fill_run_fields(r, run);
-      auto add = [&](const std::string& metric, double value, std::optional<double> tol) {
-        MetricRecord m = r;
-        m.metric = metric;
-        if (run.status == seep::RunStatus::ok) m.value = value;
-        m.tolerance = tol;
-        records.add(m);
-      };
-      add("velocity_l1_rel", l1, nx >= l1_from_nx ? std::optional(l1_tolerance) : std::nullopt);
-      add("max_speed_decay_error", std::abs(decay_error), std::nullopt);
-      add("particle_steps_per_s",
-          run.wall_seconds > 0 ? run.fluid_particles * run.steps / run.wall_seconds : 0.0,
-          std::nullopt);
+      records.add_metric(r, "velocity_l1_rel", l1,
+                         nx >= l1_from_nx ? std::optional(l1_tolerance) : std::nullopt);
+      records.add_metric(r, "max_speed_decay_error", std::abs(decay_error), std::nullopt);
+      records.add_metric(r, "particle_steps_per_s",
+                         run.wall_seconds > 0 ? run.fluid_particles * run.steps / run.wall_seconds
+                                              : 0.0,
+                         std::nullopt);
       if (run.status == seep::RunStatus::ok) {
         dxs.push_back(scene.dx);
         l1s.push_back(l1);
