@@ -9,6 +9,7 @@ add_executable(seep_unit_tests
   unit/test_scene.cpp
   unit/test_run_file.cpp
   unit/test_thread_determinism.cpp
+  unit/test_body_force.cpp
 )
 target_link_libraries(seep_unit_tests PRIVATE seep seep_warnings HDF5::HDF5 GTest::gtest GTest::gtest_main)
 target_compile_definitions(seep_unit_tests PRIVATE
@@ -37,5 +38,5 @@ add_test(NAME unit.cli
                  $<TARGET_FILE:seepsph> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(unit.cli PROPERTIES LABELS "unit;quick")
 add_subdirectory(porous)
-add_subdirectory(taylor_green)
+add_subdirectory(periodic_flow)
 add_subdirectory(operators)

@@ -434,6 +434,7 @@ public:
     Scene scene = extract();
     check_geometry(scene);
     check_walls(scene);
+    check_periodic_lengths(scene);
     check_particle_count(scene);
     check_time_step(scene);
     return scene;
@@ -717,6 +718,7 @@ private:
     s.projection_positions = value(solver, "solver.projection_positions").as_string()->get();
     s.velocity_divergence = value(solver, "solver.velocity_divergence").as_string()->get();
     s.laplacian_normalisation = value(solver, "solver.laplacian_normalisation").as_string()->get();
+    s.mound_advection = value(solver, "solver.mound_advection").as_string()->get();
 
     const toml::table* ppe = section("ppe");
     s.ppe_backend = value(ppe, "ppe.backend").as_string()->get();
@@ -882,6 +884,24 @@ private:
     }
   }
 
+  // The cell-list search needs each periodic length to span 3 search radii (2h, widened by
+  // eps^(-1/dim) for pore-water lattices), or a particle would meet a neighbor's two images.
+  void check_periodic_lengths(const Scene& s) {
+    double radius = 2.0 * s.h_over_dx * s.dx;
+    if (s.mound_advection == "pore")
+      for (const PorousRegion& p : s.porous)
+        radius = std::max(radius, 2.0 * s.h_over_dx * s.dx * std::pow(p.porosity, -1.0 / s.dim));
+    for (int d = 0; d < s.dim; ++d) {
+      const double length = s.domain_hi[d] - s.domain_lo[d];
+      if (s.periodic[d] && length < 3.0 * radius)
+        fail("domain.periodic", &node_at("domain.periodic"),
+             std::string("the periodic length along ") + "xyz"[d] + ", " + format_number(length) +
+                 " m, is under 3 neighbor-search radii (3 x " + format_number(radius) +
+                 " m at discretisation.dx = " + format_number(s.dx) +
+                 "); lower dx or lengthen the domain");
+    }
+  }
+
   int wall_layers(const Scene& s) const {
     // Automatic: enough layers to fill a kernel support of radius 2h.
     return s.wall_layers > 0 ? s.wall_layers
@@ -901,11 +921,13 @@ private:
         fluid += polygon_area(region.vertices) / (s.dx * s.dx);
       }
     }
-    // Water inside a porous region sits at porosity times the open-water density. Porous
-    // regions do not overlap each other, so each fluid-porous overlap is taken off once.
-    for (const Region& region : s.fluid)
-      for (const PorousRegion& p : s.porous)
-        fluid -= (1.0 - p.porosity) * common_cells(region, p.region, s.domain_lo, s.dx);
+    // With pore-velocity advection, water inside a porous region sits at porosity times the
+    // open-water density. Porous regions do not overlap each other, so each fluid-porous
+    // overlap is taken off once. (Darcy-velocity advection: one lattice throughout.)
+    if (s.mound_advection == "pore")
+      for (const Region& region : s.fluid)
+        for (const PorousRegion& p : s.porous)
+          fluid -= (1.0 - p.porosity) * common_cells(region, p.region, s.domain_lo, s.dx);
     fluid = std::max(fluid, 0.0); // lattice counts of polygon overlaps can exceed their area
     const double layers = wall_layers(s);
     double walls = 0.0;

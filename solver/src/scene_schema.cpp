@@ -254,10 +254,12 @@ std::vector<SchemaKey> make_keys() {
           .range(closed(0, 10))
           .describe("Shifting diffusion coefficient D = shifting_coefficient * h^2."),
       key("solver.porosity_profile", string, "-")
-          .defaults("\"sharp\"")
-          .choices({"sharp", "smoothed"})
+          .defaults("\"smoothed_resistance\"")
+          .choices({"sharp", "smoothed", "smoothed_resistance"})
           .describe("\"sharp\": eps jumps at the region boundary; \"smoothed\": eps averaged over "
-                    "the kernel support."),
+                    "the kernel support (and a, b, Cr computed from it); \"smoothed_resistance\": "
+                    "eps a, eps b and 1/Cr averaged over the kernel, which keeps the layer's total "
+                    "resistance."),
       key("solver.drag_treatment", string, "-")
           .defaults("\"implicit\"")
           .choices({"implicit", "explicit"})
@@ -286,6 +288,14 @@ std::vector<SchemaKey> make_keys() {
           .describe("\"lattice\": the Morris Laplacian weights (viscous term and PPE) divided by "
                     "their second moment m2 on the regular lattice, which removes the constant "
                     "error |1 - m2| (1.9% at h = 1.2 dx, 2D) that does not shrink with dx."),
+      key("solver.mound_advection", string, "-")
+          .defaults("\"darcy\"")
+          .choices({"darcy", "pore"})
+          .describe("Velocity that moves water particles in porous regions: the Darcy velocity "
+                    "v_D (one lattice of spacing dx throughout, each particle a fixed total "
+                    "volume; for saturated mounds) or the pore velocity v_D/eps (pore water at "
+                    "spacing dx eps^(-1/dim), the paper's reading; unstable where water flows "
+                    "through a face). docs/method.md, section 10."),
 
       key("ppe.backend", string, "-")
           .defaults("\"cholmod\"")

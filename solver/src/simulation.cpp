@@ -100,6 +100,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.alpha_at_jumps = scene.alpha_at_porosity_jumps == "on";
   s.project_at_predicted = scene.projection_positions == "predicted";
   s.corrected_divergence = scene.velocity_divergence == "corrected";
+  s.pore_velocity_advection = scene.mound_advection == "pore";
   if (scene.laplacian_normalisation == "lattice")
     s.laplacian_scale = 1.0 / lattice_laplacian_moment(kernel, scene.dx);
 
@@ -252,6 +253,10 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
       if (scene_.output_interval > 0) target = std::min(target, next_output);
       const double remaining = target - t;
       dt = remaining / std::ceil(remaining / dt * (1.0 - 1e-12));
+      if (body_force_) {
+        const double mid = t + 0.5 * dt;
+        stepper_->set_body_force([this, mid](const Vec<Dim>& x) { return body_force_(x, mid); });
+      }
       const StepReport r = stepper_->step(particles_, dt);
       t += dt;
       ++step;

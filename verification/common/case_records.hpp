@@ -21,10 +21,10 @@ namespace seep::verification {
 inline MetricRecord observed_order_record(MetricRecord base, const std::string& metric,
                                           const std::vector<double>& steps,
                                           const std::vector<double>& errors, std::size_t runs,
-                                          double min_order) {
+                                          std::optional<double> min_order) {
   base.metric = metric;
   base.comparison = ">=";
-  base.tolerance = min_order;
+  base.tolerance = min_order; // none: recorded, not judged
   if (errors.size() == runs && steps.size() == runs) {
     base.value = fitted_order(steps, errors);
     std::ostringstream pairs;

@@ -15,16 +15,32 @@ add_test(NAME verification.porous_hydrostatic_2d
 set_tests_properties(verification.porous_hydrostatic_2d PROPERTIES LABELS "verification;quick"
                      TIMEOUT 1500 PROCESSORS 2)
 
-# Nightly, and failing today (porous-flow issue, open): the columns' Darcy velocity differs
-# upstream, inside and downstream of the layer by more than 2% (particles crossing between the
-# open-water and pore-water lattices bunch up), so continuity misses its tolerance. They stay
-# here so the report shows it.
+# Darcy and Forchheimer columns (default: Darcy-velocity advection, smoothed resistance;
+# docs/method.md, section 10). Quick: two resolutions, five forcings; nightly: three
+# resolutions each (observed orders recorded), and the still-water tank with the paper's
+# pore-velocity advection, which stays verified in still water.
 add_test(NAME verification.darcy_column_2d
          COMMAND porous_column_case ${PROJECT_SOURCE_DIR}/scenes/darcy_column_2d.toml
-                 --dx 0.01 0.005 0.0025 --case darcy_column_2d --results ${SEEP_RESULTS_DIR})
+                 --dx 0.01 0.005 --case darcy_column_2d --results ${SEEP_RESULTS_DIR})
 add_test(NAME verification.forchheimer_column_2d
          COMMAND porous_column_case ${PROJECT_SOURCE_DIR}/scenes/forchheimer_column_2d.toml
-                 --dx 0.01 --forcing 0.05 0.2 0.5 1.0 2.0 --case forchheimer_column_2d
+                 --dx 0.01 --forcing 0.274 0.971 4.98 14.9 29.9 --case forchheimer_column_2d
                  --results ${SEEP_RESULTS_DIR})
 set_tests_properties(verification.darcy_column_2d verification.forchheimer_column_2d
+                     PROPERTIES LABELS "verification;quick" TIMEOUT 900 PROCESSORS 2)
+add_test(NAME verification.darcy_column_2d.fine
+         COMMAND porous_column_case ${PROJECT_SOURCE_DIR}/scenes/darcy_column_2d.toml
+                 --dx 0.01 0.005 0.0025 --case darcy_column_2d --results ${SEEP_RESULTS_DIR})
+add_test(NAME verification.forchheimer_column_2d.fine
+         COMMAND porous_column_case ${PROJECT_SOURCE_DIR}/scenes/forchheimer_column_2d.toml
+                 --dx 0.01 0.005 0.0025 --forcing 4.98 14.9 --set time.dt=2.5e-4
+                 --case forchheimer_column_2d
+                 --results ${SEEP_RESULTS_DIR})
+add_test(NAME verification.porous_hydrostatic_2d_pore
+         COMMAND hydrostatic_case ${PROJECT_SOURCE_DIR}/scenes/porous_hydrostatic_2d.toml
+                 --resolutions 25 50 100 --set solver.mound_advection=pore
+                 --set solver.porosity_profile=sharp --case porous_hydrostatic_2d_pore
+                 --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.darcy_column_2d.fine verification.forchheimer_column_2d.fine
+                     verification.porous_hydrostatic_2d_pore
                      PROPERTIES LABELS "verification;nightly" TIMEOUT 3600 PROCESSORS 2)

@@ -267,6 +267,7 @@ void expect_same_scene(const seep::Scene& a, const seep::Scene& b) {
   EXPECT_EQ(a.drag_treatment, b.drag_treatment);
   EXPECT_EQ(a.alpha_at_porosity_jumps, b.alpha_at_porosity_jumps);
   EXPECT_EQ(a.projection_positions, b.projection_positions);
+  EXPECT_EQ(a.mound_advection, b.mound_advection);
   EXPECT_EQ(a.velocity_divergence, b.velocity_divergence);
   EXPECT_EQ(a.laplacian_normalisation, b.laplacian_normalisation);
   EXPECT_EQ(a.ppe_backend, b.ppe_backend);
@@ -337,6 +338,7 @@ TEST(SceneParse, Valid2DSceneGetsValuesAndDefaults) {
   EXPECT_EQ(s.drag_treatment, d.drag_treatment);
   EXPECT_EQ(s.alpha_at_porosity_jumps, d.alpha_at_porosity_jumps);
   EXPECT_EQ(s.projection_positions, d.projection_positions);
+  EXPECT_EQ(s.mound_advection, d.mound_advection);
   EXPECT_EQ(s.velocity_divergence, d.velocity_divergence);
   EXPECT_EQ(s.laplacian_normalisation, d.laplacian_normalisation);
   EXPECT_EQ(s.ppe_backend, d.ppe_backend);
@@ -783,6 +785,17 @@ TEST(SceneErrors, PorousPolygonIn3D) {
                {"porous[1].shape = \"polygon\"", "2D only (scene.dimension = 3)"});
 }
 
+TEST(SceneErrors, PeriodicLengthUnderThreeSearchRadii) {
+  // 0.05 m periodic in x at dx = 0.01, h = 1.2 dx: 3 radii are 0.072 m.
+  std::string scene = kScene2D;
+  scene.replace(scene.find("hi = [1.0, 0.5]"), 15, "hi = [0.05, 0.5]\nperiodic = [true, false]");
+  scene.replace(scene.find("hi = [0.5, 0.3]"), 15, "hi = [0.05, 0.3]");
+  scene.replace(scene.find("[\"x-\", \"x+\", \"y-\"]"), 18, "[\"y-\"]");
+  scene.replace(scene.find("[0.25, 0.1]"), 11, "[0.025, 0.1]");
+  expect_error(scene, {"domain.periodic = [true, false]: the periodic length along x, 0.05 m, is "
+                       "under 3 neighbor-search radii (3 x 0.024 m at discretisation.dx = 0.01)"});
+}
+
 TEST(SceneErrors, PorousRegionOutsideDomain) {
   expect_error(kScene2D + replaced(kPorousBox, "hi = [0.3, 0.1]", "hi = [1.5, 0.1]"),
                {"porous[0].hi = [1.5, 0.1]", "must lie inside the domain"});
@@ -810,25 +823,31 @@ TEST(SceneErrors, PorousSolverAndPhysicsKeys) {
   expect_error(kScene2D + "\n[physics]\nadded_mass_coefficient = -0.1\n",
                {"physics.added_mass_coefficient = -0.1: must be in [0, 10]"});
   expect_error(kScene2D + "\n[solver]\nporosity_profile = \"linear\"\n",
-               {"solver.porosity_profile = \"linear\": must be \"sharp\" or \"smoothed\""});
+               {"solver.porosity_profile = \"linear\": must be one of \"sharp\", \"smoothed\", "
+                "\"smoothed_resistance\""});
   expect_error(kScene2D + "\n[solver]\ndrag_treatment = \"semi\"\n",
                {"solver.drag_treatment = \"semi\": must be \"implicit\" or \"explicit\""});
 }
 
 TEST(SceneErrors, TooManyParticlesCountsPorousWaterAtPorosity) {
-  // Porous boxes take (1 - eps) of their overlap with the fluid off the 1500 fluid points:
-  // 0.5 * 25 x 30 and 0.5 * 10 x 10 (only [0.4, 0.5] x [0, 0.1] of the second is wet).
+  // With pore-velocity advection, porous boxes take (1 - eps) of their overlap with the fluid
+  // off the 1500 fluid points: 0.5 * 25 x 30 and 0.5 * 10 x 10 (only [0.4, 0.5] x [0, 0.1] of
+  // the second is wet). With Darcy-velocity advection (the default) nothing is taken off.
   const std::string boxes =
       "[[porous]]\nlo = [0.0, 0.0]\nhi = [0.25, 0.3]\nporosity = 0.5\nd50 = 0.01\n"
       "[[porous]]\nlo = [0.4, 0.0]\nhi = [0.7, 0.1]\nporosity = 0.5\nd50 = 0.01\n";
   expect_error(kScene2D + boxes + "\n[output]\nmax_particles = 1000\n",
+               {"output.max_particles = 1000: scene needs about 2154 particles (fluid 1500, "
+                "walls 654)"});
+  const std::string pore = "\n[solver]\nmound_advection = \"pore\"\n";
+  expect_error(kScene2D + boxes + pore + "\n[output]\nmax_particles = 1000\n",
                {"output.max_particles = 1000: scene needs about 1729 particles (fluid 1075, "
                 "walls 654)"});
   // A polygon by lattice counting: the triangle holds 755 lattice points, all wet.
   const std::string triangle = "[[porous]]\nshape = \"polygon\"\n"
                                "vertices = [[0.0, 0.0], [0.5, 0.0], [0.0, 0.3]]\n"
                                "porosity = 0.6\nd50 = 0.01\n";
-  expect_error(kScene2D + triangle + "\n[output]\nmax_particles = 1000\n",
+  expect_error(kScene2D + triangle + pore + "\n[output]\nmax_particles = 1000\n",
                {"scene needs about 1852 particles (fluid 1198, walls 654)"});
 }
 

@@ -52,7 +52,8 @@ template <int Dim> class PorosityField {
 public:
   PorosityField(const Scene& scene, const Kernel<Dim>& kernel)
       : regions_(scene.porous), box_(periodic_box<Dim>(scene)), nu_(scene.nu),
-        added_mass_(scene.added_mass_coefficient), smoothed_(scene.porosity_profile == "smoothed") {
+        added_mass_(scene.added_mass_coefficient), smoothed_(scene.porosity_profile == "smoothed"),
+        smoothed_resistance_(scene.porosity_profile == "smoothed_resistance") {
     if (regions_.empty()) return;
     const double support = kernel.support();
     spacing_ = 0.5 * scene.dx;
@@ -66,6 +67,17 @@ public:
       total *= count_[d];
     table_.assign(static_cast<std::size_t>(total), 1.0);
     region_.assign(static_cast<std::size_t>(total), -1);
+    if (smoothed_resistance_) {
+      linear_table_.assign(static_cast<std::size_t>(total), 0.0);
+      quadratic_table_.assign(static_cast<std::size_t>(total), 0.0);
+      inertia_table_.assign(static_cast<std::size_t>(total), 1.0);
+    }
+    // Sharp coefficients of each region: eps a, eps b and 1/Cr are what the kernel average of
+    // the "smoothed_resistance" profile keeps the integrals of.
+    std::vector<PorousCoefficients> sharp;
+    for (const auto& r : regions_)
+      sharp.push_back(
+          porous_coefficients(r.porosity, r.d50, {r.alpha_c, r.beta_c}, nu_, added_mass_));
 
     // Quadrature lattice over the support: spacing dx/4 (2D) or dx/2 (3D), weights W dV.
     const double q = scene.dx / (Dim == 2 ? 4.0 : 2.0);
@@ -92,15 +104,18 @@ public:
     for (auto& s : stencil)
       s.second /= wsum;
 
-    // The density target is the porosity the particle lattice represents.
+    // With pore-velocity advection the density target is the porosity the pore-water lattice
+    // represents; with Darcy-velocity advection there is no pore lattice.
     std::vector<double> lattice_porosity;
     for (const auto& r : regions_)
-      lattice_porosity.push_back(pore_lattice<Dim>(scene, r).porosity(scene.dx));
+      lattice_porosity.push_back(scene.mound_advection == "pore"
+                                     ? pore_lattice<Dim>(scene, r).porosity(scene.dx)
+                                     : r.porosity);
 
 #pragma omp parallel for schedule(dynamic, 64)
     for (long node = 0; node < total; ++node) {
       const Vec<Dim> x = node_position(node);
-      double sum = 0.0;
+      double sum = 0.0, lin = 0.0, quad = 0.0, inertia = 0.0;
       std::vector<double> weight(regions_.size(), 0.0);
       for (const auto& [r, w] : stencil) {
         Vec<Dim> y = x + r;
@@ -111,9 +126,21 @@ public:
           if (!box_.periodic[d]) y[d] = std::clamp(y[d], box_.lo[d], box_.hi[d]);
         const int reg = region_at(y);
         sum += w * (reg >= 0 ? lattice_porosity[reg] : 1.0);
-        if (reg >= 0) weight[reg] += w;
+        if (reg >= 0) {
+          weight[reg] += w;
+          lin += w * sharp[reg].eps * sharp[reg].a;
+          quad += w * sharp[reg].eps * sharp[reg].b;
+          inertia += w / sharp[reg].cr;
+        } else {
+          inertia += w;
+        }
       }
       table_[node] = sum;
+      if (smoothed_resistance_) {
+        linear_table_[node] = lin;
+        quadratic_table_[node] = quad;
+        inertia_table_[node] = inertia;
+      }
       int best = -1;
       for (std::size_t reg = 0; reg < weight.size(); ++reg)
         if (weight[reg] > 0 && (best < 0 || weight[reg] > weight[best]))
@@ -225,6 +252,18 @@ public:
     box_.wrap(x);
     int reg = region_at(x);
     double eps = reg >= 0 ? regions_[reg].porosity : 1.0;
+    if (smoothed_resistance_) {
+      // eps a, eps b and 1/Cr averaged over the kernel: the drag and inertia change over the
+      // support as the particle crosses a face, and the layer's total resistance, int eps a dx,
+      // is the sharp one (a smoothed eps put into a(eps) changes it: 6.5% more flux at dx = 1 cm).
+      PorousCoefficients c;
+      c.eps = averaged(x);
+      if (c.eps >= 1.0) return {};
+      c.cr = 1.0 / interpolate(inertia_table_, x);
+      c.a = interpolate(linear_table_, x) / c.eps;
+      c.b = interpolate(quadratic_table_, x) / c.eps;
+      return c;
+    }
     if (smoothed_) {
       eps = averaged(x);
       if (reg < 0) reg = nearest_node_region(x);
@@ -256,11 +295,12 @@ private:
   std::vector<PorousRegion> regions_;
   PeriodicBox<Dim> box_;
   double nu_, added_mass_;
-  bool smoothed_;
+  bool smoothed_, smoothed_resistance_;
   double spacing_ = 1.0;
   Vec<Dim> origin_ = Vec<Dim>::Zero();
   std::array<long, Dim> count_{};
   std::vector<double> table_, calibration_;
+  std::vector<double> linear_table_, quadratic_table_, inertia_table_; // eps a, eps b, 1/Cr
   std::vector<int> region_;
 };
 

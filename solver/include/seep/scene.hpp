@@ -81,14 +81,15 @@ struct Scene {
   std::string pressure_gradient = "corrected"; // corrected | symmetric
   std::string eddy_viscosity = "none";         // none | smagorinsky
   double smagorinsky_cs = 0.12;
-  std::string shifting = "none";                // none | fickian (Lind et al. 2012)
-  double shifting_coefficient = 0.5;            // D = coefficient * h^2 (dimensionless prefactor)
-  std::string porosity_profile = "sharp";       // sharp | smoothed (eps averaged over the kernel)
-  std::string drag_treatment = "implicit";      // implicit | explicit
-  std::string alpha_at_porosity_jumps = "off";  // off | on (the paper's literal form)
-  std::string projection_positions = "current"; // current | predicted (x + dt v*)
-  std::string velocity_divergence = "plain";    // plain | corrected (PPE source)
-  std::string laplacian_normalisation = "none"; // none | lattice (Morris weights / m2)
+  std::string shifting = "none";     // none | fickian (Lind et al. 2012)
+  double shifting_coefficient = 0.5; // D = coefficient * h^2 (dimensionless prefactor)
+  std::string porosity_profile = "smoothed_resistance"; // sharp | smoothed | smoothed_resistance
+  std::string drag_treatment = "implicit";              // implicit | explicit
+  std::string alpha_at_porosity_jumps = "off";          // off | on (the paper's literal form)
+  std::string projection_positions = "current";         // current | predicted (x + dt v*)
+  std::string velocity_divergence = "plain";            // plain | corrected (PPE source)
+  std::string laplacian_normalisation = "none";         // none | lattice (Morris weights / m2)
+  std::string mound_advection = "darcy";                // darcy (v_D) | pore (v_D / eps)
 
   // [ppe]
   std::string ppe_backend = "cholmod"; // cholmod | cg_jacobi | cg_ichol

@@ -162,7 +162,10 @@ template <int Dim> ParticleStore<Dim> build_particles(const Scene& s, double n0)
   };
   // Open-water lattice points on a porous region's boundary stay: the pore-water lattice
   // inside starts half a spacing in, so the two lattices meet without a gap.
+  // With Darcy-velocity advection one lattice fills open water and mound alike.
+  const bool pore_lattices = s.mound_advection == "pore";
   auto in_any_porous = [&](const Vec<Dim>& x) {
+    if (!pore_lattices) return false;
     for (const auto& r : s.porous) {
       if (r.region.shape != Region::Shape::box) {
         if (region_contains<Dim>(r.region, x)) return true;
@@ -180,6 +183,7 @@ template <int Dim> ParticleStore<Dim> build_particles(const Scene& s, double n0)
   // Pore water: the same particle mass at eps times the number density (docs/method.md,
   // "Porous regions").
   for (const auto& pr : s.porous) {
+    if (!pore_lattices) break;
     const auto [lo, step, n] = pore_lattice<Dim>(s, pr);
     std::array<long, Dim> k{};
     while (true) {

@@ -45,6 +45,12 @@ public:
   /// Runs to t_end (or until divergence). Never throws for a diverged run: the summary says so.
   RunSummary run(const RunOptions& options = {});
 
+  /// A body force per unit mass f(x, t) beside gravity, for manufactured solutions: run()
+  /// applies it at the middle of each step, f(x, t + dt/2).
+  void set_body_force(std::function<Vec<Dim>(const Vec<Dim>&, double)> f) {
+    body_force_ = std::move(f);
+  }
+
   /// One step of size dt outside run(): for tests and studies that drive the stepper.
   StepReport advance(double dt) { return stepper_->step(particles_, dt); }
 
@@ -59,15 +65,17 @@ public:
   double stable_dt() const;
   /// Speed scale for the CFL limit and blow-up detection: the scene's or sqrt(2|g|H).
   double velocity_scale() const { return velocity_scale_; }
-
-private:
+  /// Empty while the state is sound; else why not (non-finite values, or a speed beyond
+  /// 10 x velocity_scale()), naming the particle, the step and the time. run() stops on it.
   std::string check_state(long step, double t) const;
 
+private:
   Scene scene_;
   double n0_ = 0.0;
   double velocity_scale_ = 0.0;
   ParticleStore<Dim> particles_;
   std::unique_ptr<StabilizedIsph<Dim>> stepper_;
+  std::function<Vec<Dim>(const Vec<Dim>&, double)> body_force_;
 };
 
 /// Runs a scene of either dimension; used by the CLI.

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -37,6 +38,9 @@ template <int Dim> struct IsphSettings {
   bool project_at_predicted = false; // PPE and corrector at x* = x + dt v*/eps, not at x
   bool corrected_divergence = false; // PPE source div v* with the kernel-gradient correction
   double laplacian_scale = 1.0;      // on the Morris weights: 1 / m2 removes the lattice floor
+  // Porous regions: particles move with the pore velocity v_D/eps at number density eps_W n_0
+  // (true), or with v_D at n_0, each a fixed total volume (false; docs/method.md, section 10).
+  bool pore_velocity_advection = true;
 };
 
 /// Seconds spent in each part of the step, accumulated over the run.
@@ -57,7 +61,10 @@ public:
   StabilizedIsph(IsphSettings<Dim> settings, Kernel<Dim> kernel, PeriodicBox<Dim> box,
                  std::unique_ptr<PpeSolver> solver, PorosityField<Dim> porosity)
       : s_(settings), kernel_(kernel),
-        search_(kernel.support() * std::pow(porosity.min_porosity(), -1.0 / Dim), box),
+        search_(kernel.support() * (settings.pore_velocity_advection
+                                        ? std::pow(porosity.min_porosity(), -1.0 / Dim)
+                                        : 1.0),
+                box),
         solver_(std::move(solver)), porosity_(std::move(porosity)),
         eta2_(0.01 * kernel.h() * kernel.h()) {}
 
@@ -69,22 +76,27 @@ public:
     coef_.assign(n, PorousCoefficients{});
     eps_w_.assign(n, 1.0);
     target_.assign(n, 1.0);
+    lattice_.assign(n, 1.0);
+    const bool pore = s_.pore_velocity_advection;
     if (!porosity_.empty()) {
 #pragma omp parallel for schedule(static)
       for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
         if (p.type[i] == ParticleType::fluid) {
           coef_[i] = porosity_.coefficients(p.position[i]);
           eps_w_[i] = porosity_.averaged(p.position[i]);
-          target_[i] = porosity_.density_target(p.position[i]);
+          if (pore) {
+            target_[i] = porosity_.density_target(p.position[i]);
+            lattice_[i] = eps_w_[i];
+          }
         }
     }
     list_ = search_.build(p.position);
-    if (!porosity_.empty()) {
+    if (!porosity_.empty() && pore) {
       // Pore water is eps times sparser (spacing dx eps^(-1/dim)); h_i = h eps_W^(-1/dim) keeps
       // h/spacing, and so the neighbor count and the operators' accuracy, as in open water.
       h_.resize(n);
       for (std::size_t i = 0; i < n; ++i)
-        h_[i] = kernel_.h() * std::pow(eps_w_[i], -1.0 / Dim);
+        h_[i] = kernel_.h() * std::pow(lattice_[i], -1.0 / Dim);
       list_ = filter_neighbors(list_, [&](std::int64_t i, std::int64_t j) {
         const double reach = h_[i] + h_[j]; // 2 h_ij
         return search_.box().separation(p.position[i], p.position[j]).squaredNorm() < reach * reach;
@@ -109,8 +121,9 @@ public:
     }
     // A particle is at a porosity jump when the kernel-averaged porosities of its water
     // neighbors differ: there two particle lattices meet and n_i is no measure of compression.
+    // (With Darcy-velocity advection one lattice spans the jump: no such band.)
     at_jump_.assign(n, 0);
-    if (!porosity_.empty()) {
+    if (!porosity_.empty() && pore) {
 #pragma omp parallel for schedule(static)
       for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
         if (p.type[i] != ParticleType::fluid) continue;
@@ -170,7 +183,9 @@ public:
       const auto& c = coef_[i];
       const Vec<Dim>& v = p.velocity[i];
       const double drag = (c.eps / c.cr) * (c.a + c.b * v.norm());
-      const Vec<Dim> accel = (s_.gravity + visc) / c.cr; // (eps/Cr)(g/eps + (nu/eps) lap v)
+      const Vec<Dim> g =
+          body_force_ ? Vec<Dim>(s_.gravity + body_force_(p.position[i])) : s_.gravity;
+      const Vec<Dim> accel = (g + visc) / c.cr; // (eps/Cr)(g/eps + (nu/eps) lap v)
       double d = 0.0;
       if (s_.implicit_drag) {
         d = dt * drag;
@@ -184,10 +199,10 @@ public:
     auto t1 = clock::now();
     timings_.update += seconds(t0, t1);
 
-    // Pore-velocity divisor of the move, from the porosity at x^n.
+    // Pore-velocity divisor of the move, from the porosity at x^n (1: Darcy-velocity advection).
     move_eps_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
-      move_eps_[i] = coef_[i].eps;
+      move_eps_[i] = s_.pore_velocity_advection ? coef_[i].eps : 1.0;
     // Projection at the predicted positions: the corrected velocity is made divergence-free
     // where the particles will be, not where they were, so the pressure acts in the step whose
     // motion calls for it (one step late otherwise: an O(dt) error in a vortex).
@@ -245,6 +260,12 @@ public:
     return report;
   }
 
+  /// A body force per unit mass, f(x), added to gravity in the predictor of the next steps
+  /// (a manufactured solution's forcing); empty: gravity only.
+  void set_body_force(std::function<Vec<Dim>(const Vec<Dim>&)> f) {
+    body_force_ = std::move(f);
+  }
+
   const NeighborList& neighbors() const {
     return list_;
   }
@@ -284,7 +305,7 @@ public:
   /// updated.
   void calibrate_density(ParticleStore<Dim>& p) {
     update_geometry(p);
-    if (porosity_.empty()) return;
+    if (porosity_.empty() || !s_.pore_velocity_advection) return;
     const std::size_t n = p.size();
     std::vector<double> ratio(n, 1.0);
     std::vector<std::uint8_t> use(n, 0);
@@ -365,7 +386,7 @@ private:
         volume = v0;
         return v0 * w * (is_fluid(i) ? k_[i] : k_[j]);
       }
-      volume = 0.5 * v0 * (1.0 / eps_w_[i] + 1.0 / eps_w_[j]);
+      volume = 0.5 * v0 * (1.0 / lattice_[i] + 1.0 / lattice_[j]);
       return volume * w * 2.0 * k_[i] * k_[j] / (k_[i] + k_[j]);
     };
     std::vector<std::vector<Eigen::Triplet<double>>> local(nu);
@@ -470,13 +491,13 @@ private:
     std::vector<Vec<Dim>> dr(p.size(), Vec<Dim>::Zero());
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(p.size()); ++i) {
-      // Not in or near porous regions: there the particles are sparser on purpose.
-      if (p.type[i] != ParticleType::fluid || surface_[i] || eps_w_[i] < 1.0) continue;
+      // Not in or near pore-water lattices: there the particles are sparser on purpose.
+      if (p.type[i] != ParticleType::fluid || surface_[i] || lattice_[i] < 1.0) continue;
       bool skip = false;
       Vec<Dim> grad_c = Vec<Dim>::Zero();
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        skip |= surface_[j] || eps_w_[j] < 1.0;
+        skip |= surface_[j] || lattice_[j] < 1.0;
         grad_c += volume_[j] * pairs_.grad_w[k];
       }
       if (skip) continue;
@@ -495,10 +516,11 @@ private:
   std::unique_ptr<PpeSolver> solver_;
   PorosityField<Dim> porosity_;
   double eta2_;
+  std::function<Vec<Dim>(const Vec<Dim>&)> body_force_;
 
   NeighborList list_;
   PairData<Dim> pairs_;
-  std::vector<double> n_, volume_, k_, eps_w_, target_, h_, move_eps_;
+  std::vector<double> n_, volume_, k_, eps_w_, target_, lattice_, h_, move_eps_;
   std::vector<PorousCoefficients> coef_;
   std::vector<std::uint8_t> surface_, at_jump_;
   std::vector<Vec<Dim>> vstar_, vdyn_;
