@@ -38,9 +38,10 @@ template <int Dim> struct IsphSettings {
   bool project_at_predicted = false; // PPE and corrector at x* = x + dt v*/eps, not at x
   bool corrected_divergence = false; // PPE source div v* with the kernel-gradient correction
   double laplacian_scale = 1.0;      // on the Morris weights: 1 / m2 removes the lattice floor
-  // Porous regions: particles move with the pore velocity v_D/eps at number density eps_W n_0
-  // (true), or with v_D at n_0, each a fixed total volume (false; docs/method.md, section 10).
-  bool pore_velocity_advection = true;
+  // Porous regions: particles move with v_D at n_0, each a fixed total volume (false, the
+  // scene default), or with the pore velocity v_D/eps at number density eps_W n_0 (true;
+  // docs/method.md, section 10).
+  bool pore_velocity_advection = false;
 };
 
 /// Seconds spent in each part of the step, accumulated over the run.
