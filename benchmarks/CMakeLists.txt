@@ -4,3 +4,5 @@ target_link_libraries(bench_neighbor_search PRIVATE seep seep_warnings benchmark
 add_executable(bench_isph_step bench_isph_step.cpp)
 target_link_libraries(bench_isph_step PRIVATE seep seep_warnings benchmark::benchmark)
 target_compile_definitions(bench_isph_step PRIVATE SEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_calibration bench_calibration.cpp)
+target_link_libraries(bench_calibration PRIVATE seep_warnings benchmark::benchmark OpenMP::OpenMP_CXX)

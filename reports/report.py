@@ -5,7 +5,7 @@ every chart as PNG in charts/, report.md, and a copy of the records as metrics.j
 
 Usage: /usr/bin/python3 reports/report.py RESULTS.jsonl [MORE.jsonl ...] [--out DIR]
            [--expect CASE ...] [--title TEXT] [--tier NAME ...] [--history ROOT]
-           [--problem TEXT ...] [--keep-going] [--name NAME]
+           [--problem TEXT ...] [--keep-going] [--name NAME] [--benchmarks FOLDER]
 
 Put the records files first: --expect, --tier and --problem take every name that follows.
 Prints the path of index.html. Exit status: 0 report written and nothing failed, diverged
@@ -23,6 +23,7 @@ import pandas as pd
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import accuracy  # noqa: E402
+import benchmark_section  # noqa: E402
 import convergence_section  # noqa: E402
 import cost_section  # noqa: E402
 import frontpage  # noqa: E402
@@ -155,6 +156,8 @@ def build(args, argv=()):
             sections.append(optional)
     if args.history:
         sections.append(history.section(args.history))
+    if args.benchmarks:
+        sections.append(benchmark_section.section(args.benchmarks))
     sections.append(about_section(argv, args.records))
     subtitle = f"commit {commit} · {len(df)} records · built {now} on {m['hostname']}"
     title = args.title or TITLE
@@ -185,6 +188,9 @@ def main(argv=None):
                    help="list a missing or malformed records file as a problem instead of "
                         "stopping with status 2")
     p.add_argument("--name", help="the report folder's name (default DATE_COMMIT)")
+    p.add_argument("--benchmarks", metavar="FOLDER",
+                   help="add the benchmark-regression table and chart that ci/bench --check "
+                        "left in FOLDER")
     argv = sys.argv[1:] if argv is None else list(argv)
     args = p.parse_args(argv)
     try:
