@@ -20,6 +20,10 @@ import sys
 import pandas as pd
 from scipy.stats import mannwhitneyu
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import charts  # noqa: E402
+from tables import Table, fixed, g4  # noqa: E402
+
 CALIBRATION = "calibration"
 UNIT_SECONDS = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
 COLUMNS = ["benchmark", "baseline", "current", "ratio", "p_slower", "p_faster", "reps",
@@ -96,37 +100,24 @@ def compare(baseline, current, threshold=0.10, alpha=0.05):
     return pd.DataFrame(rows, columns=COLUMNS)
 
 
-def chart(table, threshold, path):
-    """Bars of current/baseline per benchmark, the threshold band shaded."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    t = table.dropna(subset=["ratio"])
-    colours = {"slower": "#D55E00", "faster": "#009E73", "same": "#0072B2"}
-    fig, ax = plt.subplots(figsize=(8, 0.3 * len(t) + 1.5))
-    ax.barh(t["benchmark"], t["ratio"] - 1, left=1,
-            color=[colours[v] for v in t["verdict"]])
-    ax.axvspan(1 - threshold, 1 + threshold, color="0.9", zorder=0)
-    ax.axvline(1, color="0.3", lw=0.8)
-    ax.invert_yaxis()
-    ax.set_xlabel("normalised time, current / baseline (bands: the threshold)")
-    ax.set_title("Benchmarks against the baseline (orange: slower, green: faster)")
-    fig.savefig(path, bbox_inches="tight", dpi=110)
-    plt.close(fig)
-
-
-def to_markdown(table):
-    def fmt(x, spec):
-        return "-" if x is None or pd.isna(x) else format(x, spec)
-
-    out = ["| " + " | ".join(COLUMNS) + " |", "|" + "---|" * len(COLUMNS)]
-    for _, r in table.iterrows():
-        out.append(f"| {r['benchmark']} | {fmt(r['baseline'], '.4g')} | "
-                   f"{fmt(r['current'], '.4g')} | {fmt(r['ratio'], '.3f')} | "
-                   f"{fmt(r['p_slower'], '.3g')} | {fmt(r['p_faster'], '.3g')} | {r['reps']} | "
-                   f"{r['verdict']} |")
-    return "\n".join(out) + "\n"
+def display_table(raw):
+    """The comparison as the report shows it (also regression.md): rounded figures and the
+    report's verdict words, the change (slower/same/faster/new/missing) beside them."""
+    frame = pd.DataFrame({
+        "benchmark": raw["benchmark"],
+        "baseline (norm.)": raw["baseline"].map(g4),
+        "current (norm.)": raw["current"].map(g4),
+        "current / baseline": raw["ratio"].map(lambda x: fixed(x, 3)),
+        "p (slower)": raw["p_slower"].map(g4),
+        "p (faster)": raw["p_faster"].map(g4),
+        "repetitions": raw["reps"],
+        "verdict": raw["verdict"].map({"slower": "FAIL", "same": "pass", "faster": "pass",
+                                       "new": "recorded", "missing": "MISSING"}),
+        "change": raw["verdict"],
+    })
+    return Table("benchmark_regression", "Benchmarks against the baseline", frame, raw=raw,
+                 numeric_columns=("baseline (norm.)", "current (norm.)", "current / baseline",
+                                  "p (slower)", "p (faster)"))
 
 
 def main(argv=None):
@@ -149,10 +140,12 @@ def main(argv=None):
                        else os.path.dirname(os.path.abspath(args.current)))
     os.makedirs(out, exist_ok=True)
     table.to_csv(os.path.join(out, "regression.csv"), index=False)
+    markdown = display_table(table).to_markdown()
     with open(os.path.join(out, "regression.md"), "w", encoding="utf-8") as f:
-        f.write(to_markdown(table))
-    chart(table, args.threshold, os.path.join(out, "regression.png"))
-    sys.stdout.write(to_markdown(table))
+        f.write(markdown)
+    with open(os.path.join(out, "regression.png"), "wb") as f:
+        f.write(charts.benchmark_ratios(table, args.threshold))
+    sys.stdout.write(markdown)
     slower = table[table["verdict"] == "slower"]
     print(f"{len(slower)} of {len(table)} benchmarks slower than the baseline "
           f"(threshold {args.threshold:.0%}, alpha {args.alpha}); {out}/regression.csv")

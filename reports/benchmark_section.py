@@ -5,8 +5,8 @@ import os
 
 import pandas as pd
 
+from benchmark_regression import display_table
 from html_report import Html, Image, Section, esc
-from tables import Table, fixed, g4
 
 INTRO = ("<p>Each benchmark's repetitions against the stored baseline "
          "(<code>benchmarks/baseline/</code>), every time divided by the median of the "
@@ -22,23 +22,7 @@ def section(folder):
         return Section("benchmarks", "Benchmark regression", [Html(
             f"<p>No <code>regression.csv</code> in <code>{esc(folder)}</code>: run "
             "<code>ci/bench --check</code>.</p>")])
-    raw = pd.read_csv(csv)
-    frame = pd.DataFrame({
-        "benchmark": raw["benchmark"],
-        "baseline (norm.)": raw["baseline"].map(g4),
-        "current (norm.)": raw["current"].map(g4),
-        "current / baseline": raw["ratio"].map(lambda x: fixed(x, 3)),
-        "p (slower)": raw["p_slower"].map(g4),
-        "p (faster)": raw["p_faster"].map(g4),
-        "repetitions": raw["reps"],
-        "verdict": raw["verdict"].map({"slower": "FAIL", "same": "pass", "faster": "pass",
-                                       "new": "recorded", "missing": "MISSING"}),
-        "change": raw["verdict"],
-    })
-    parts = [Html(INTRO), Table("benchmark_regression", "Benchmarks against the baseline",
-                                frame, raw=raw, numeric_columns=(
-                                    "baseline (norm.)", "current (norm.)",
-                                    "current / baseline", "p (slower)", "p (faster)"))]
+    parts = [Html(INTRO), display_table(pd.read_csv(csv))]
     png = os.path.join(folder, "regression.png")
     if os.path.isfile(png):
         with open(png, "rb") as f:

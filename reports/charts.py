@@ -1,6 +1,7 @@
 """The report's charts, drawn with matplotlib (Agg) and returned as PNG bytes.
 
-accuracy_vs_cost, convergence, stability_map, gauge_plot, piping_map, history_trends.
+accuracy_vs_cost, convergence, stability_map, gauge_plot, piping_map, history_trends,
+benchmark_ratios.
 """
 import io
 import math
@@ -354,4 +355,21 @@ def history_trends(title, runs, series, ylabel, log=True, limit=None, plain=Fals
         ax.set_ylabel(ylabel)
         ax.set_title(title, fontweight="bold")
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), frameon=False)
+        return _png(fig)
+
+
+def benchmark_ratios(table, threshold):
+    """Bars of normalised time, current over baseline, per benchmark of a regression check
+    (benchmark_regression.compare), the threshold band shaded."""
+    t = table.dropna(subset=["ratio"])
+    colours = {"slower": PALETTE[3], "faster": PALETTE[2], "same": PALETTE[0]}
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(8, 0.3 * len(t) + 1.5))
+        ax.barh(t["benchmark"], t["ratio"] - 1, left=1,
+                color=[colours[v] for v in t["verdict"]])
+        ax.axvspan(1 - threshold, 1 + threshold, color="0.9", zorder=0)
+        ax.axvline(1, color="0.3", lw=0.8)
+        ax.invert_yaxis()
+        ax.set_xlabel("normalised time, current / baseline (band: the threshold)")
+        ax.set_title("Benchmarks against the baseline (orange: slower, green: faster)")
         return _png(fig)

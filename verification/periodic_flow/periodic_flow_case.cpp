@@ -52,7 +52,9 @@ void run_flow(const Flow& flow, const Options& o, seep::verification::CaseRecord
       p.velocity[i] = flow.velocity(p.position[i], 0.0);
       p.pressure[i] = flow.pressure(p.position[i], 0.0);
     }
-    sim.set_body_force([&flow](const seep::Vec<2>& x, double t) { return flow.body_force(x, t); });
+    if constexpr (requires(seep::Vec<2> x) { flow.body_force(x, 0.0); }) // forced flows only
+      sim.set_body_force(
+          [&flow](const seep::Vec<2>& x, double t) { return flow.body_force(x, t); });
     const seep::RunSummary run = sim.run();
 
     double err = 0, norm = 0, vmax = 0, p_mean = 0, q_mean = 0;

@@ -14,7 +14,7 @@ namespace seep::verification {
 /// Taylor-Green vortex, Re = U L / nu: u = -U cos(2 pi x) sin(2 pi y) F(t),
 /// v = U sin(2 pi x) cos(2 pi y) F(t), p = -(rho U^2 / 4)(cos 4 pi x + cos 4 pi y) F(t)^2,
 /// F(t) = exp(-8 pi^2 t / Re). An eigenfunction of the Stokes operator whose nonlinear term is a
-/// gradient: no body force.
+/// gradient: no body force (so it has no body_force()).
 struct TaylorGreenVortex {
   static constexpr double pi = std::numbers::pi;
   double U, Re, rho;
@@ -28,7 +28,6 @@ struct TaylorGreenVortex {
     const double f = amplitude(t);
     return -0.25 * rho * f * f * (std::cos(4 * pi * x[0]) + std::cos(4 * pi * x[1]));
   }
-  Vec<2> body_force(const Vec<2>&, double) const { return Vec<2>::Zero(); }
   double max_speed(double t) const { return amplitude(t); }
 };
 

@@ -126,13 +126,11 @@ public:
           if (!box_.periodic[d]) y[d] = std::clamp(y[d], box_.lo[d], box_.hi[d]);
         const int reg = region_at(y);
         sum += w * (reg >= 0 ? lattice_porosity[reg] : 1.0);
-        if (reg >= 0) {
-          weight[reg] += w;
-          lin += w * sharp[reg].eps * sharp[reg].a;
-          quad += w * sharp[reg].eps * sharp[reg].b;
-          inertia += w / sharp[reg].cr;
-        } else {
-          inertia += w;
+        if (reg >= 0) weight[reg] += w;
+        if (smoothed_resistance_) {
+          lin += reg >= 0 ? w * sharp[reg].eps * sharp[reg].a : 0.0;
+          quad += reg >= 0 ? w * sharp[reg].eps * sharp[reg].b : 0.0;
+          inertia += reg >= 0 ? w / sharp[reg].cr : w;
         }
       }
       table_[node] = sum;
