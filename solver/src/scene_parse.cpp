@@ -435,6 +435,7 @@ public:
     check_geometry(scene);
     check_walls(scene);
     check_periodic_lengths(scene);
+    check_remeshing(scene);
     check_particle_count(scene);
     check_time_step(scene);
     return scene;
@@ -719,6 +720,10 @@ private:
     s.velocity_divergence = value(solver, "solver.velocity_divergence").as_string()->get();
     s.laplacian_normalisation = value(solver, "solver.laplacian_normalisation").as_string()->get();
     s.mound_advection = value(solver, "solver.mound_advection").as_string()->get();
+    s.time_scheme = value(solver, "solver.time_scheme").as_string()->get();
+    s.remeshing = value(solver, "solver.remeshing").as_string()->get();
+    s.remesh_interval =
+        static_cast<int>(value(solver, "solver.remesh_interval").as_integer()->get());
 
     const toml::table* ppe = section("ppe");
     s.ppe_backend = value(ppe, "ppe.backend").as_string()->get();
@@ -900,6 +905,22 @@ private:
                  " m at discretisation.dx = " + format_number(s.dx) +
                  "); lower dx or lengthen the domain");
     }
+  }
+
+  // Remeshing puts particles back on the lattice of a box they fill: no surface, walls or
+  // porous lattice to keep (the fluid's filling the box is checked when it is built).
+  void check_remeshing(const Scene& s) {
+    if (s.remeshing == "none") return;
+    for (int d = 0; d < s.dim; ++d)
+      if (!s.periodic[d])
+        fail("solver.remeshing", &node_at("solver.remeshing"),
+             std::string("remeshing needs a box periodic in every direction; domain.periodic is "
+                         "false along ") +
+                 "xyz"[d]);
+    if (!s.porous.empty())
+      fail("solver.remeshing", &node_at("solver.remeshing"),
+           "remeshing onto one lattice does not keep porous regions' water; remove [[porous]] "
+           "or use remeshing = \"none\"");
   }
 
   int wall_layers(const Scene& s) const {

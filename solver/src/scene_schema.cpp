@@ -296,6 +296,24 @@ std::vector<SchemaKey> make_keys() {
                     "volume; for saturated mounds) or the pore velocity v_D/eps (pore water at "
                     "spacing dx eps^(-1/dim), the paper's reading; unstable where water flows "
                     "through a face). docs/method.md, section 10."),
+      key("solver.time_scheme", string, "-")
+          .defaults("\"euler\"")
+          .choices({"euler", "midpoint"})
+          .describe("\"euler\": the paper's step (forces at t^n, pressure at the step's end, "
+                    "move with v^(n+1)), first order in time; \"midpoint\": body force and "
+                    "viscous term at the step's middle, half the last pressure gradient in the "
+                    "predictor and the PPE for the increment, move with (v^n + v^(n+1))/2: "
+                    "second order (docs/method.md, section 5)."),
+      key("solver.remeshing", string, "-")
+          .defaults("\"none\"")
+          .choices({"none", "lattice"})
+          .describe("\"lattice\": every remesh_interval steps the particles return to their "
+                    "initial lattice, velocity and pressure fitted there (quadratic least "
+                    "squares); only for fluid filling a box periodic in every direction."),
+      key("solver.remesh_interval", integer, "-")
+          .defaults("5")
+          .range(at_least(1))
+          .describe("Steps between remeshes (remeshing = \"lattice\")."),
 
       key("ppe.backend", string, "-")
           .defaults("\"cholmod\"")

@@ -100,6 +100,8 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.alpha_at_jumps = scene.alpha_at_porosity_jumps == "on";
   s.project_at_predicted = scene.projection_positions == "predicted";
   s.corrected_divergence = scene.velocity_divergence == "corrected";
+  s.midpoint_time = scene.time_scheme == "midpoint";
+  s.pressure_theta = s.midpoint_time ? 0.5 : 0.0;
   s.pore_velocity_advection = scene.mound_advection == "pore";
   if (scene.laplacian_normalisation == "lattice")
     s.laplacian_scale = 1.0 / lattice_laplacian_moment(kernel, scene.dx);
@@ -123,6 +125,22 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
       make_ppe_solver(scene.ppe_backend, scene.ppe_tolerance, scene.ppe_max_iterations),
       PorosityField<Dim>(scene, kernel));
   stepper_->calibrate_density(particles_); // also sets the initial geometry
+  if (scene.remeshing == "lattice") {
+    // The initial lattice must fill the box: a free surface has no lattice to return to.
+    std::size_t sites = 1;
+    for (int d = 0; d < Dim; ++d)
+      sites *= static_cast<std::size_t>(
+          std::lround((scene.domain_hi[d] - scene.domain_lo[d]) / scene.dx));
+    const std::size_t fluid = particles_.count(ParticleType::fluid);
+    if (fluid != sites)
+      throw SceneError(scene.source_path + ": solver.remeshing = \"lattice\": the fluid (" +
+                       std::to_string(fluid) + " particles) must fill the periodic box (" +
+                       std::to_string(sites) + " lattice sites)");
+    std::vector<Vec<Dim>> lattice;
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      if (particles_.type[i] == ParticleType::fluid) lattice.push_back(particles_.position[i]);
+    stepper_->enable_remeshing(std::move(lattice), scene.remesh_interval);
+  }
 }
 
 template <int Dim> Simulation<Dim>::~Simulation() = default;

@@ -268,6 +268,9 @@ void expect_same_scene(const seep::Scene& a, const seep::Scene& b) {
   EXPECT_EQ(a.alpha_at_porosity_jumps, b.alpha_at_porosity_jumps);
   EXPECT_EQ(a.projection_positions, b.projection_positions);
   EXPECT_EQ(a.mound_advection, b.mound_advection);
+  EXPECT_EQ(a.time_scheme, b.time_scheme);
+  EXPECT_EQ(a.remeshing, b.remeshing);
+  EXPECT_EQ(a.remesh_interval, b.remesh_interval);
   EXPECT_EQ(a.velocity_divergence, b.velocity_divergence);
   EXPECT_EQ(a.laplacian_normalisation, b.laplacian_normalisation);
   EXPECT_EQ(a.ppe_backend, b.ppe_backend);
@@ -339,6 +342,9 @@ TEST(SceneParse, Valid2DSceneGetsValuesAndDefaults) {
   EXPECT_EQ(s.alpha_at_porosity_jumps, d.alpha_at_porosity_jumps);
   EXPECT_EQ(s.projection_positions, d.projection_positions);
   EXPECT_EQ(s.mound_advection, d.mound_advection);
+  EXPECT_EQ(s.time_scheme, d.time_scheme);
+  EXPECT_EQ(s.remeshing, d.remeshing);
+  EXPECT_EQ(s.remesh_interval, d.remesh_interval);
   EXPECT_EQ(s.velocity_divergence, d.velocity_divergence);
   EXPECT_EQ(s.laplacian_normalisation, d.laplacian_normalisation);
   EXPECT_EQ(s.ppe_backend, d.ppe_backend);

@@ -90,6 +90,9 @@ struct Scene {
   std::string velocity_divergence = "plain";            // plain | corrected (PPE source)
   std::string laplacian_normalisation = "none";         // none | lattice (Morris weights / m2)
   std::string mound_advection = "darcy";                // darcy (v_D) | pore (v_D / eps)
+  std::string time_scheme = "euler";           // euler (the paper's) | midpoint (2nd order)
+  std::string remeshing = "none";              // none | lattice (flows filling a periodic box)
+  int remesh_interval = 5;                     // steps between remeshes
 
   // [ppe]
   std::string ppe_backend = "cholmod"; // cholmod | cg_jacobi | cg_ichol

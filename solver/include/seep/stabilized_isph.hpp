@@ -3,6 +3,7 @@
 #pragma once
 
 #include "seep/kernels.hpp"
+#include "seep/lattice_remeshing.hpp"
 #include "seep/neighbor_search.hpp"
 #include "seep/particles.hpp"
 #include "seep/porous_media.hpp"
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace seep {
@@ -38,6 +40,14 @@ template <int Dim> struct IsphSettings {
   bool project_at_predicted = false; // PPE and corrector at x* = x + dt v*/eps, not at x
   bool corrected_divergence = false; // PPE source div v* with the kernel-gradient correction
   double laplacian_scale = 1.0;      // on the Morris weights: 1 / m2 removes the lattice floor
+  // Share theta of the last pressure carried into the predictor, v* -= theta dt k grad P^n / rho,
+  // the PPE then solving for the increment: 0 is the paper's (first order in time: the force
+  // acts at the step's end), 1/2 puts it at the middle of the step (docs/method.md, section 5).
+  double pressure_theta = 0.0;
+  // Second order in time (docs/method.md, section 5): body force and viscous term at the
+  // step's middle, the move with (v^n + v^(n+1))/2; with pressure_theta = 1/2. Else the paper's
+  // forward steps (forces at n, move with v^(n+1)): first order.
+  bool midpoint_time = false;
   // Porous regions: particles move with v_D at n_0, each a fixed total volume (false, the
   // scene default), or with the pore velocity v_D/eps at number density eps_W n_0 (true;
   // docs/method.md, section 10).
@@ -172,21 +182,54 @@ public:
     }
     vstar_.assign(n, Vec<Dim>::Zero());
     k_.assign(n, 1.0);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      if (p.type[i] != ParticleType::fluid) continue;
+    const bool midpoint = s_.midpoint_time;
+    const double theta = s_.pressure_theta;
+    if (midpoint) velocity_old_ = p.velocity;
+    if (theta > 0.0) correction_ = gradient_correction(list_, pairs_, volume_);
+    const std::span<const double> P_old(p.pressure);
+    auto viscous = [&](std::int64_t i) {
+      const std::vector<Vec<Dim>>& v = p.velocity;
       Vec<Dim> visc = Vec<Dim>::Zero();
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
         visc -= volume_[j] * 0.5 * (nu[i] + nu[j]) * s_.laplacian_scale *
-                laplacian_weight(pairs_, k, eta2_) * (p.velocity[i] - p.velocity[j]);
+                laplacian_weight(pairs_, k, eta2_) * (v[i] - v[j]);
       }
+      return visc;
+    };
+    // Body force: at x^n, or (midpoint scheme) at the step's middle, x^n + dt v^n / 2.
+    force_.assign(n, s_.gravity);
+    grad_p_old_.assign(n, Vec<Dim>::Zero());
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.type[i] != ParticleType::fluid) continue;
+      if (body_force_) {
+        Vec<Dim> x = p.position[i];
+        if (midpoint) {
+          x += 0.5 * dt * p.velocity[i] / (s_.pore_velocity_advection ? coef_[i].eps : 1.0);
+          search_.box().wrap(x);
+        }
+        force_[i] += body_force_(x);
+      }
+      if (theta > 0.0)
+        grad_p_old_[i] = gradient_difference(static_cast<std::int64_t>(i), list_, pairs_,
+                                             volume_, P_old, &correction_[i]);
+    }
+    // Midpoint scheme: the viscous force at t^(n+1/2), extrapolated along each particle's path
+    // from this step's and the last step's (Adams-Bashforth 2 for variable steps); Lagrangian,
+    // so no new geometry. Forward (this step's) where there is no last one.
+    const bool extrapolate = midpoint && visc_prev_.size() == n && dt_prev_ > 0.0;
+    visc_now_.assign(n, Vec<Dim>::Zero());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      if (p.type[i] != ParticleType::fluid) continue;
+      visc_now_[i] = viscous(i);
+      const Vec<Dim> visc =
+          extrapolate ? Vec<Dim>(visc_now_[i] + 0.5 * dt / dt_prev_ * (visc_now_[i] - visc_prev_[i]))
+                      : visc_now_[i];
       const auto& c = coef_[i];
       const Vec<Dim>& v = p.velocity[i];
       const double drag = (c.eps / c.cr) * (c.a + c.b * v.norm());
-      const Vec<Dim> g =
-          body_force_ ? Vec<Dim>(s_.gravity + body_force_(p.position[i])) : s_.gravity;
-      const Vec<Dim> accel = (g + visc) / c.cr; // (eps/Cr)(g/eps + (nu/eps) lap v)
+      const Vec<Dim> accel = (force_[i] + visc) / c.cr; // (eps/Cr)(g/eps + (nu/eps) lap v)
       double d = 0.0;
       if (s_.implicit_drag) {
         d = dt * drag;
@@ -196,6 +239,11 @@ public:
       }
       // The corrector's pressure term carries the same factor: v = v* - dt k grad P / rho.
       k_[i] = 1.0 / (c.cr * (1.0 + d));
+      vstar_[i] -= theta * dt * k_[i] / s_.rho0 * grad_p_old_[i];
+    }
+    if (midpoint) {
+      visc_prev_.swap(visc_now_);
+      dt_prev_ = dt;
     }
     auto t1 = clock::now();
     timings_.update += seconds(t0, t1);
@@ -224,9 +272,10 @@ public:
     assemble_ppe(p, dt, report);
     auto t2 = clock::now();
     timings_.ppe_assembly += seconds(t1, t2);
+    // Warm start: the increment is about (1 - theta) P^n.
     Eigen::VectorXd x(unknown_particle_.size());
     for (std::size_t u = 0; u < unknown_particle_.size(); ++u)
-      x[u] = p.pressure[unknown_particle_[u]] - hydro_[unknown_particle_[u]]; // warm start
+      x[u] = (1.0 - theta) * p.pressure[unknown_particle_[u]] - hydro_[unknown_particle_[u]];
     if (x.size() > 0) {
       const auto r = solver_->solve(A_, b_, x);
       report.ppe_iterations = r.iterations;
@@ -234,12 +283,18 @@ public:
     }
     auto t3 = clock::now();
     timings_.ppe_solve += seconds(t2, t3);
-    std::fill(p.pressure.begin(), p.pressure.end(), 0.0);
+    // The increment dP: solved on the unknowns, Dirichlet -theta P^n on the surface (so that
+    // P^(n+1) = theta P^n + dP = 0 there). With theta = 0, dP is P^(n+1).
+    increment_.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (surface_[i]) increment_[i] = -theta * p.pressure[i];
     for (std::size_t u = 0; u < unknown_particle_.size(); ++u)
-      p.pressure[unknown_particle_[u]] = x[u] + hydro_[unknown_particle_[u]];
+      increment_[unknown_particle_[u]] = x[u] + hydro_[unknown_particle_[u]];
+    for (std::size_t i = 0; i < n; ++i)
+      p.pressure[i] = unknown_of_[i] >= 0 ? theta * p.pressure[i] + increment_[i] : 0.0;
 
     // 3. Corrector and 4. move.
-    const std::span<const double> P(p.pressure);
+    const std::span<const double> P(increment_);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
@@ -252,13 +307,22 @@ public:
     for (std::size_t i = 0; i < n; ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
       // Pore velocity v_D / eps; at x* already moved by v*.
-      const Vec<Dim> v =
-          s_.project_at_predicted ? Vec<Dim>(p.velocity[i] - vstar_[i]) : p.velocity[i];
+      const Vec<Dim> v_move =
+          s_.midpoint_time ? Vec<Dim>(0.5 * (velocity_old_[i] + p.velocity[i])) : p.velocity[i];
+      const Vec<Dim> v = s_.project_at_predicted ? Vec<Dim>(v_move - vstar_[i]) : v_move;
       p.position[i] += dt * v / move_eps_[i];
       search_.box().wrap(p.position[i]);
     }
+    if (remesher_ && ++steps_ % remesh_interval_ == 0) remesher_->remesh(p, &visc_prev_);
     timings_.update += seconds(t3, clock::now());
     return report;
+  }
+
+  /// Puts the fluid particles back on `lattice` (one site per fluid particle) every `interval`
+  /// steps (LatticeRemesher): for flows that fill a periodic box.
+  void enable_remeshing(std::vector<Vec<Dim>> lattice, int interval) {
+    remesher_.emplace(std::move(lattice), kernel_, search_.box());
+    remesh_interval_ = interval;
   }
 
   /// A body force per unit mass, f(x), added to gravity in the predictor of the next steps
@@ -371,7 +435,9 @@ private:
     // enters as the Dirichlet value P' = -rho g_s . x at the surface instead of as div(k g)
     // in the source, whose discretisation differs from that of div(k grad P) where k jumps
     // (porosity), which drove spurious flow at a mound's face in still water.
-    Vec<Dim> g_s = s_.gravity;
+    // With theta > 0 the predictor's theta grad P^n carries theta of the hydrostatic part, the
+    // increment the rest: g_s scaled by 1 - theta.
+    Vec<Dim> g_s = (1.0 - s_.pressure_theta) * s_.gravity;
     for (int d = 0; d < Dim; ++d)
       if (search_.box().periodic[d]) g_s[d] = 0.0;
     hydro_.resize(n);
@@ -410,7 +476,8 @@ private:
         if (unknown_of_[j] >= 0)
           row.emplace_back(u, unknown_of_[j], -w);
         else if (is_fluid(j))
-          known -= w * hydro_[j]; // surface: P = 0, so P' = -rho g_s . x
+          known -= w * (hydro_[j] + s_.pressure_theta * p.pressure[j]); // surface: P = 0, so
+                                                                         // dP' = -rho g_s.x - theta P^n
       }
       if (fluid_row) {
         // Divergence over water neighbors only: the wall's flux condition is the boundary
@@ -525,7 +592,12 @@ private:
   std::vector<PorousCoefficients> coef_;
   std::vector<std::uint8_t> surface_, at_jump_;
   std::vector<Vec<Dim>> vstar_, vdyn_;
-  std::vector<double> hydro_;
+  std::vector<double> hydro_, increment_;
+  std::vector<Vec<Dim>> velocity_old_, force_, grad_p_old_, visc_now_, visc_prev_;
+  double dt_prev_ = 0.0;
+  std::optional<LatticeRemesher<Dim>> remesher_;
+  int remesh_interval_ = 0;
+  long steps_ = 0;
   std::vector<Mat<Dim>> correction_;
   std::vector<int> unknown_of_;
   std::vector<std::int32_t> unknown_particle_;
