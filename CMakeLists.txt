@@ -19,6 +19,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CHOLMOD REQUIRED)
+find_package(HYPRE 2.20 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -13,7 +13,7 @@ target_include_directories(seep PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/inclu
 target_link_libraries(seep
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE seep_warnings SuiteSparse::CHOLMOD tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
-          HDF5::HDF5 ${CMAKE_DL_LIBS})
+          HDF5::HDF5 HYPRE::HYPRE ${CMAKE_DL_LIBS})
 
 add_executable(seepsph app/main.cpp)
 target_link_libraries(seepsph PRIVATE seep seep_warnings CLI11::CLI11)

@@ -3,9 +3,18 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 
+// The C interface of MPI only (hypre needs no C++ bindings, which would need libmpi_cxx).
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
+#include <HYPRE.h>
+#include <HYPRE_parcsr_ls.h>
+#include <mpi.h>
+
 #include <dlfcn.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <numeric>
 #include <sstream>
 
 namespace seep {
@@ -93,10 +102,121 @@ private:
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Preconditioner> cg_;
 };
 
+// hypre is built with MPI: one process, MPI_COMM_SELF. MPI and hypre start once, on the first
+// AMG solver, and stop at exit.
+void start_hypre() {
+  static const bool started = [] {
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    if (!initialised) {
+      MPI_Init(nullptr, nullptr);
+      std::atexit([] {
+        int finalised = 0;
+        MPI_Finalized(&finalised);
+        if (!finalised) MPI_Finalize();
+      });
+    }
+    HYPRE_Init();
+    return true;
+  }();
+  (void)started;
+}
+
+// Conjugate gradients preconditioned by one V-cycle of BoomerAMG (hypre), warm-started. The
+// matrix changes every step, so the AMG hierarchy is set up every solve. Settings for 2D/3D
+// Poisson-like M-matrices: HMIS coarsening, extended+i interpolation (at most 4 entries per
+// row), one hybrid symmetric Gauss-Seidel sweep (symmetric, as CG needs), strong threshold 0.25.
+class AmgCgSolver final : public PpeSolver {
+public:
+  AmgCgSolver(double tolerance, int max_iterations)
+      : tolerance_(tolerance), max_iterations_(max_iterations) {
+    start_hypre();
+  }
+
+  PpeSolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b,
+                       Eigen::VectorXd& x) override {
+    const auto n = static_cast<HYPRE_BigInt>(A.rows());
+    if (n == 0) return {};
+    // A is symmetric, so its compressed columns are its rows.
+    HYPRE_IJMatrix ij;
+    HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, n - 1, 0, n - 1, &ij);
+    HYPRE_IJMatrixSetObjectType(ij, HYPRE_PARCSR);
+    std::vector<HYPRE_Int> sizes(static_cast<std::size_t>(n));
+    for (HYPRE_BigInt r = 0; r < n; ++r)
+      sizes[r] = A.outerIndexPtr()[r + 1] - A.outerIndexPtr()[r];
+    HYPRE_IJMatrixSetRowSizes(ij, sizes.data());
+    HYPRE_IJMatrixInitialize(ij);
+    std::vector<HYPRE_BigInt> rows(static_cast<std::size_t>(n)),
+        cols(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+    std::iota(rows.begin(), rows.end(), HYPRE_BigInt{0});
+    HYPRE_IJMatrixSetValues(ij, static_cast<HYPRE_Int>(n), sizes.data(), rows.data(), cols.data(),
+                            A.valuePtr());
+    HYPRE_IJMatrixAssemble(ij);
+    HYPRE_ParCSRMatrix par_a;
+    HYPRE_IJMatrixGetObject(ij, reinterpret_cast<void**>(&par_a));
+
+    auto make_vector = [&](const double* values, HYPRE_IJVector& v) {
+      HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, n - 1, &v);
+      HYPRE_IJVectorSetObjectType(v, HYPRE_PARCSR);
+      HYPRE_IJVectorInitialize(v);
+      HYPRE_IJVectorSetValues(v, static_cast<HYPRE_Int>(n), rows.data(), values);
+      HYPRE_IJVectorAssemble(v);
+      HYPRE_ParVector par;
+      HYPRE_IJVectorGetObject(v, reinterpret_cast<void**>(&par));
+      return par;
+    };
+    const Eigen::VectorXd guess = x.size() == b.size() ? x : Eigen::VectorXd::Zero(b.size());
+    HYPRE_IJVector ij_b, ij_x;
+    HYPRE_ParVector par_b = make_vector(b.data(), ij_b);
+    HYPRE_ParVector par_x = make_vector(guess.data(), ij_x);
+
+    HYPRE_Solver amg, pcg;
+    HYPRE_BoomerAMGCreate(&amg);
+    HYPRE_BoomerAMGSetPrintLevel(amg, 0);
+    HYPRE_BoomerAMGSetCoarsenType(amg, 10); // HMIS
+    HYPRE_BoomerAMGSetInterpType(amg, 6);   // extended+i
+    HYPRE_BoomerAMGSetPMaxElmts(amg, 4);
+    HYPRE_BoomerAMGSetRelaxType(amg, 6); // hybrid symmetric Gauss-Seidel
+    HYPRE_BoomerAMGSetNumSweeps(amg, 1);
+    HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
+    HYPRE_BoomerAMGSetTol(amg, 0.0);
+    HYPRE_BoomerAMGSetMaxIter(amg, 1); // one V-cycle per CG iteration
+    HYPRE_ParCSRPCGCreate(MPI_COMM_SELF, &pcg);
+    HYPRE_PCGSetTol(pcg, tolerance_);
+    HYPRE_PCGSetMaxIter(pcg, max_iterations_);
+    HYPRE_PCGSetTwoNorm(pcg, 1);
+    HYPRE_PCGSetPrintLevel(pcg, 0);
+    HYPRE_PCGSetPrecond(pcg, reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSolve),
+                        reinterpret_cast<HYPRE_PtrToSolverFcn>(HYPRE_BoomerAMGSetup), amg);
+    HYPRE_ParCSRPCGSetup(pcg, par_a, par_b, par_x);
+    HYPRE_ParCSRPCGSolve(pcg, par_a, par_b, par_x);
+    HYPRE_Int iterations = 0;
+    HYPRE_PCGGetNumIterations(pcg, &iterations);
+    x.resize(b.size());
+    HYPRE_IJVectorGetValues(ij_x, static_cast<HYPRE_Int>(n), rows.data(), x.data());
+    HYPRE_ParCSRPCGDestroy(pcg);
+    HYPRE_BoomerAMGDestroy(amg);
+    HYPRE_IJVectorDestroy(ij_x);
+    HYPRE_IJVectorDestroy(ij_b);
+    HYPRE_IJMatrixDestroy(ij);
+    HYPRE_ClearAllErrors(); // PCG flags a missed tolerance; judged below on the true residual
+
+    PpeSolveReport report{static_cast<int>(iterations), relative_residual(A, b, x)};
+    if (!std::isfinite(report.residual) || report.residual > 10.0 * tolerance_)
+      throw PpeError(describe_failure("amg_cg", A, report.iterations, report.residual, tolerance_));
+    return report;
+  }
+  std::string name() const override { return "amg_cg"; }
+
+private:
+  double tolerance_;
+  int max_iterations_;
+};
+
 } // namespace
 
 const std::vector<std::string>& ppe_backend_names() {
-  static const std::vector<std::string> names{"cholmod", "cg_jacobi", "cg_ichol"};
+  static const std::vector<std::string> names{"cholmod", "cg_jacobi", "cg_ichol", "amg_cg"};
   return names;
 }
 
@@ -111,6 +231,7 @@ std::unique_ptr<PpeSolver> make_ppe_solver(const std::string& backend, double to
     return std::make_unique<
         CgSolver<Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>>(
         backend, tolerance, max_iterations);
+  if (backend == "amg_cg") return std::make_unique<AmgCgSolver>(tolerance, max_iterations);
   throw std::invalid_argument("unknown PPE backend '" + backend + "'");
 }
 

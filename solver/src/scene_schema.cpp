@@ -317,9 +317,10 @@ std::vector<SchemaKey> make_keys() {
 
       key("ppe.backend", string, "-")
           .defaults("\"cholmod\"")
-          .choices({"cholmod", "cg_jacobi", "cg_ichol"})
-          .describe("Direct Cholesky (CHOLMOD) or conjugate gradients with a Jacobi or "
-                    "incomplete-Cholesky preconditioner."),
+          .choices({"cholmod", "cg_jacobi", "cg_ichol", "amg_cg"})
+          .describe("Direct Cholesky (CHOLMOD), or conjugate gradients with a Jacobi, "
+                    "incomplete-Cholesky or algebraic-multigrid (hypre BoomerAMG, one V-cycle) "
+                    "preconditioner."),
       key("ppe.tolerance", real, "-")
           .defaults("1e-8")
           .range(left_open(0, 1e-2))

@@ -10,7 +10,10 @@
 // when given (the Taylor-Green target of the code-verification issue: 0.5% at nx >= 100; the
 // issue sets none for the forced flow, whose L1 error is recorded); observed order
 // of the L1 error >= 1.5 over the finest three (the kernel operators are second order on the
-// near-regular lattice that shifting keeps: expected 2, margin 0.5).
+// lattice that remeshing keeps: expected 2, margin 0.5), judged only where the finest nx is at
+// least --order-judged-from-nx (the Taylor-Green error at nx = 25 is small by a cancellation,
+// so the order over 25, 50, 100 is recorded and the one over 50, 100, 200 judged;
+// docs/method.md, section 11).
 #include "../common/case_records.hpp"
 #include "../common/convergence.hpp"
 #include "../common/number_text.hpp"
@@ -35,17 +38,19 @@ struct Options {
   std::vector<std::string> overrides;
   std::optional<double> l1_tolerance; // none: the L1 error is recorded, not judged
   double l1_from_nx, order_expected, order_margin;
+  int order_judged_from_nx; // the order is judged only if the finest nx reaches this
 };
 
 template <class Flow>
 void run_flow(const Flow& flow, const Options& o, seep::verification::CaseRecords& records) {
   std::vector<double> dxs, l1s;
-  std::string shifting;
+  std::string variant;
   for (int nx : o.resolutions) {
     auto set = o.overrides;
     set.push_back("discretisation.dx=" + number_text(1.0 / nx));
     const seep::Scene scene = seep::load_scene(o.scene_path, set);
-    shifting = scene.shifting;
+    variant = "time=" + scene.time_scheme + ",remeshing=" + scene.remeshing +
+              (scene.shifting == "none" ? "" : ",shifting=" + scene.shifting);
     seep::Simulation<2> sim(scene);
     auto& p = sim.mutable_particles();
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -80,7 +85,7 @@ void run_flow(const Flow& flow, const Options& o, seep::verification::CaseRecord
     MetricRecord r;
     r.suite = "verification";
     r.case_name = o.label;
-    r.variant = "shifting=" + scene.shifting + ",nx=" + std::to_string(nx);
+    r.variant = variant + ",nx=" + std::to_string(nx);
     r.dim = 2;
     r.dx = scene.dx;
     seep::verification::fill_run_fields(r, run);
@@ -105,12 +110,14 @@ void run_flow(const Flow& flow, const Options& o, seep::verification::CaseRecord
     MetricRecord r;
     r.suite = "verification";
     r.case_name = o.label;
-    r.variant = "shifting=" + shifting + ",order";
+    r.variant = variant + ",order";
     records.add(seep::verification::observed_order_record(
         r, "observed_order_velocity_l1", std::vector<double>(dxs.begin() + k, dxs.end()),
         std::vector<double>(l1s.begin() + k, l1s.end()),
         dxs.size() == o.resolutions.size() ? 3 : o.resolutions.size(),
-        o.order_expected - o.order_margin));
+        o.resolutions.back() >= o.order_judged_from_nx
+            ? std::optional<double>(o.order_expected - o.order_margin)
+            : std::nullopt));
   }
 }
 
@@ -118,7 +125,7 @@ void run_flow(const Flow& flow, const Options& o, seep::verification::CaseRecord
 
 int main(int argc, char** argv) {
   CLI::App app{"Periodic-flow verification case (Taylor-Green vortex, forced shear cells)"};
-  Options o{"", "taylor_green_2d", {25, 50, 100}, {}, std::nullopt, 100, 2.0, 0.5};
+  Options o{"", "taylor_green_2d", {25, 50, 100}, {}, std::nullopt, 100, 2.0, 0.5, 0};
   std::string results = "results", flow_name = "taylor_green";
   app.add_option("scene", o.scene_path, "Scene file (the unit periodic box)")->required();
   app.add_option("--flow", flow_name, "Exact solution")
@@ -126,6 +133,8 @@ int main(int argc, char** argv) {
   app.add_option("--resolutions", o.resolutions, "Particles per side nx (>= 3 for an order)");
   app.add_option("--l1-tolerance", o.l1_tolerance, "Largest L1 velocity error at fine nx");
   app.add_option("--l1-from-nx", o.l1_from_nx, "Smallest nx the L1 tolerance applies to");
+  app.add_option("--order-judged-from-nx", o.order_judged_from_nx,
+                 "Judge the observed order only if the finest nx is at least this (else record)");
   app.add_option("--results", results, "Folder for metrics.jsonl");
   app.add_option("--case", o.label, "Case name in the records");
   app.add_option("--set", o.overrides, "Scene overrides key.path=value");

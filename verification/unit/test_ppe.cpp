@@ -46,7 +46,7 @@ TEST(Ppe, MatrixIsSymmetricPositiveDefinite) {
 
 TEST(Ppe, BackendsAgree) {
   const auto direct = first_step_pressure("cholmod");
-  for (const std::string backend : {"cg_jacobi", "cg_ichol"}) {
+  for (const std::string backend : {"cg_jacobi", "cg_ichol", "amg_cg"}) {
     const auto iterative = first_step_pressure(backend);
     // CG to relative residual 1e-8 on a matrix of condition ~1e3-1e4: pressures agree to 1e-5.
     EXPECT_LT((iterative - direct).norm(), 1e-5 * direct.norm()) << backend;
@@ -55,10 +55,13 @@ TEST(Ppe, BackendsAgree) {
 }
 
 TEST(Ppe, MissedToleranceIsAnError) {
-  auto scene = small_tank("cg_jacobi");
-  scene.ppe_max_iterations = 2;
-  seep::Simulation<2> sim(scene);
-  EXPECT_THROW(sim.advance(sim.stable_dt()), seep::PpeError);
+  for (const std::string backend : {"cg_jacobi", "amg_cg"}) {
+    auto scene = small_tank(backend);
+    scene.ppe_max_iterations = 1;
+    scene.ppe_tolerance = 1e-12;
+    seep::Simulation<2> sim(scene);
+    EXPECT_THROW(sim.advance(sim.stable_dt()), seep::PpeError) << backend;
+  }
 }
 
 TEST(Ppe, DivergedRunIsReportedNotThrown) {

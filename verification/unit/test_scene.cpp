@@ -960,7 +960,7 @@ TEST(SceneSchema, AllowedTextFollowsRanges) {
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("solver", "beta")), "in (0, 1)");
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("time", "max_steps")), ">= 1");
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("ppe", "backend")),
-            "one of \"cholmod\", \"cg_jacobi\", \"cg_ichol\"");
+            "one of \"cholmod\", \"cg_jacobi\", \"cg_ichol\", \"amg_cg\"");
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("output", "head_datum")), "");
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("porous", "porosity")), "in (0, 1]");
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("porous", "alpha_c")), ">= 0");
@@ -1067,3 +1067,14 @@ TEST(SceneDocs, ScenesMdIsUpToDate) {
 }
 
 } // namespace
+
+TEST(SceneErrors, RemeshingAndTimeSchemeKeys) {
+  // Remeshing returns particles to a lattice that fills the box: every direction periodic.
+  expect_error(kScene2D + "\n[solver]\nremeshing = \"lattice\"\n",
+               {"solver.remeshing = \"lattice\": remeshing needs a box periodic in every "
+                "direction; domain.periodic is false along x"});
+  expect_error(kScene2D + "\n[solver]\nremesh_interval = 0\n",
+               {"solver.remesh_interval = 0: must be"});
+  expect_error(kScene2D + "\n[solver]\ntime_scheme = \"rk4\"\n",
+               {"solver.time_scheme = \"rk4\"", "euler", "midpoint"});
+}

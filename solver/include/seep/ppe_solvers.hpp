@@ -35,7 +35,8 @@ public:
   virtual std::string name() const = 0;
 };
 
-/// backend: cholmod | cg_jacobi | cg_ichol. tolerance: relative residual.
+/// backend: cholmod | cg_jacobi | cg_ichol | amg_cg (hypre BoomerAMG-preconditioned CG).
+/// tolerance: relative residual.
 std::unique_ptr<PpeSolver> make_ppe_solver(const std::string& backend, double tolerance,
                                            int max_iterations);
 

@@ -90,12 +90,12 @@ struct Scene {
   std::string velocity_divergence = "plain";            // plain | corrected (PPE source)
   std::string laplacian_normalisation = "none";         // none | lattice (Morris weights / m2)
   std::string mound_advection = "darcy";                // darcy (v_D) | pore (v_D / eps)
-  std::string time_scheme = "euler";           // euler (the paper's) | midpoint (2nd order)
-  std::string remeshing = "none";              // none | lattice (flows filling a periodic box)
-  int remesh_interval = 5;                     // steps between remeshes
+  std::string time_scheme = "euler"; // euler (the paper's) | midpoint (2nd order)
+  std::string remeshing = "none";    // none | lattice (flows filling a periodic box)
+  int remesh_interval = 5;           // steps between remeshes
 
   // [ppe]
-  std::string ppe_backend = "cholmod"; // cholmod | cg_jacobi | cg_ichol
+  std::string ppe_backend = "cholmod"; // cholmod | cg_jacobi | cg_ichol | amg_cg
   double ppe_tolerance = 1e-8;         // relative residual for iterative backends
   int ppe_max_iterations = 5000;
 

@@ -211,8 +211,8 @@ public:
         force_[i] += body_force_(x);
       }
       if (theta > 0.0)
-        grad_p_old_[i] = gradient_difference(static_cast<std::int64_t>(i), list_, pairs_,
-                                             volume_, P_old, &correction_[i]);
+        grad_p_old_[i] = gradient_difference(static_cast<std::int64_t>(i), list_, pairs_, volume_,
+                                             P_old, &correction_[i]);
     }
     // Midpoint scheme: the viscous force at t^(n+1/2), extrapolated along each particle's path
     // from this step's and the last step's (Adams-Bashforth 2 for variable steps); Lagrangian,
@@ -224,8 +224,9 @@ public:
       if (p.type[i] != ParticleType::fluid) continue;
       visc_now_[i] = viscous(i);
       const Vec<Dim> visc =
-          extrapolate ? Vec<Dim>(visc_now_[i] + 0.5 * dt / dt_prev_ * (visc_now_[i] - visc_prev_[i]))
-                      : visc_now_[i];
+          extrapolate
+              ? Vec<Dim>(visc_now_[i] + 0.5 * dt / dt_prev_ * (visc_now_[i] - visc_prev_[i]))
+              : visc_now_[i];
       const auto& c = coef_[i];
       const Vec<Dim>& v = p.velocity[i];
       const double drag = (c.eps / c.cr) * (c.a + c.b * v.norm());
@@ -476,8 +477,9 @@ private:
         if (unknown_of_[j] >= 0)
           row.emplace_back(u, unknown_of_[j], -w);
         else if (is_fluid(j))
-          known -= w * (hydro_[j] + s_.pressure_theta * p.pressure[j]); // surface: P = 0, so
-                                                                         // dP' = -rho g_s.x - theta P^n
+          known -=
+              w * (hydro_[j] + s_.pressure_theta * p.pressure[j]); // surface: P = 0, so
+                                                                   // dP' = -rho g_s.x - theta P^n
       }
       if (fluid_row) {
         // Divergence over water neighbors only: the wall's flux condition is the boundary
