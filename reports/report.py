@@ -6,6 +6,7 @@ every chart as PNG in charts/, report.md, and a copy of the records as metrics.j
 Usage: /usr/bin/python3 reports/report.py RESULTS.jsonl [MORE.jsonl ...] [--out DIR]
            [--expect CASE ...] [--title TEXT] [--tier NAME ...] [--history ROOT]
            [--problem TEXT ...] [--keep-going] [--name NAME] [--benchmarks FOLDER]
+           [--peer FOLDER]
 
 Put the records files first: --expect, --tier and --problem take every name that follows.
 Prints the path of index.html. Exit status: 0 report written and nothing failed, diverged
@@ -25,6 +26,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import accuracy  # noqa: E402
 import benchmark_section  # noqa: E402
 import convergence_section  # noqa: E402
+import peer_section  # noqa: E402
 import cost_section  # noqa: E402
 import frontpage  # noqa: E402
 import gauge_section  # noqa: E402
@@ -158,6 +160,8 @@ def build(args, argv=()):
         sections.append(history.section(args.history))
     if args.benchmarks:
         sections.append(benchmark_section.section(args.benchmarks))
+    if args.peer:
+        sections.append(peer_section.section(args.peer))
     sections.append(about_section(argv, args.records))
     subtitle = f"commit {commit} · {len(df)} records · built {now} on {m['hostname']}"
     title = args.title or TITLE
@@ -191,6 +195,9 @@ def main(argv=None):
     p.add_argument("--benchmarks", metavar="FOLDER",
                    help="add the benchmark-regression table and chart that ci/bench --check "
                         "left in FOLDER")
+    p.add_argument("--peer", metavar="FOLDER",
+                   help="add the peer comparison (table and chart) that "
+                        "benchmarks/peer_taylor_green.py wrote to FOLDER")
     argv = sys.argv[1:] if argv is None else list(argv)
     args = p.parse_args(argv)
     try:
