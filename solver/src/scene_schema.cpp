@@ -316,11 +316,12 @@ std::vector<SchemaKey> make_keys() {
           .describe("Steps between remeshes (remeshing = \"lattice\")."),
 
       key("ppe.backend", string, "-")
-          .defaults("\"cholmod\"")
+          .defaults("\"amg_cg\"")
           .choices({"cholmod", "cg_jacobi", "cg_ichol", "amg_cg"})
           .describe("Direct Cholesky (CHOLMOD), or conjugate gradients with a Jacobi, "
                     "incomplete-Cholesky or algebraic-multigrid (hypre BoomerAMG, one V-cycle) "
-                    "preconditioner."),
+                    "preconditioner. amg_cg: fastest 2D step at 10k-160k particles and 3-6 "
+                    "iterations at any size (docs/performance.md)."),
       key("ppe.tolerance", real, "-")
           .defaults("1e-8")
           .range(left_open(0, 1e-2))
