@@ -8,7 +8,8 @@ error sum_i |u_i - u(x_i, t)| / sum_i |u(x_i, t)| (seepsph's definition; PySPH's
 speeds). The solve time is each code's own (PySPH's "Run took", seepsph's run wall time),
 without start-up and PySPH's one-time Cython build, which the script does first.
 
-Writes peer.csv, peer.md and peer.png (error against solve time, both codes) into --out, for
+seepsph also runs at --seepsph-only-nx (25): the chart then shows what PySPH's error costs
+each code. Writes peer.csv, peer.md and peer.png (error against solve time, both codes) into --out, for
 reports/report.py --peer FOLDER. Usage:
     /usr/bin/python3 benchmarks/peer_taylor_green.py --out DIR [--nx 50 100] [--threads 2]
 """
@@ -71,13 +72,17 @@ def run_pysph(nx, out, threads):
 def run_seepsph(nx, out, threads, case_exe):
     results = os.path.join(out, f"seepsph_nx{nx}")
     os.makedirs(results, exist_ok=True)
+    records_file = os.path.join(results, "metrics.jsonl")
+    if os.path.exists(records_file):
+        os.remove(records_file)  # the case appends: only this run's records
     cmd = [case_exe, os.path.join(ROOT, "scenes", "taylor_green_2d.toml"), "--flow",
            "taylor_green", "--resolutions", str(nx), "--results", results]
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     start = time.monotonic()
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env, check=False)
     wall = time.monotonic() - start
-    records = [json.loads(line) for line in open(os.path.join(results, "metrics.jsonl"))]
+    with open(records_file, encoding="utf-8") as f:
+        records = [json.loads(line) for line in f]
     l1 = [r for r in records if r["metric"] == "velocity_l1_rel"]
     if proc.returncode not in (0, 1) or not l1 or l1[0].get("status") != "ok":
         raise RuntimeError(f"seepsph failed (exit {proc.returncode}):\n{proc.stdout[-2000:]}")
@@ -92,6 +97,8 @@ def tables(rows):
     df["particle_steps_per_s"] = df["particles"] * df["steps"] / df["solve_s"]
     ratios = []
     for nx, g in df.groupby("nx"):
+        if len(g) < 2:
+            continue  # a seepsph-only resolution
         peer = g[g["code"].str.startswith("PySPH")].iloc[0]
         ours = g[g["code"].str.startswith("seepsph")].iloc[0]
         ratios.append({"nx": nx, "time ratio (PySPH / seepsph)": peer.solve_s / ours.solve_s,
@@ -126,6 +133,8 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--out", required=True, metavar="DIR")
     p.add_argument("--nx", nargs="+", type=int, default=[50, 100])
+    p.add_argument("--seepsph-only-nx", nargs="*", type=int, default=[25],
+                   help="coarser seepsph runs for the chart: the cost of PySPH's error")
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--case", default=os.path.join(
         ROOT, "build", "release", "verification", "periodic_flow", "periodic_flow_case"),
@@ -146,6 +155,8 @@ def main(argv=None):
         rows.append(run_seepsph(nx, args.out, args.threads, args.case))
         print(f"nx = {nx}: " + "; ".join(
             f"{r['code']}: L1 {r['l1']:.3g}, {r['solve_s']:.1f} s" for r in rows[-2:]))
+    for nx in args.seepsph_only_nx:
+        rows.append(run_seepsph(nx, args.out, args.threads, args.case))
     df, ratios = tables(rows)
     df.to_csv(os.path.join(args.out, "peer.csv"), index=False)
     ratios.to_csv(os.path.join(args.out, "peer_ratios.csv"), index=False)
