@@ -96,7 +96,7 @@ struct Scene {
 
   // [ppe]
   std::string ppe_backend = "amg_cg"; // cholmod | cg_jacobi | cg_ichol | amg_cg (fastest 2D)
-  double ppe_tolerance = 1e-8;         // relative residual for iterative backends
+  double ppe_tolerance = 1e-8;        // relative residual for iterative backends
   int ppe_max_iterations = 5000;
 
   // [time]
