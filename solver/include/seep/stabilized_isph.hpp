@@ -200,7 +200,8 @@ public:
     // Body force: at x^n, or (midpoint scheme) at the step's middle, x^n + dt v^n / 2.
     force_.assign(n, s_.gravity);
     grad_p_old_.assign(n, Vec<Dim>::Zero());
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
       if (body_force_) {
         Vec<Dim> x = p.position[i];
@@ -211,8 +212,7 @@ public:
         force_[i] += body_force_(x);
       }
       if (theta > 0.0)
-        grad_p_old_[i] = gradient_difference(static_cast<std::int64_t>(i), list_, pairs_, volume_,
-                                             P_old, &correction_[i]);
+        grad_p_old_[i] = gradient_difference(i, list_, pairs_, volume_, P_old, &correction_[i]);
     }
     // Midpoint scheme: the viscous force at t^(n+1/2), extrapolated along each particle's path
     // from this step's and the last step's (Adams-Bashforth 2 for variable steps); Lagrangian,
