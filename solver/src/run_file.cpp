@@ -15,6 +15,7 @@
 #include <array>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -335,6 +336,93 @@ struct RunFile::Impl {
     c.dataset(g.get(), "velocity", "/probes/velocity", f64, mem, vel_dims, velocity.data());
   }
 
+  void write_levels(const LevelSeries& l, std::size_t nt) const {
+    if (l.names.empty()) return;
+    const Checker c = check();
+    Handle g = c.group(file.get(), "levels", "/levels");
+    const auto ng = static_cast<hsize_t>(l.names.size());
+    Handle str = c.string_type("/levels/names");
+    std::vector<const char*> names;
+    for (const auto& s : l.names)
+      names.push_back(s.c_str());
+    const std::array<hsize_t, 1> n_dims{ng};
+    c.dataset(g.get(), "names", "/levels/names", str.get(), str.get(), n_dims, names.data());
+    const hid_t f64 = H5T_IEEE_F64LE;
+    const hid_t mem = H5T_NATIVE_DOUBLE;
+    c.dataset(g.get(), "x", "/levels/x", f64, mem, n_dims, l.x.data());
+    c.dataset(g.get(), "width", "/levels/width", f64, mem, n_dims, l.width.data());
+    std::vector<double> level, target;
+    for (std::size_t k = 0; k < l.names.size(); ++k) {
+      level.insert(level.end(), l.level[k].begin(), l.level[k].end());
+      target.insert(target.end(), l.target[k].begin(), l.target[k].end());
+    }
+    const std::array<hsize_t, 2> series_dims{ng, static_cast<hsize_t>(nt)};
+    c.dataset(g.get(), "level", "/levels/level", f64, mem, series_dims, level.data());
+    c.dataset(g.get(), "target", "/levels/target", f64, mem, series_dims, target.data());
+    const std::array<hsize_t, 1> t_dims{static_cast<hsize_t>(nt)};
+    c.dataset(g.get(), "fluid_particles", "/levels/fluid_particles", f64, mem, t_dims,
+              l.fluid_particles.data());
+  }
+
+  // /markers: positions and names once, then per interpolation (eq14, shepard) the fields over
+  // time as [time, marker(, dim)] arrays; the XDMF reads one time's row by a hyperslab.
+  void write_markers(const MarkerSeries& ms) const {
+    if (ms.empty()) return;
+    const Checker c = check();
+    Handle g = c.group(file.get(), "markers", "/markers");
+    const auto m = static_cast<hsize_t>(ms.size());
+    const auto nt = static_cast<hsize_t>(ms.times.size());
+    const auto ud = static_cast<hsize_t>(dim);
+    c.attr_string(g.get(), "interpolation", ms.interpolation, "/markers");
+    c.attr_string(g.get(), "gradient", ms.gradient, "/markers");
+    c.attr_double(g.get(), "head_datum", ms.datum, "/markers");
+    Handle str = c.string_type("/markers/names");
+    std::vector<const char*> names;
+    for (const auto& s : ms.names)
+      names.push_back(s.c_str());
+    const std::array<hsize_t, 1> m_dims{m};
+    c.dataset(g.get(), "names", "/markers/names", str.get(), str.get(), m_dims, names.data());
+    const hid_t f64 = H5T_IEEE_F64LE;
+    const hid_t mem = H5T_NATIVE_DOUBLE;
+    const std::array<hsize_t, 2> pos_dims{m, ud};
+    c.dataset(g.get(), "position", "/markers/position", f64, mem, pos_dims, ms.positions.data());
+    c.dataset(g.get(), "is_gauge", "/markers/is_gauge", H5T_STD_I8LE, H5T_NATIVE_INT8, m_dims,
+              ms.is_gauge.data());
+    c.dataset(g.get(), "critical_gradient", "/markers/critical_gradient", f64, mem, m_dims,
+              ms.critical_gradient.data());
+    c.dataset(g.get(), "area", "/markers/area", f64, mem, m_dims, ms.area.data());
+    const std::array<hsize_t, 1> t_dims{nt};
+    c.dataset(g.get(), "time", "/markers/time", f64, mem, t_dims, ms.times.data());
+    std::vector<std::int64_t> ids(ms.size());
+    for (std::size_t j = 0; j < ids.size(); ++j)
+      ids[j] = static_cast<std::int64_t>(j);
+    c.dataset(g.get(), "vertex_ids", "/markers/vertex_ids", H5T_STD_I64LE, H5T_NATIVE_INT64, m_dims,
+              ids.data());
+    for (const auto& [name, f] : {std::pair<const char*, const MarkerFields*>{"eq14", &ms.eq14},
+                                  {"shepard", &ms.shepard}}) {
+      const std::string base = std::string("/markers/") + name;
+      Handle fg = c.group(g.get(), name, base);
+      const std::array<hsize_t, 2> s_dims{nt, m};
+      const std::array<hsize_t, 3> v_dims{nt, m, ud};
+      c.dataset(fg.get(), "head", base + "/head", f64, mem, s_dims, f->head.data());
+      c.dataset(fg.get(), "gradient", base + "/gradient", f64, mem, v_dims, f->gradient.data());
+      // |i| as its own array: the quantity the state is judged on, and a scalar to colour by.
+      std::vector<double> norm(f->head.size());
+      for (std::size_t q = 0; q < norm.size(); ++q) {
+        double s2 = 0.0;
+        for (int d = 0; d < dim; ++d)
+          s2 += f->gradient[q * dim + d] * f->gradient[q * dim + d];
+        norm[q] = std::sqrt(s2);
+      }
+      c.dataset(fg.get(), "gradient_norm", base + "/gradient_norm", f64, mem, s_dims, norm.data());
+      c.dataset(fg.get(), "permeability", base + "/permeability", f64, mem, s_dims,
+                f->permeability.data());
+      c.dataset(fg.get(), "movable", base + "/movable", H5T_STD_I8LE, H5T_NATIVE_INT8, s_dims,
+                f->movable.data());
+      c.dataset(fg.get(), "onset", base + "/onset", f64, mem, m_dims, f->onset.data());
+    }
+  }
+
   void write_metadata(const RunMetadata& m) const {
     const Checker c = check();
     Handle g = c.group(file.get(), "metadata", "/metadata");
@@ -381,7 +469,52 @@ struct RunFile::Impl {
     }
   }
 
-  void write_xdmf(const std::string& h5_name) const {
+  // The markers as a second temporal grid: fixed points, each time's fields a hyperslab (one
+  // row) of the [time, marker] arrays.
+  std::string markers_xdmf(const MarkerSeries& ms, const std::string& file_ref) const {
+    const std::string m = std::to_string(ms.size());
+    const std::string nt = std::to_string(ms.times.size());
+    auto heavy = [&](const std::string& dims, std::string_view type, int precision,
+                     const std::string& dataset) {
+      return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + std::string(type) +
+             "\" Precision=\"" + std::to_string(precision) + "\" Format=\"HDF\">" + file_ref +
+             dataset + "</DataItem>";
+    };
+    auto row = [&](std::size_t k, const std::string& dataset, std::string_view type,
+                   int precision) {
+      return "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" + m +
+             "\" Type=\"HyperSlab\">\n            <DataItem Dimensions=\"3 2\" Format=\"XML\">" +
+             std::to_string(k) + " 0 1 1 1 " + m + "</DataItem>\n            " +
+             heavy(nt + " " + m, type, precision, dataset) + "\n          </DataItem>";
+    };
+    std::string x;
+    x += "    <Grid Name=\"markers\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (std::size_t k = 0; k < ms.times.size(); ++k) {
+      x += "      <Grid Name=\"markers_" + std::to_string(k) + "\" GridType=\"Uniform\">\n";
+      x += "        <Time Value=\"" + format_double(ms.times[k]) + "\"/>\n";
+      x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + m +
+           "\" NodesPerElement=\"1\">\n          " + heavy(m, "Int", 8, "/markers/vertex_ids") +
+           "\n        </Topology>\n";
+      x += "        <Geometry GeometryType=\"" + std::string(dim == 2 ? "XY" : "XYZ") +
+           "\">\n          " +
+           heavy(m + " " + std::to_string(dim), "Float", 8, "/markers/position") +
+           "\n        </Geometry>\n";
+      const std::string pick = "/markers/" + ms.interpolation + "/";
+      for (const char* field : {"head", "gradient_norm", "permeability"}) {
+        x += "        <Attribute Name=\"" + std::string(field) +
+             "\" AttributeType=\"Scalar\" Center=\"Node\">\n          " +
+             row(k, pick + field, "Float", 8) + "\n        </Attribute>\n";
+      }
+      x += "        <Attribute Name=\"movable\" AttributeType=\"Scalar\" Center=\"Node\">\n"
+           "          " +
+           row(k, pick + "movable", "Int", 4) + "\n        </Attribute>\n";
+      x += "      </Grid>\n";
+    }
+    x += "    </Grid>\n";
+    return x;
+  }
+
+  void write_xdmf(const std::string& h5_name, const MarkerSeries* markers) const {
     const std::string file_ref = xml_escape(h5_name) + ":";
     auto item = [&](const std::string& dims, std::string_view number_type, int precision,
                     const std::string& dataset) {
@@ -439,6 +572,7 @@ struct RunFile::Impl {
       x += "      </Grid>\n";
     }
     x += "    </Grid>\n";
+    if (markers && !markers->empty()) x += markers_xdmf(*markers, file_ref);
     x += "  </Domain>\n";
     x += "</Xdmf>\n";
 
@@ -571,7 +705,8 @@ void RunFile::write_snapshot(const SnapshotView& s) {
   m.broken = false;
 }
 
-void RunFile::finish(const ProbeSeries& probes, const RunMetadata& metadata) {
+void RunFile::finish(const ProbeSeries& probes, const RunMetadata& metadata,
+                     const LevelSeries& levels, const MarkerSeries& markers) {
   Impl& m = *impl_;
   m.ensure_usable("finish()");
 
@@ -593,6 +728,24 @@ void RunFile::finish(const ProbeSeries& probes, const RunMetadata& metadata) {
     require(probes.head[i].size() == nt, who + "head needs one value per time");
     require(probes.velocity[i].size() == nt * nd, who + "velocity needs times*dim values");
   }
+  require(levels.level.size() == levels.names.size() &&
+              levels.target.size() == levels.names.size() &&
+              levels.x.size() == levels.names.size() && levels.width.size() == levels.names.size(),
+          "level series need one entry per name");
+  for (std::size_t k = 0; k < levels.names.size(); ++k)
+    require(levels.level[k].size() == nt && levels.target[k].size() == nt,
+            "level '" + levels.names[k] + "' needs one value per probe time");
+  require(levels.names.empty() || levels.fluid_particles.size() == nt,
+          "level series need the particle count at every probe time");
+  const std::size_t nm = markers.size(), mt = markers.times.size();
+  require(markers.positions.size() == nm * nd && markers.critical_gradient.size() == nm &&
+              markers.is_gauge.size() == nm && markers.area.size() == nm,
+          "marker positions, critical gradients, gauge flags and areas need one entry per marker");
+  for (const MarkerFields* f : {&markers.eq14, &markers.shepard})
+    require(nm == 0 || (f->head.size() == nm * mt && f->gradient.size() == nm * mt * nd &&
+                        f->permeability.size() == nm * mt && f->movable.size() == nm * mt &&
+                        f->onset.size() == nm),
+            "marker fields need one value per marker and time");
   std::set<std::string> timing_names;
   for (const auto& [name, seconds] : metadata.timings) {
     require(!name.empty(), "timing names must be non-empty");
@@ -602,13 +755,15 @@ void RunFile::finish(const ProbeSeries& probes, const RunMetadata& metadata) {
   m.broken = true;
   const Checker c = m.check();
   m.write_probes(probes);
+  m.write_levels(levels, nt);
+  m.write_markers(markers);
   m.write_metadata(metadata);
   m.write_vertex_ids();
   m.snapshots.reset();
   c.ok(H5Fclose(m.file.release()), "H5Fclose", "");
   fsync_path(m.partial, false);
 
-  m.write_xdmf(path_.filename().string());
+  m.write_xdmf(path_.filename().string(), &markers);
   // XDMF first, then the .h5: the complete .h5 appearing is the last step of a finished run.
   fs::rename(m.xdmf_partial, m.xdmf);
   fs::rename(m.partial, path_);

@@ -434,6 +434,7 @@ public:
     Scene scene = extract();
     check_geometry(scene);
     check_walls(scene);
+    check_flume(scene);
     check_periodic_lengths(scene);
     check_remeshing(scene);
     check_particle_count(scene);
@@ -695,6 +696,10 @@ private:
       }
     }
 
+    if (const toml::node* solids = root_.get("solids"))
+      for (const auto& entry : *solids->as_array())
+        s.solids.push_back(region_of(entry.as_table(), "solids"));
+
     const toml::table* walls = section("walls");
     s.wall_faces = strings_of(value(walls, "walls.faces"));
     s.wall_layers = static_cast<int>(value(walls, "walls.layers").as_integer()->get());
@@ -751,6 +756,42 @@ private:
         const toml::table* probe = entry.as_table();
         s.probes.push_back({value(probe, "probes[].name").as_string()->get(),
                             reals_of(value(probe, "probes[].position"))});
+      }
+    }
+
+    if (const toml::node* zones = root_.get("level_zones")) {
+      for (const auto& entry : *zones->as_array()) {
+        const toml::table* zone = entry.as_table();
+        s.level_zones.push_back({value(zone, "level_zones[].name").as_string()->get(),
+                                 reals_of(value(zone, "level_zones[].lo")),
+                                 reals_of(value(zone, "level_zones[].hi")),
+                                 real_of(value(zone, "level_zones[].level")),
+                                 real_of(value(zone, "level_zones[].ramp_time")),
+                                 real_of(value(zone, "level_zones[].damping_time"))});
+      }
+    }
+    if (const toml::node* gauges = root_.get("level_gauges")) {
+      for (const auto& entry : *gauges->as_array()) {
+        const toml::table* gauge = entry.as_table();
+        s.level_gauges.push_back({value(gauge, "level_gauges[].name").as_string()->get(),
+                                  real_of(value(gauge, "level_gauges[].x")),
+                                  real_of(value(gauge, "level_gauges[].width"))});
+      }
+    }
+    const toml::table* markers = section("markers");
+    if (const toml::node* v = markers ? markers->get("spacing") : nullptr)
+      s.markers.spacing = real_of(*v);
+    s.markers.porous = static_cast<int>(value(markers, "markers.porous").as_integer()->get());
+    s.markers.interpolation = value(markers, "markers.interpolation").as_string()->get();
+    s.markers.gradient = value(markers, "markers.gradient").as_string()->get();
+    if (const toml::node* v = markers ? markers->get("specific_gravity") : nullptr)
+      s.markers.specific_gravity = real_of(*v);
+    s.markers.interval = real_of(value(markers, "markers.interval"));
+    if (const toml::node* gauges = root_.get("gauges")) {
+      for (const auto& entry : *gauges->as_array()) {
+        const toml::table* gauge = entry.as_table();
+        s.gauges.push_back({value(gauge, "gauges[].name").as_string()->get(),
+                            reals_of(value(gauge, "gauges[].position"))});
       }
     }
     return s;
@@ -874,6 +915,83 @@ private:
         fail(prefix + ".name", &node_at(prefix + ".name"),
              "duplicate probe name (also probes[" + std::to_string(it->second) + "].name)");
     }
+  }
+
+  // Solids, level zones and gauges, level gauges, markers.
+  void check_flume(const Scene& s) {
+    const double eps = 1e-9 * s.dx;
+    const std::string inside = inside_text();
+    for (std::size_t i = 0; i < s.solids.size(); ++i)
+      check_region(s, s.solids[i], "solids[" + std::to_string(i) + "]");
+
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < s.level_zones.size(); ++i) {
+      const LevelZone& z = s.level_zones[i];
+      const std::string prefix = "level_zones[" + std::to_string(i) + "]";
+      for (int d = 0; d < s.dim; ++d)
+        if (!(z.hi[d] > z.lo[d]))
+          fail(prefix + ".hi", &node_at(prefix + ".hi"),
+               "must be greater than lo = " + written(node_at(prefix + ".lo")) +
+                   " in every direction");
+      if (!inside_domain(s, z.lo, eps)) fail(prefix + ".lo", &node_at(prefix + ".lo"), inside);
+      if (!inside_domain(s, z.hi, eps)) fail(prefix + ".hi", &node_at(prefix + ".hi"), inside);
+      const int up = s.dim - 1;
+      if (!(z.level > z.lo[up] && z.level < z.hi[up]))
+        fail(prefix + ".level", &node_at(prefix + ".level"),
+             "must lie inside the zone's height (" + reference(prefix + ".lo") + ", " +
+                 reference(prefix + ".hi") + ")");
+      if (!names.insert(z.name).second)
+        fail(prefix + ".name", &node_at(prefix + ".name"), "duplicate level zone name");
+    }
+    names.clear();
+    for (std::size_t i = 0; i < s.level_gauges.size(); ++i) {
+      const LevelGauge& g = s.level_gauges[i];
+      const std::string prefix = "level_gauges[" + std::to_string(i) + "]";
+      const double half = 0.5 * (g.width > 0 ? g.width : 4.0 * s.dx);
+      if (g.x - half < s.domain_lo[0] - eps || g.x + half > s.domain_hi[0] + eps)
+        fail(prefix + ".x", &node_at(prefix + ".x"),
+             "the gauge's column (width " + format_number(2 * half) + " m) " + inside);
+      if (!names.insert(g.name).second)
+        fail(prefix + ".name", &node_at(prefix + ".name"), "duplicate level gauge name");
+    }
+
+    if (!s.has_markers()) return;
+    if (!s.markers.specific_gravity)
+      fail("markers.specific_gravity", nullptr,
+           "missing required key with [markers] spacing or [[gauges]] (float, > 1): the "
+           "critical gradient needs it");
+    if (s.markers.spacing && static_cast<std::size_t>(s.markers.porous) >= s.porous.size())
+      fail("markers.porous", &node_at("markers.porous"),
+           "no such porous region (the scene has " + std::to_string(s.porous.size()) +
+               " [[porous]] entries)");
+    names.clear();
+    for (std::size_t i = 0; i < s.gauges.size(); ++i) {
+      const std::string prefix = "gauges[" + std::to_string(i) + "]";
+      const auto& x = s.gauges[i].position;
+      bool in_porous = false;
+      for (const PorousRegion& p : s.porous)
+        in_porous = in_porous || region_holds(p.region, x);
+      if (!in_porous)
+        fail(prefix + ".position", &node_at(prefix + ".position"),
+             "must lie inside a porous region (its porosity sets the critical gradient)");
+      if (!names.insert(s.gauges[i].name).second)
+        fail(prefix + ".name", &node_at(prefix + ".name"), "duplicate gauge name");
+    }
+  }
+
+  static bool region_holds(const Region& r, const std::vector<double>& x) {
+    if (r.shape == Region::Shape::box) {
+      for (std::size_t d = 0; d < x.size(); ++d)
+        if (x[d] < r.lo[d] || x[d] > r.hi[d]) return false;
+      return true;
+    }
+    bool inside = false;
+    const auto& v = r.vertices;
+    for (std::size_t a = 0, b = v.size() - 1; a < v.size(); b = a++)
+      if ((v[a][1] > x[1]) != (v[b][1] > x[1]) &&
+          x[0] < (v[b][0] - v[a][0]) * (x[1] - v[a][1]) / (v[b][1] - v[a][1]) + v[a][0])
+        inside = !inside;
+    return inside;
   }
 
   void check_walls(const Scene& s) {

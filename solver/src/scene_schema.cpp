@@ -46,6 +46,10 @@ std::vector<SchemaSection> make_sections() {
        "Darcy-Forchheimer equation; water particles inside sit on a lattice of spacing "
        "dx * porosity^(-1/dim). Shapes follow [[fluid]]; regions must not overlap each other but "
        "need not lie inside a fluid region (a dry part of a mound is allowed)."},
+      {"solids", true, 0,
+       "Impermeable bodies inside the domain (a caisson on a mound), built of boundary particles "
+       "like the walls: lattice points inside the shape within the wall depth of its surface. "
+       "Water lattice points inside a solid are left empty. Shapes follow [[fluid]]."},
       {"walls", false, 0, "Solid walls on faces of the domain."},
       {"physics", false, 0, "Body force and fluid properties."},
       {"solver", false, 0, "Options of the incompressible SPH scheme."},
@@ -55,6 +59,27 @@ std::vector<SchemaSection> make_sections() {
        "CFL, viscous and force limits."},
       {"output", false, 0, "Snapshots, probe sampling and size limits."},
       {"probes", true, 0, "Points that record pressure, velocity and piezometric head over time."},
+      {"level_zones", true, 0,
+       "Water-level control (inflow and outflow zones): after each step, the zone's level (its "
+       "water volume, N dx^dim, over its horizontal area; the count falls off linearly over dx "
+       "across edges inside the domain) is compared with the target; water "
+       "particles are added at the top of its lowest columns, or its highest ones removed, until "
+       "they differ by less than one particle. The particle count changes during the run."},
+      {"level_gauges", true, 0,
+       "Water-level gauges: the level of the water column at x from its water volume, seen "
+       "through a triangular window of base [x - width/2, x + width/2] along x (the whole domain "
+       "across the other horizontal directions) so that particles crossing its edges do not "
+       "step the level; sampled with the probes. For open water: a column through a porous "
+       "region reads its particles as open water."},
+      {"markers", false, 0,
+       "Mound markers (Goda & Asai, section 4): fixed points filling a porous region, not SPH "
+       "particles, carrying the piezometric head P/(rho g) + z - output.head_datum, the hydraulic "
+       "gradient i = grad head, the permeability k = |v_D|/|i| and the fixed/movable state "
+       "|i| > i_c = (Gs - 1)/(1 + e), e = eps/(1 - eps). Quantities are computed on the water "
+       "particles and interpolated to the markers with the kernel; both interpolations are "
+       "written, `interpolation` picks the one that decides the state."},
+      {"gauges", true, 0,
+       "Named markers (pressure gauges in a mound): sampled as [markers], reported by name."},
   };
 }
 
@@ -378,6 +403,21 @@ std::vector<SchemaKey> make_keys() {
           .describe("Scenes whose estimated particle count (fluid + walls) is larger are "
                     "refused before allocating."),
 
+      key("solids[].shape", string, "-")
+          .defaults("\"box\"")
+          .choices({"box", "polygon"})
+          .describe("Region shape; polygons are 2D only."),
+      key("solids[].lo", real_vector, "m")
+          .required_when("shape = \"box\"")
+          .describe("Lower corner of a box solid; inside the domain."),
+      key("solids[].hi", real_vector, "m")
+          .required_when("shape = \"box\"")
+          .describe("Upper corner of a box solid; greater than lo, inside the domain."),
+      key("solids[].vertices", point_list, "m")
+          .required_when("shape = \"polygon\"")
+          .describe("Polygon corners [[x, y], ...] in either orientation; non-zero area, inside "
+                    "the domain."),
+
       key("probes[].name", string, "-")
           .required()
           .pattern(name_pattern)
@@ -385,6 +425,83 @@ std::vector<SchemaKey> make_keys() {
       key("probes[].position", real_vector, "m")
           .required()
           .describe("Probe location; inside the domain."),
+
+      key("level_zones[].name", string, "-")
+          .required()
+          .pattern(name_pattern)
+          .describe("Zone name, unique among the zones."),
+      key("level_zones[].lo", real_vector, "m")
+          .required()
+          .describe("Lower corner of the zone (a box from the floor up past the level); inside "
+                    "the domain."),
+      key("level_zones[].hi", real_vector, "m")
+          .required()
+          .describe("Upper corner of the zone; greater than lo, inside the domain."),
+      key("level_zones[].level", real, "m")
+          .required()
+          .describe("Target water level along the last axis; inside the zone's height."),
+      key("level_zones[].ramp_time", real, "s")
+          .defaults("0.0")
+          .range(at_least(0))
+          .describe("The target goes linearly from the zone's level at t = 0 to `level` over "
+                    "this time (0: at once); a slow ramp raises a level without a surge."),
+      key("level_zones[].damping_time", real, "s")
+          .defaults("0.0")
+          .range(at_least(0))
+          .describe("Velocities in the zone relax to zero on this time scale, v *= exp(-dt / "
+                    "damping_time), which absorbs waves that reach the zone (a sponge layer; "
+                    "0: none)."),
+
+      key("level_gauges[].name", string, "-")
+          .required()
+          .pattern(name_pattern)
+          .describe("Gauge name, unique among the level gauges."),
+      key("level_gauges[].x", real, "m")
+          .required()
+          .describe("Position of the gauge along x; the column must lie inside the domain."),
+      key("level_gauges[].width", real, "m")
+          .defaults("0.0")
+          .range(at_least(0))
+          .describe("Base of the gauge's triangular window along x; 0: 4 dx."),
+
+      key("markers.spacing", real, "m")
+          .optional()
+          .range(above(0))
+          .describe("Spacing of the marker lattice filling the porous region; unset: no lattice "
+                    "(gauges only)."),
+      key("markers.porous", integer, "-")
+          .defaults("0")
+          .range(closed(0, int_max))
+          .describe("Index of the [[porous]] region the markers fill (from 0)."),
+      key("markers.interpolation", string, "-")
+          .defaults("\"shepard\"")
+          .choices({"shepard", "eq14"})
+          .describe(
+              "Interpolation that decides the state: \"eq14\", the paper's sum_j phi_j "
+              "W_ij m_j/rho_j (low where the support is not full: at the mound's floor and "
+              "under the caisson), or \"shepard\", the same divided by sum_j W_ij m_j/rho_j."),
+      key("markers.gradient", string, "-")
+          .defaults("\"symmetric\"")
+          .choices({"symmetric", "corrected"})
+          .describe("Hydraulic gradient on the water particles: \"symmetric\", the paper's eq. 12, "
+                    "or \"corrected\", the kernel-gradient-corrected difference (exact for a "
+                    "linear head)."),
+      key("markers.specific_gravity", real, "-")
+          .optional()
+          .range(above(1))
+          .describe("Specific gravity Gs of the grains, for i_c; required with markers or gauges."),
+      key("markers.interval", real, "s")
+          .defaults("0.05")
+          .range(above(0))
+          .describe("Time between marker samples."),
+
+      key("gauges[].name", string, "-")
+          .required()
+          .pattern(name_pattern)
+          .describe("Gauge name, unique among the gauges."),
+      key("gauges[].position", real_vector, "m")
+          .required()
+          .describe("Gauge location; inside a porous region."),
   };
 }
 

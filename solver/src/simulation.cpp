@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 namespace seep {
@@ -141,6 +142,8 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
       if (particles_.type[i] == ParticleType::fluid) lattice.push_back(particles_.position[i]);
     stepper_->enable_remeshing(std::move(lattice), scene.remesh_interval);
   }
+  levels_control_ = std::make_unique<LevelController<Dim>>(scene);
+  markers_ = std::make_unique<MoundMarkers<Dim>>(scene, kernel, stepper_->box());
 }
 
 template <int Dim> Simulation<Dim>::~Simulation() = default;
@@ -154,6 +157,7 @@ template <int Dim> double Simulation<Dim>::stable_dt() const {
     if (particles_.type[i] == ParticleType::fluid) {
       const double v = particles_.velocity[i].norm();
       umax = std::max(umax, v / particles_.porosity[i]); // particles move with the pore velocity
+      if (i >= coef.size()) continue; // added by a level zone since the last step: open water
       const auto& c = coef[i];
       drag_rate = std::max(drag_rate, c.eps / c.cr * (c.a + 2.0 * c.b * v));
     }
@@ -205,7 +209,8 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
     file = std::make_unique<RunFile>(*options.run_file, Dim);
   }
 
-  ProbeSeries probes;
+  ProbeSeries& probes = probes_;
+  probes = ProbeSeries{};
   probes.dim = Dim;
   for (const auto& pr : scene_.probes) {
     probes.names.push_back(pr.name);
@@ -215,9 +220,37 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
   probes.head.resize(scene_.probes.size());
   probes.velocity.resize(scene_.probes.size());
   const double rho_g = scene_.rho * to_vec<Dim>(scene_.gravity).norm();
+  // Level gauges, then the zones, sampled with the probes.
+  levels_ = LevelSeries{};
+  std::vector<WaterColumn<Dim>> columns;
+  for (const auto& g : scene_.level_gauges) {
+    columns.push_back(gauge_column<Dim>(scene_, g));
+    levels_.names.push_back(g.name);
+    levels_.x.push_back(g.x);
+    levels_.width.push_back(columns.back().hi[0] - columns.back().lo[0]);
+  }
+  levels_control_->start(particles_);
+  for (std::size_t k = 0; k < levels_control_->size(); ++k) {
+    const LevelZone& z = levels_control_->zone(k);
+    levels_.names.push_back("zone:" + z.name);
+    levels_.x.push_back(0.5 * (z.lo[0] + z.hi[0]));
+    levels_.width.push_back(z.hi[0] - z.lo[0]);
+  }
+  levels_.level.resize(levels_.names.size());
+  levels_.target.resize(levels_.names.size());
   double next_probe = 0.0;
   auto sample = [&](double t) {
     probes.times.push_back(t);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t k = 0; k < columns.size(); ++k) {
+      levels_.level[k].push_back(column_level(particles_, columns[k], scene_.dx));
+      levels_.target[k].push_back(nan);
+    }
+    for (std::size_t k = 0; k < levels_control_->size(); ++k) {
+      levels_.level[columns.size() + k].push_back(levels_control_->level(particles_, k));
+      levels_.target[columns.size() + k].push_back(levels_control_->target(k, t));
+    }
+    levels_.fluid_particles.push_back(static_cast<double>(particles_.count(ParticleType::fluid)));
     for (std::size_t k = 0; k < scene_.probes.size(); ++k) {
       const auto s =
           sample_probe<Dim>(particles_, to_vec<Dim>(scene_.probes[k].position), stepper_->kernel(),
@@ -248,11 +281,18 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
                           particles_.density, types});
   };
 
+  double next_marker = 0.0;
+  auto sample_markers = [&](double t) {
+    markers_->sample(particles_, t);
+    next_marker = t + scene_.markers.interval;
+  };
+
   Progress progress(options.progress, scene_.t_end);
   double t = 0.0;
   long step = 0;
   snapshot(0, 0.0);
   sample(0.0);
+  sample_markers(0.0);
   double next_output = scene_.output_interval;
   // Stop within a tiny fraction of a step of t_end (no sliver step from round-off).
   const double t_stop = scene_.t_end * (1.0 - 1e-12);
@@ -290,7 +330,14 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
       for (std::size_t i = 0; i < particles_.size(); ++i)
         if (particles_.type[i] == ParticleType::fluid)
           sum.max_speed = std::max(sum.max_speed, particles_.velocity[i].norm());
+      if (!levels_control_->empty()) {
+        for (const LevelAction& a : levels_control_->apply(particles_, t, dt, scene_.rho / n0_)) {
+          sum.particles_added += a.added;
+          sum.particles_removed += a.removed;
+        }
+      }
       if (t >= next_probe || t >= t_stop) sample(t);
+      if (t >= next_marker * (1.0 - 1e-12) || t >= t_stop) sample_markers(t);
       if (scene_.output_interval > 0 && t >= next_output * (1.0 - 1e-12)) {
         if (t < t_stop) snapshot(step, t);
         next_output += scene_.output_interval;
@@ -330,7 +377,7 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
                     {"ppe_solve", tm.ppe_solve},
                     {"update", tm.update},
                     {"total", sum.wall_seconds}};
-    file->finish(probes, meta);
+    file->finish(probes, meta, levels_, markers_->series());
   }
   return sum;
 }

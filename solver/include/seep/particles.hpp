@@ -51,6 +51,29 @@ template <int Dim> struct ParticleStore {
     type.reserve(n);
   }
 
+  /// Removes the particles with drop[i] set, keeping the others in order.
+  void erase(const std::vector<std::uint8_t>& drop) {
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (drop[i]) continue;
+      position[m] = position[i];
+      velocity[m] = velocity[i];
+      pressure[m] = pressure[i];
+      density[m] = density[i];
+      mass[m] = mass[i];
+      porosity[m] = porosity[i];
+      type[m] = type[i];
+      ++m;
+    }
+    position.resize(m);
+    velocity.resize(m);
+    pressure.resize(m);
+    density.resize(m);
+    mass.resize(m);
+    porosity.resize(m);
+    type.resize(m);
+  }
+
   std::size_t count(ParticleType t) const {
     std::size_t c = 0;
     for (auto ti : type)

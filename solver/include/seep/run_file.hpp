@@ -35,6 +35,43 @@ struct ProbeSeries {
   std::vector<std::vector<double>> velocity; // [probe][k*dim + d]
 };
 
+/// Water levels over time (level gauges and level zones), sampled with the probes.
+struct LevelSeries {
+  std::vector<std::string> names;          // gauges, then zones as "zone:<name>"
+  std::vector<double> x;                   // column centre along x
+  std::vector<double> width;               // column width along x
+  std::vector<std::vector<double>> level;  // [column][k] at ProbeSeries::times
+  std::vector<std::vector<double>> target; // [column][k]: a zone's target, NaN for gauges
+  std::vector<double> fluid_particles;     // [k]: water particles at each time
+};
+
+/// Mound markers over time (Scene::markers): per interpolation (eq14, shepard) the fields.
+struct MarkerFields {
+  std::vector<double> head;         // [k * m + j]
+  std::vector<double> gradient;     // [(k * m + j) * dim + d]
+  std::vector<double> permeability; // [k * m + j], |v_D| / |i|
+  std::vector<std::int8_t> movable; // [k * m + j], |i| > i_c
+  std::vector<double> onset;        // [j], first time movable; NaN: never
+};
+
+struct MarkerSeries {
+  int dim = 2;
+  std::vector<std::string> names;        // gauges by name, then lattice markers M1, M2, ...
+  std::vector<std::int8_t> is_gauge;     // [j]
+  std::vector<double> positions;         // [j * dim + d]
+  std::vector<double> critical_gradient; // [j], i_c = (Gs - 1)/(1 + e)
+  std::vector<double> area;              // [j]: the share of the region a lattice marker
+                                         // stands for (spacing^dim), 0 for gauges
+  std::string interpolation = "shepard"; // the one that decides the state
+  std::string gradient = "symmetric";    // how i is computed on the water particles
+  double datum = 0.0;                    // head datum
+  std::vector<double> times;
+  MarkerFields eq14, shepard;
+
+  std::size_t size() const { return names.size(); }
+  bool empty() const { return names.empty(); }
+};
+
 /// Run metadata stored as attributes and datasets under /metadata.
 struct RunMetadata {
   std::string scene_text;
@@ -61,7 +98,8 @@ public:
   void write_snapshot(const SnapshotView& snapshot);
   /// Writes probes and metadata, closes the file, writes the XDMF beside it, then renames
   /// `<path>.partial` to `path` (atomic on one file system).
-  void finish(const ProbeSeries& probes, const RunMetadata& metadata);
+  void finish(const ProbeSeries& probes, const RunMetadata& metadata,
+              const LevelSeries& levels = {}, const MarkerSeries& markers = {});
 
   const std::filesystem::path& path() const { return path_; }
 

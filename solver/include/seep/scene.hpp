@@ -41,6 +41,41 @@ struct Probe {
   std::vector<double> position; // size dim
 };
 
+/// Water-level control (inflow or outflow zone): water particles are added at the top of the
+/// zone's columns, or its highest ones removed, so that the zone's level holds `level`.
+struct LevelZone {
+  std::string name;
+  std::vector<double> lo, hi; // the zone: a box spanning the water column, size dim
+  double level = 0.0;         // target level along the last axis (m)
+  double ramp_time = 0.0;     // s: the target goes from the level at t = 0 to `level` over it
+  double damping_time = 0.0;  // s: velocities in the zone relax to 0 on this time (0: none)
+};
+
+/// A water-level gauge: the level of the water column over x in [x - width/2, x + width/2]
+/// (the whole domain across the other horizontal directions), from its water volume.
+struct LevelGauge {
+  std::string name;
+  double x = 0.0;
+  double width = 0.0; // 0: 4 dx
+};
+
+/// Mound markers (paper section 4): fixed points in a porous region carrying piezometric head,
+/// hydraulic gradient, permeability and the fixed/movable state |i| > i_c. Not SPH particles.
+struct MarkerSettings {
+  std::optional<double> spacing;          // lattice of markers in the region; unset: gauges only
+  int porous = 0;                         // index of the [[porous]] region they fill
+  std::string interpolation = "shepard";  // shepard | eq14 (the paper's, unnormalised)
+  std::string gradient = "symmetric";     // symmetric (paper eq. 12) | corrected
+  std::optional<double> specific_gravity; // Gs of the grains: i_c = (Gs - 1)/(1 + e)
+  double interval = 0.05;                 // s between samples
+};
+
+/// A named marker (a pressure gauge in the mound).
+struct Gauge {
+  std::string name;
+  std::vector<double> position; // size dim
+};
+
 struct Scene {
   std::string source_path; // file it came from ("<string>" when parsed from text)
   std::string text;        // the scene text verbatim, stored in the run file
@@ -64,6 +99,9 @@ struct Scene {
   // [[porous]]: porous regions; water particles inside them sit on a lattice of spacing
   // dx * eps^(-1/dim) (pore water, moving with the pore velocity; docs/method.md).
   std::vector<PorousRegion> porous;
+
+  // [[solids]]: impermeable bodies inside the domain (a caisson), built of boundary particles.
+  std::vector<Region> solids;
 
   // [walls]: which domain faces are solid walls ("x-", "x+", "y-", "y+", "z-", "z+").
   std::vector<std::string> wall_faces;
@@ -115,6 +153,14 @@ struct Scene {
   long max_particles = 5'000'000; // refuse larger scenes before allocating
 
   std::vector<Probe> probes; // [[probes]]
+
+  std::vector<LevelZone> level_zones;   // [[level_zones]]
+  std::vector<LevelGauge> level_gauges; // [[level_gauges]]
+  MarkerSettings markers;               // [markers]
+  std::vector<Gauge> gauges;            // [[gauges]]
+
+  /// Whether the scene asks for markers or gauges.
+  bool has_markers() const { return markers.spacing.has_value() || !gauges.empty(); }
 };
 
 /// Parse and validate scene text. Throws SceneError naming file, key path, value and allowed range.

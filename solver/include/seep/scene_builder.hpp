@@ -1,5 +1,5 @@
 // Builds the particle set of a scene: fluid on a lattice of spacing dx inside the fluid regions,
-// and wall/dummy layers outside each wall face of the domain.
+// wall/dummy layers outside each wall face of the domain, and the surface layers of solids.
 #pragma once
 
 #include "seep/kernels.hpp"
@@ -28,6 +28,24 @@ template <int Dim> bool region_contains(const Region& r, const Vec<Dim>& x) {
       inside = !inside;
   }
   return inside;
+}
+
+/// Distance from x, a point inside region r, to r's boundary.
+template <int Dim> double depth_inside(const Region& r, const Vec<Dim>& x) {
+  double depth = 1e300;
+  if (r.shape == Region::Shape::box) {
+    for (int d = 0; d < Dim; ++d)
+      depth = std::min({depth, x[d] - r.lo[d], r.hi[d] - x[d]});
+    return depth;
+  }
+  const auto& v = r.vertices; // polygons are 2D
+  const Eigen::Vector2d q(x[0], x[1]);
+  for (std::size_t a = 0, b = v.size() - 1; a < v.size(); b = a++) {
+    const Eigen::Vector2d p0(v[b][0], v[b][1]), e = Eigen::Vector2d(v[a][0], v[a][1]) - p0;
+    const double t = std::clamp((q - p0).dot(e) / e.squaredNorm(), 0.0, 1.0);
+    depth = std::min(depth, (q - p0 - t * e).norm());
+  }
+  return depth;
 }
 
 /// Calls f(r) for every offset r of the regular lattice of spacing dx within the kernel's
@@ -155,7 +173,17 @@ template <int Dim> ParticleStore<Dim> build_particles(const Scene& s, double n0)
         coords[d].push_back({hi + (k + 0.5) * dx, k});
   }
 
+  // Solids: the domain lattice's points inside a solid within the wall depth of its surface
+  // are boundary particles (the first layer wall, the others dummy); deeper ones are left out
+  // (no water reaches them), and no water starts inside a solid.
+  auto solid_depth = [&](const Vec<Dim>& x) {
+    double depth = -1.0;
+    for (const auto& r : s.solids)
+      if (region_contains<Dim>(r, x)) depth = std::max(depth, depth_inside<Dim>(r, x));
+    return depth;
+  };
   auto in_any_fluid = [&](const Vec<Dim>& x) {
+    if (solid_depth(x) >= 0.0) return false;
     for (const auto& r : s.fluid)
       if (region_contains<Dim>(r, x)) return true;
     return false;
@@ -207,7 +235,12 @@ template <int Dim> ParticleStore<Dim> build_particles(const Scene& s, double n0)
       depth = std::max(depth, coords[d][idx[d]].second);
     }
     if (depth < 0) {
-      if (in_any_fluid(x) && !in_any_porous(x)) fluid.add(x, ParticleType::fluid, mass);
+      if (const double in_solid = solid_depth(x); in_solid >= 0.0) {
+        if (in_solid < layers * dx)
+          boundary.add(x, in_solid < dx ? ParticleType::wall : ParticleType::dummy, mass);
+      } else if (in_any_fluid(x) && !in_any_porous(x)) {
+        fluid.add(x, ParticleType::fluid, mass);
+      }
     } else {
       boundary.add(x, depth == 0 ? ParticleType::wall : ParticleType::dummy, mass);
     }

@@ -2,6 +2,8 @@
 // with time-step control, divergence detection, probes and the HDF5 run file.
 #pragma once
 
+#include "seep/level_control.hpp"
+#include "seep/mound_markers.hpp"
 #include "seep/particles.hpp"
 #include "seep/run_file.hpp"
 #include "seep/scene.hpp"
@@ -33,7 +35,8 @@ struct RunSummary {
   double dt_min = 0.0, dt_max = 0.0;
   long ppe_iterations = 0; // summed over steps
   double ppe_residual_max = 0.0;
-  std::size_t particles = 0, fluid_particles = 0;
+  std::size_t particles = 0, fluid_particles = 0;  // at the start
+  long particles_added = 0, particles_removed = 0; // by the level zones
   StepTimings timings;
 };
 
@@ -69,6 +72,11 @@ public:
   /// 10 x velocity_scale()), naming the particle, the step and the time. run() stops on it.
   std::string check_state(long step, double t) const;
 
+  /// Series recorded by the last run(): probes, levels, markers.
+  const ProbeSeries& probe_series() const { return probes_; }
+  const LevelSeries& level_series() const { return levels_; }
+  const MarkerSeries& marker_series() const { return markers_->series(); }
+
 private:
   Scene scene_;
   double n0_ = 0.0;
@@ -76,6 +84,10 @@ private:
   ParticleStore<Dim> particles_;
   std::unique_ptr<StabilizedIsph<Dim>> stepper_;
   std::function<Vec<Dim>(const Vec<Dim>&, double)> body_force_;
+  std::unique_ptr<LevelController<Dim>> levels_control_;
+  std::unique_ptr<MoundMarkers<Dim>> markers_;
+  ProbeSeries probes_;
+  LevelSeries levels_;
 };
 
 /// Runs a scene of either dimension; used by the CLI.

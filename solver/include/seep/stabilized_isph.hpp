@@ -554,7 +554,11 @@ private:
   }
 
   // Fickian shifting (Lind et al. 2012): dr_i = -D grad C_i, C_i = sum_j V_j W_ij, D = c h^2,
-  // on interior fluid only (at the surface grad C points out of the water), capped at 0.2 dx.
+  // capped at 0.2 dx. At and next to the free surface (a surface particle in the support) only
+  // the part of the shift along the surface is kept, dr = -D (I - n n^T) grad C with the
+  // outward normal n = -grad C / |grad C|: there grad C points into the water because the
+  // support is cut off, not because the particles are disordered, and the full shift would
+  // pull the surface in.
   void shift_open_water(ParticleStore<Dim>& p) {
     const double D = s_.shifting_coefficient * kernel_.h() * kernel_.h();
     const double cap = 0.2 * s_.dx;
@@ -562,16 +566,23 @@ private:
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(p.size()); ++i) {
       // Not in or near pore-water lattices: there the particles are sparser on purpose.
-      if (p.type[i] != ParticleType::fluid || surface_[i] || lattice_[i] < 1.0) continue;
-      bool skip = false;
+      if (p.type[i] != ParticleType::fluid || lattice_[i] < 1.0) continue;
+      bool skip = false, near_surface = surface_[i] != 0;
       Vec<Dim> grad_c = Vec<Dim>::Zero();
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        skip |= surface_[j] || lattice_[j] < 1.0;
+        skip |= lattice_[j] < 1.0;
+        near_surface |= surface_[j] != 0;
         grad_c += volume_[j] * pairs_.grad_w[k];
       }
       if (skip) continue;
       Vec<Dim> d = -D * grad_c;
+      if (near_surface) {
+        const double len = grad_c.norm();
+        if (!(len > 0)) continue;
+        const Vec<Dim> normal = -grad_c / len;
+        d -= normal.dot(d) * normal;
+      }
       const double len = d.norm();
       if (len > cap) d *= cap / len;
       dr[i] = d;

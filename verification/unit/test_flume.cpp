@@ -1,0 +1,270 @@
+// The flume capabilities of the Kasama-type scene: solids inside the domain, water-level zones
+// and gauges, mound markers (head, hydraulic gradient, state), and the scene errors of their keys.
+#include "seep/level_control.hpp"
+#include "seep/mound_markers.hpp"
+#include "seep/scene.hpp"
+#include "seep/scene_builder.hpp"
+#include "seep/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace {
+
+using seep::ParticleType;
+using Vec2 = seep::Vec<2>;
+
+const std::string kFlume = R"([scene]
+name = "flume"
+dimension = 2
+[domain]
+lo = [0.0, 0.0]
+hi = [1.0, 0.4]
+[discretisation]
+dx = 0.02
+[[fluid]]
+lo = [0.0, 0.0]
+hi = [1.0, 0.2]
+[[porous]]
+shape = "polygon"
+vertices = [[0.3, 0.0], [0.7, 0.0], [0.6, 0.1], [0.4, 0.1]]
+porosity = 0.45
+d50 = 0.01
+[[solids]]
+lo = [0.44, 0.1]
+hi = [0.56, 0.3]
+[walls]
+faces = ["x-", "x+", "y-"]
+[time]
+t_end = 0.01
+[output]
+head_datum = 0.2
+[[level_zones]]
+name = "sea"
+lo = [0.0, 0.0]
+hi = [0.2, 0.4]
+level = 0.24
+[[level_gauges]]
+name = "mid"
+x = 0.25
+[markers]
+spacing = 0.02
+specific_gravity = 2.03
+[[gauges]]
+name = "G1"
+position = [0.5, 0.05]
+)";
+
+std::string error_of(const std::string& text) {
+  try {
+    seep::parse_scene(text, "flume.toml");
+  } catch (const seep::SceneError& e) {
+    return e.what();
+  }
+  return "parsed";
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST(Solids, AreBuiltAsBoundaryLayersWithNoWaterInside) {
+  const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
+  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
+  const auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+  const int layers = seep::wall_layer_count(s); // 3 at h = 1.2 dx
+  int wall = 0, dummy = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2& x = p.position[i];
+    const bool inside = x[0] > 0.44 && x[0] < 0.56 && x[1] > 0.1 && x[1] < 0.3;
+    if (!inside) continue;
+    ASSERT_NE(p.type[i], ParticleType::fluid) << "water inside the solid at " << x.transpose();
+    const double depth = std::min({x[0] - 0.44, 0.56 - x[0], x[1] - 0.1, 0.3 - x[1]});
+    EXPECT_LT(depth, layers * s.dx);
+    (p.type[i] == ParticleType::wall ? wall : dummy)++;
+  }
+  // The 6 x 10 lattice points of the solid, all within 3 layers of its surface: the outer ring
+  // (28) is wall, the rest dummy.
+  EXPECT_EQ(wall, 28);
+  EXPECT_EQ(dummy, 60 - 28);
+}
+
+TEST(LevelControl, ColumnLevelIsExactOnTheLatticeAndSmoothAcrossEdges) {
+  const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
+  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
+  auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+  const auto column = seep::gauge_column<2>(s, s.level_gauges[0]);
+  EXPECT_NEAR(seep::column_level(p, column, s.dx), 0.2, 1e-12);
+  // Shifting the water sideways by a fraction of dx changes a hard-edged count by whole columns
+  // (0.2 m / 4 columns = 5 cm); through the window it stays within a fraction of dx.
+  for (double shift : {0.25, 0.5, 0.75}) {
+    auto q = p;
+    for (std::size_t i = 0; i < q.size(); ++i)
+      if (q.type[i] == ParticleType::fluid) q.position[i][0] += shift * s.dx;
+    EXPECT_NEAR(seep::column_level(q, column, s.dx), 0.2, 1e-12) << "shift " << shift;
+  }
+}
+
+TEST(LevelControl, ZoneAddsBelowTargetAndRemovesAbove) {
+  const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
+  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
+  const double n0 = seep::lattice_number_density(kernel, s.dx);
+  auto p = seep::build_particles<2>(s, n0);
+  seep::LevelController<2> zones(s);
+  zones.start(p);
+  ASSERT_EQ(zones.size(), 1u);
+  EXPECT_NEAR(zones.level(p, 0), 0.2, 1e-12);
+  const std::size_t before = p.count(ParticleType::fluid);
+  // 4 cm below the target over a 0.2 m zone of 10 columns: 20 particles, at most 10 per call.
+  const auto first = zones.apply(p, 0.0, 1e-3, s.rho / n0);
+  EXPECT_EQ(first[0].added, 10);
+  for (int k = 0; k < 5; ++k)
+    zones.apply(p, 0.0, 1e-3, s.rho / n0);
+  EXPECT_EQ(p.count(ParticleType::fluid), before + 20);
+  EXPECT_NEAR(zones.level(p, 0), 0.24, s.dx * s.dx / 0.2); // within one particle's share
+  // New water sits one spacing above the column, never closer than 0.9 dx to a particle.
+  for (std::size_t i = before; i < p.size(); ++i)
+    for (std::size_t j = 0; j < p.size(); ++j)
+      if (j != i) {
+        EXPECT_GT((p.position[i] - p.position[j]).norm(), 0.9 * s.dx - 1e-12);
+      }
+  // Above the target: the highest particles go.
+  seep::Scene lower = seep::parse_scene(replaced(kFlume, "level = 0.24", "level = 0.18"), "f");
+  seep::LevelController<2> drain(lower);
+  drain.start(p);
+  double top_before = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == ParticleType::fluid && p.position[i][0] < 0.2)
+      top_before = std::max(top_before, p.position[i][1]);
+  for (int k = 0; k < 10; ++k)
+    drain.apply(p, 0.0, 1e-3, s.rho / n0);
+  EXPECT_NEAR(drain.level(p, 0), 0.18, s.dx * s.dx / 0.2);
+  EXPECT_EQ(p.count(ParticleType::fluid), before - 10);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == ParticleType::fluid && p.position[i][0] < 0.2) {
+      EXPECT_LT(p.position[i][1], 0.18);
+    }
+}
+
+TEST(LevelControl, RampAndDamping) {
+  const std::string text =
+      replaced(replaced(kFlume, "level = 0.24", "level = 0.24\nramp_time = 2.0"), "name = \"sea\"",
+               "name = \"sea\"\ndamping_time = 0.1");
+  const seep::Scene s = seep::parse_scene(text, "flume.toml");
+  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
+  auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+  seep::LevelController<2> zones(s);
+  zones.start(p);
+  EXPECT_DOUBLE_EQ(zones.target(0, 0.0), 0.2);
+  EXPECT_DOUBLE_EQ(zones.target(0, 1.0), 0.22);
+  EXPECT_DOUBLE_EQ(zones.target(0, 3.0), 0.24);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == ParticleType::fluid) p.velocity[i] = Vec2(1.0, 0.0);
+  zones.apply(p, 0.0, 0.1, 1.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.type[i] != ParticleType::fluid || p.velocity[i].norm() == 0.0) continue;
+    const double x = p.position[i][0];
+    if (x < 0.2 - 0.02) {
+      EXPECT_NEAR(p.velocity[i][0], std::exp(-1.0), 1e-12) << x;
+    }
+    if (x > 0.2 + 0.02) {
+      EXPECT_EQ(p.velocity[i][0], 1.0) << x;
+    }
+  }
+}
+
+// Water particles on the lattice with a prescribed head h(x, z); the markers read it back.
+void set_head(seep::ParticleStore<2>& p, const seep::Scene& s, double gx, double gz) {
+  const double rho_g = s.rho * 9.81;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2& x = p.position[i];
+    const double head = 0.05 + gx * x[0] + gz * x[1];
+    p.pressure[i] = rho_g * (head - x[1] + s.head_datum);
+  }
+}
+
+TEST(MoundMarkers, ReadALinearHeadAndItsGradientAndFlagTheCriticalGradient) {
+  for (const std::string gradient : {"corrected", "symmetric"}) {
+    const std::string text = replaced(kFlume, "specific_gravity = 2.03",
+                                      "specific_gravity = 2.03\ngradient = \"" + gradient + "\"");
+    const seep::Scene s = seep::parse_scene(text, "flume.toml");
+    const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
+    const double n0 = seep::lattice_number_density(kernel, s.dx);
+    auto p = seep::build_particles<2>(s, n0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p.density[i] = s.rho; // the lattice's summation density in a full support
+    seep::MoundMarkers<2> markers(s, kernel, seep::periodic_box<2>(s));
+    const auto& m = markers.series();
+    ASSERT_GT(m.size(), 10u);
+    EXPECT_EQ(m.names[0], "G1");
+    EXPECT_EQ(m.is_gauge[0], 1);
+    const double ic = (2.03 - 1.0) * (1.0 - 0.45);
+    EXPECT_NEAR(m.critical_gradient[0], ic, 1e-12); // (Gs - 1)/(1 + e), e = eps/(1 - eps)
+    // |i| = 0.3: below i_c = 0.5665; then 0.8: above.
+    set_head(p, s, 0.3, 0.0);
+    markers.sample(p, 0.0);
+    set_head(p, s, 0.8, 0.0);
+    markers.sample(p, 1.0);
+    const std::size_t nm = m.size();
+    // The gauge G1 (0.5, 0.05) has a full support of water (solid and walls are beyond 2h).
+    const double head1 = 0.05 + 0.8 * 0.5;
+    EXPECT_NEAR(m.shepard.head[nm + 0], head1, 1e-12);
+    EXPECT_NEAR(m.eq14.head[nm + 0], head1, 0.02 * head1);    // eq. 14 is off by 1 - sum W V
+    const double tol = gradient == "corrected" ? 1e-9 : 0.03; // symmetric: lattice moment floor
+    EXPECT_NEAR(m.shepard.gradient[(nm + 0) * 2], 0.8, tol * 0.8) << gradient;
+    EXPECT_NEAR(m.shepard.gradient[(nm + 0) * 2 + 1], 0.0, tol) << gradient;
+    EXPECT_EQ(m.shepard.movable[0], 0);
+    EXPECT_EQ(m.shepard.movable[nm + 0], 1);
+    EXPECT_EQ(m.shepard.onset[0], 1.0);
+  }
+}
+
+TEST(SceneErrors, FlumeKeys) {
+  EXPECT_NE(error_of(replaced(kFlume, "level = 0.24", "level = 0.5"))
+                .find("level_zones[0].level = 0.5: must lie inside the zone's height"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(kFlume, "specific_gravity = 2.03\n", ""))
+                .find("markers.specific_gravity: missing required key"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(kFlume, "position = [0.5, 0.05]", "position = [0.9, 0.05]"))
+                .find("gauges[0].position = [0.9, 0.05]: must lie inside a porous region"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(kFlume, "x = 0.25", "x = 0.99"))
+                .find("level_gauges[0].x = 0.99: the gauge's column"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(kFlume, "hi = [0.56, 0.3]", "hi = [0.56, 0.5]"))
+                .find("solids[0].hi = [0.56, 0.5]: must lie inside the domain"),
+            std::string::npos);
+  EXPECT_NE(error_of(kFlume + "[[gauges]]\nname = \"G1\"\nposition = [0.5, 0.07]\n")
+                .find("gauges[1].name = \"G1\": duplicate gauge name"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(kFlume, "specific_gravity = 2.03", "specific_gravity = 0.9"))
+                .find("markers.specific_gravity = 0.9: must be > 1"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(kFlume, "spacing = 0.02", "spacing = 0.02\nporous = 3"))
+                .find("markers.porous = 3: no such porous region"),
+            std::string::npos);
+}
+
+TEST(Flume, RunsWithChangingParticleCountAndWritesLevelsAndMarkers) {
+  const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
+  seep::Simulation<2> sim(s);
+  const std::size_t before = sim.particles().count(ParticleType::fluid);
+  const auto run = sim.run();
+  ASSERT_EQ(run.status, seep::RunStatus::ok) << run.message;
+  EXPECT_GT(run.particles_added, 0);
+  EXPECT_EQ(sim.particles().count(ParticleType::fluid),
+            before + run.particles_added - run.particles_removed);
+  const auto& levels = sim.level_series();
+  ASSERT_EQ(levels.names.size(), 2u);
+  EXPECT_EQ(levels.names[1], "zone:sea");
+  EXPECT_EQ(levels.level[0].size(), sim.probe_series().times.size());
+  EXPECT_GT(sim.marker_series().times.size(), 1u);
+}
+
+} // namespace
