@@ -292,7 +292,9 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
   long step = 0;
   snapshot(0, 0.0);
   sample(0.0);
-  sample_markers(0.0);
+  // Markers from the first interval on: at t = 0 no pressure has been solved yet, and a head
+  // of z - datum would read as a gradient of 1 everywhere.
+  next_marker = scene_.markers.interval;
   double next_output = scene_.output_interval;
   // Stop within a tiny fraction of a step of t_end (no sliver step from round-off).
   const double t_stop = scene_.t_end * (1.0 - 1e-12);

@@ -72,6 +72,9 @@ public:
     add(std::move(m));
   }
 
+  /// The record added last (to extend its message).
+  MetricRecord& last() { return records_.back(); }
+
   /// Appends all records, prints them, and returns 0 if none failed, 1 otherwise.
   int finish() const {
     append_metric_records(dir_, records_);

@@ -264,7 +264,9 @@ TEST(Flume, RunsWithChangingParticleCountAndWritesLevelsAndMarkers) {
   ASSERT_EQ(levels.names.size(), 2u);
   EXPECT_EQ(levels.names[1], "zone:sea");
   EXPECT_EQ(levels.level[0].size(), sim.probe_series().times.size());
-  EXPECT_GT(sim.marker_series().times.size(), 1u);
+  // t_end = 0.01 s, interval 0.05 s: sampled once, at the end.
+  EXPECT_EQ(sim.marker_series().times.size(), 1u);
+  EXPECT_GT(sim.marker_series().times[0], 0.0);
 }
 
 } // namespace

@@ -1,0 +1,310 @@
+// The Kasama-type breakwater (shared/docs/kasama-type-scene.md): the 25 steady gauge heads in the
+// rubble mound against the independent seepage solver (validation/reference), the water levels
+// held by the level zones, the time to a steady state, and the piping zone (markers with
+// |i| > i_c) beside the reference solver's.
+//
+// Per scene (one dh) and particle spacing: the run goes to t_end; the steady values are the
+// means over the last --window seconds. dh is the sea zone's level minus the head datum (the
+// harbour level). The reference is solved on the grids of the reference problem file with the
+// sea head set to dh: its finest grid and GCI at each gauge, and its element gradients (one
+// grid of spacing --reference-marker-spacing) at each marker for the reference piping zone.
+//
+// Tolerances (issue: Kasama-type cases): at dx <= 1 cm, the RMS of the gauge-head errors
+// <= 2% of dh and none worse than 5% of dh; both levels held within +-2 mm of their targets
+// (the window mean at the level gauges 0.3 m from the mound). Coarser runs are recorded, not
+// judged, and their RMS errors give the observed order when there are three spacings.
+#include "../../verification/common/case_records.hpp"
+#include "../../verification/common/number_text.hpp"
+#include "seep/reference/cvfe_solver.hpp"
+#include "seep/reference/problem_file.hpp"
+#include "seep/reference/triangulation.hpp"
+#include "seep/scene.hpp"
+#include "seep/simulation.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+
+namespace {
+
+namespace ref = seep::reference;
+using seep::MetricRecord;
+using seep::verification::number_text;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Reference {
+  std::map<std::string, double> head, gci_abs;
+  double critical_area_fraction = kNaN;
+  ref::SeepageProblem problem;
+  ref::TriangleMesh mesh;
+  ref::SeepageSolution solution;
+  double critical_gradient = kNaN;
+
+  /// |grad h| of the triangle holding (x, z), or NaN outside the mound.
+  double gradient_at(double x, double z) const {
+    const ref::Point p(x, z);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      const auto& tri = mesh.triangles[t];
+      const ref::Point &a = mesh.nodes[tri[0]], &b = mesh.nodes[tri[1]], &c = mesh.nodes[tri[2]];
+      const double tol = -1e-12;
+      if (ref::orientation(a, b, p) >= tol && ref::orientation(b, c, p) >= tol &&
+          ref::orientation(c, a, p) >= tol)
+        return solution.element_gradient[t].norm();
+    }
+    return kNaN;
+  }
+};
+
+Reference solve_reference(const std::string& path, double dh, double marker_spacing) {
+  ref::ProblemOverrides o;
+  o.heads = {{"sea", dh}};
+  const ref::ProblemFile file = ref::load_problem_file(path, o);
+  const ref::ConvergenceStudy study = ref::run_convergence_study(file.problem, file.study);
+  Reference r;
+  for (const auto& q : study.quantities) {
+    if (q.kind != "head" || q.values.empty()) continue;
+    r.head[q.name] = q.values.back();
+    if (!q.triplets.empty() && q.triplets.back().gci_fine_abs)
+      r.gci_abs[q.name] = *q.triplets.back().gci_fine_abs;
+  }
+  if (!study.grids.empty() && study.grids.back().gradient.critical_area_fraction)
+    r.critical_area_fraction = *study.grids.back().gradient.critical_area_fraction;
+  r.critical_gradient = study.critical_gradient.value_or(kNaN);
+  r.problem = file.problem;
+  const double h0 = file.study.spacings.front();
+  const auto n = static_cast<int>(std::lround(h0 / marker_spacing));
+  r.mesh = ref::subdivide(ref::build_base_mesh(file.problem, h0), std::max(1, n));
+  r.solution = ref::solve_seepage(file.problem, r.mesh, file.study.solver);
+  return r;
+}
+
+const seep::LevelZone* zone_named(const seep::Scene& s, const std::string& name) {
+  for (const auto& z : s.level_zones)
+    if (z.name == name) return &z;
+  return nullptr;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Kasama-type breakwater validation case"};
+  std::vector<std::string> scenes, overrides;
+  std::vector<double> dxs;
+  std::string results = "results", label = "kasama_2d", reference_path, output_dir;
+  double window = 2.0, marker_ref_spacing = 0.0025, judged_dx = 0.01;
+  app.add_option("scenes", scenes, "Scene files, one per dh")->required();
+  app.add_option("--dx", dxs, "Particle spacings (three for an observed order)");
+  app.add_option("--reference", reference_path, "Reference problem file (TOML)")->required();
+  app.add_option("--results", results, "Folder for metrics.jsonl");
+  app.add_option("--case", label, "Case name in the records");
+  app.add_option("--set", overrides, "Scene overrides key.path=value");
+  app.add_option("--window", window, "Seconds at the end of the run that are averaged")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--judged-dx", judged_dx, "Largest dx whose gauge errors are judged");
+  app.add_option("--reference-marker-spacing", marker_ref_spacing,
+                 "Grid spacing of the reference solution read at the markers");
+  app.add_option("--output", output_dir, "Folder for the run files (none: not written)");
+  CLI11_PARSE(app, argc, argv);
+
+  seep::verification::CaseRecords records(results);
+  std::vector<MetricRecord> marker_records; // the piping map: not printed, not judged
+  try {
+    for (const std::string& path : scenes) {
+      const seep::Scene base = seep::load_scene(path, overrides);
+      const seep::LevelZone* sea = zone_named(base, "sea");
+      const seep::LevelZone* harbour = zone_named(base, "harbour");
+      if (base.dim != 2 || !sea || !harbour || base.gauges.empty())
+        throw seep::SceneError(path + ": the Kasama case needs a 2D scene with level zones "
+                                      "\"sea\" and \"harbour\" and [[gauges]]");
+      const double dh = sea->level - base.head_datum;
+      const Reference reference = solve_reference(reference_path, dh, marker_ref_spacing);
+      std::vector<double> spacings = dxs.empty() ? std::vector<double>{base.dx} : dxs;
+      std::vector<double> rms_errors;
+      for (double dx : spacings) {
+        std::vector<std::string> set{"discretisation.dx=" + number_text(dx)};
+        set.insert(set.end(), overrides.begin(), overrides.end());
+        const seep::Scene scene = seep::load_scene(path, set);
+        seep::Simulation<2> sim(scene);
+        seep::RunOptions options;
+        if (!output_dir.empty())
+          options.run_file =
+              std::filesystem::path(output_dir) / (scene.name + "_dx" + number_text(dx) + ".h5");
+        const seep::RunSummary run = sim.run(options);
+
+        MetricRecord base_record;
+        base_record.suite = "validation";
+        base_record.case_name = label;
+        base_record.variant = "dh=" + number_text(dh) + ",dx=" + number_text(dx);
+        base_record.dim = 2;
+        base_record.dx = dx;
+        seep::verification::fill_run_fields(base_record, run);
+        const bool ok = run.status == seep::RunStatus::ok;
+        const bool judged = dx <= judged_dx * (1 + 1e-9);
+
+        // Window means at the gauges, both interpolations.
+        const seep::MarkerSeries& m = sim.marker_series();
+        const std::size_t nm = m.size();
+        std::vector<std::size_t> in_window;
+        for (std::size_t k = 0; k < m.times.size(); ++k)
+          if (m.times[k] >= run.time - window - 1e-9 && m.times[k] > 0) in_window.push_back(k);
+        auto mean_head = [&](const seep::MarkerFields& f, std::size_t j) {
+          double s = 0;
+          for (std::size_t k : in_window)
+            s += f.head[k * nm + j];
+          return in_window.empty() ? kNaN : s / static_cast<double>(in_window.size());
+        };
+        double sq = 0, worst = 0, sq_other = 0, worst_other = 0;
+        int gauges = 0;
+        const bool shepard = m.interpolation == "shepard";
+        double settled = 0.0; // the last time any gauge was off its window mean by > 1% of dh
+        for (std::size_t j = 0; j < nm; ++j) {
+          if (!m.is_gauge[j]) continue;
+          const std::string& name = m.names[j];
+          const auto it = reference.head.find(name);
+          if (it == reference.head.end())
+            throw std::runtime_error(reference_path + ": the reference has no gauge " + name);
+          const double h = mean_head(shepard ? m.shepard : m.eq14, j);
+          const double h_other = mean_head(shepard ? m.eq14 : m.shepard, j);
+          const double e = (h - it->second) / dh, e_other = (h_other - it->second) / dh;
+          sq += e * e, sq_other += e_other * e_other;
+          worst = std::max(worst, std::abs(e)),
+          worst_other = std::max(worst_other, std::abs(e_other));
+          ++gauges;
+          const auto& f = shepard ? m.shepard : m.eq14;
+          for (std::size_t k = 0; k < m.times.size(); ++k)
+            if (m.times[k] > 0 && std::abs(f.head[k * nm + j] - h) > 0.01 * dh)
+              settled = std::max(settled, m.times[k]);
+          const std::string where = "x=" + number_text(m.positions[2 * j]) +
+                                    ",z=" + number_text(m.positions[2 * j + 1]) + " unit=m";
+          records.add_metric(base_record, "gauge_head:" + name, h, std::nullopt);
+          records.last().message =
+              where + " " + (shepard ? "eq14=" : "shepard=") + number_text(h_other);
+          MetricRecord r = base_record;
+          r.metric = "reference_head:" + name;
+          r.value = it->second;
+          r.status = "ok";
+          r.message = where;
+          records.add(r);
+          if (const auto g = reference.gci_abs.find(name);
+              g != reference.gci_abs.end() && it->second != 0.0) {
+            r.metric = "reference_gci:" + name;
+            r.value = g->second / std::abs(it->second);
+            records.add(r);
+          }
+        }
+        const double rms = std::sqrt(sq / std::max(1, gauges));
+        const double rms_other = std::sqrt(sq_other / std::max(1, gauges));
+        records.add_metric(base_record, "head_rms_error_over_dh", rms,
+                           judged ? std::optional<double>(0.02) : std::nullopt);
+        records.add_metric(base_record, "head_max_error_over_dh", worst,
+                           judged ? std::optional<double>(0.05) : std::nullopt);
+        const std::string other = shepard ? "eq14" : "shepard";
+        records.add_metric(base_record, "head_rms_error_over_dh_" + other, rms_other, std::nullopt);
+        records.add_metric(base_record, "head_max_error_over_dh_" + other, worst_other,
+                           std::nullopt);
+        records.add_metric(base_record, "steady_after_s", settled, std::nullopt);
+        if (ok) rms_errors.push_back(rms);
+
+        // Levels held: window means and extremes at the level gauges against the targets.
+        const seep::LevelSeries& lv = sim.level_series();
+        const seep::ProbeSeries& pr = sim.probe_series();
+        for (std::size_t g = 0; g < lv.names.size(); ++g) {
+          if (lv.names[g].rfind("zone:", 0) == 0) continue;
+          const seep::LevelZone* zone = zone_named(scene, lv.names[g]);
+          if (!zone) continue;
+          double s = 0, extreme = 0;
+          int n = 0;
+          for (std::size_t k = 0; k < pr.times.size(); ++k)
+            if (pr.times[k] >= run.time - window - 1e-9) {
+              s += lv.level[g][k];
+              extreme = std::max(extreme, std::abs(lv.level[g][k] - zone->level));
+              ++n;
+            }
+          const double mean_error = n ? s / n - zone->level : kNaN;
+          records.add_metric(base_record, "level_error:" + lv.names[g], std::abs(mean_error),
+                             std::optional<double>(0.002));
+          records.last().message = "signed " + number_text(mean_error) +
+                                   " m at x=" + number_text(lv.x[g]) + ", target " +
+                                   number_text(zone->level);
+          records.add_metric(base_record, "level_extreme_error:" + lv.names[g], extreme,
+                             std::nullopt);
+        }
+
+        // Piping: the markers movable at the end of the run (scene's interpolation), their
+        // area and the earliest onset, beside the reference's at the same markers.
+        const auto& f = shepard ? m.shepard : m.eq14;
+        double area = 0, ref_area = 0, onset = kNaN, total = 0;
+        std::string first;
+        const std::size_t last = m.times.empty() ? 0 : m.times.size() - 1;
+        for (std::size_t j = 0; j < nm; ++j) {
+          if (m.is_gauge[j]) continue;
+          total += m.area[j];
+          const double x = m.positions[2 * j], z = m.positions[2 * j + 1];
+          const double i_ref = reference.gradient_at(x, z);
+          const bool ref_movable = i_ref > m.critical_gradient[j];
+          ref_area += ref_movable ? m.area[j] : 0.0;
+          if (!m.times.empty() && f.movable[last * nm + j]) area += m.area[j];
+          if (!std::isnan(f.onset[j]) && !(f.onset[j] >= onset))
+            onset = f.onset[j], first = m.names[j];
+          double i_max = 0;
+          for (std::size_t k = 1; k < m.times.size(); ++k) {
+            double s2 = 0;
+            for (int d = 0; d < 2; ++d)
+              s2 += f.gradient[(k * nm + j) * 2 + d] * f.gradient[(k * nm + j) * 2 + d];
+            i_max = std::max(i_max, std::sqrt(s2));
+          }
+          const std::string where = "x=" + number_text(x) + ",z=" + number_text(z);
+          MetricRecord r = base_record;
+          r.metric = "piping_onset:" + m.names[j];
+          r.value =
+              ok && !std::isnan(f.onset[j]) ? std::optional<double>(f.onset[j]) : std::nullopt;
+          r.message = where + ",i_max=" + number_text(i_max / m.critical_gradient[j]) +
+                      ",area=" + number_text(m.area[j]);
+          marker_records.push_back(r);
+          r.metric = "reference_piping:" + m.names[j];
+          r.value = ref_movable ? 1.0 : 0.0;
+          r.status = "ok";
+          r.message = where;
+          marker_records.push_back(r);
+        }
+        records.add_metric(base_record, "piping_area_fraction", total > 0 ? area / total : kNaN,
+                           std::nullopt);
+        records.last().message = "movable area " + number_text(area) + " m2 of " +
+                                 number_text(total) + "; reference at the markers " +
+                                 number_text(ref_area) + " m2 (fraction " +
+                                 number_text(ref_area / total) + "), reference grid fraction " +
+                                 number_text(reference.critical_area_fraction);
+        records.add_metric(base_record, "piping_onset_s", onset, std::nullopt);
+        records.last().message =
+            first.empty() ? "no marker became movable" : "first movable: " + first;
+        std::printf("%s dh = %s, dx = %s: %s, %ld steps, %.0f s wall, particles %zu (+%ld -%ld)\n",
+                    scene.name.c_str(), number_text(dh).c_str(), number_text(dx).c_str(),
+                    to_string(run.status), run.steps, run.wall_seconds, run.particles,
+                    run.particles_added, run.particles_removed);
+        if (!ok) std::printf("  %s\n", run.message.c_str());
+      }
+      if (spacings.size() >= 3) {
+        MetricRecord r;
+        r.suite = "validation";
+        r.case_name = label;
+        r.variant = "dh=" + number_text(dh) + ",order";
+        records.add(seep::verification::observed_order_record(
+            r, "head_rms_error_order", spacings, rms_errors, spacings.size(), std::nullopt));
+      }
+    }
+  } catch (const seep::SceneError& e) {
+    std::fprintf(stderr, "kasama_case: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "kasama_case: %s\n", e.what());
+    return 1;
+  }
+  seep::append_metric_records(results, marker_records);
+  return records.finish();
+}
