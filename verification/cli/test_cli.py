@@ -35,6 +35,50 @@ position = [0.1, 0.05]
 """
 
 
+FLUME = """
+[scene]
+name = "cli_flume"
+dimension = 2
+[domain]
+lo = [0.0, 0.0]
+hi = [1.0, 0.4]
+[discretisation]
+dx = 0.02
+[[fluid]]
+lo = [0.0, 0.0]
+hi = [1.0, 0.2]
+[[porous]]
+shape = "polygon"
+vertices = [[0.3, 0.0], [0.7, 0.0], [0.6, 0.1], [0.4, 0.1]]
+porosity = 0.45
+d50 = 0.01
+[[solids]]
+lo = [0.44, 0.1]
+hi = [0.56, 0.3]
+[walls]
+faces = ["x-", "x+", "y-"]
+[time]
+t_end = 0.05
+[output]
+head_datum = 0.2
+[[level_zones]]
+name = "sea"
+lo = [0.0, 0.0]
+hi = [0.2, 0.4]
+level = 0.24
+[[level_gauges]]
+name = "mid"
+x = 0.25
+[markers]
+spacing = 0.02
+specific_gravity = 2.03
+interval = 0.02
+[[gauges]]
+name = "G1"
+position = [0.5, 0.05]
+"""
+
+
 def run(*args):
     return subprocess.run([SEEPSPH, *args], capture_output=True, text=True, timeout=120)
 
@@ -72,6 +116,51 @@ class Cli(unittest.TestCase):
         self.assertTrue(os.path.exists(os.path.join(out, "cli_tank.xdmf")))
         self.assertFalse(os.path.exists(os.path.join(out, "cli_tank.h5.partial")))
         self.assertIn("ok after", r.stdout)
+
+    def test_flume_run_file_has_levels_markers_and_their_xdmf(self):
+        import xml.etree.ElementTree as ET
+
+        import h5py
+        path = self.scene(FLUME)
+        out = os.path.join(self.dir, "out")
+        r = run("run", path, "-o", out, "-q")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        h5 = os.path.join(out, "cli_flume.h5")
+        with h5py.File(h5, "r") as f:
+            names = [n.decode() for n in f["/levels/names"][()]]
+            self.assertEqual(names, ["mid", "zone:sea"])
+            nt = f["/probes/time"].shape[0]
+            self.assertEqual(f["/levels/level"].shape, (2, nt))
+            self.assertEqual(f["/levels/fluid_particles"].shape, (nt,))
+            m = f["/markers"]
+            self.assertEqual(m.attrs["interpolation"], "shepard")
+            nm = m["position"].shape[0]
+            times = m["time"][()]
+            self.assertGreater(len(times), 1)
+            self.assertGreater(times[0], 0.0)  # no sample before the first pressure solve
+            self.assertEqual(m["names"][0].decode(), "G1")
+            for interp in ("eq14", "shepard"):
+                g = m[interp]
+                self.assertEqual(g["head"].shape, (len(times), nm))
+                self.assertEqual(g["gradient"].shape, (len(times), nm, 2))
+                self.assertEqual(g["onset"].shape, (nm,))
+            # Every heavy-data reference of the XDMF exists with its declared dimensions; each
+            # hyperslab selects one time's row, inside the array.
+            root = ET.parse(os.path.join(out, "cli_flume.xdmf")).getroot()
+            grids = root.findall("./Domain/Grid")
+            self.assertEqual([g.get("Name") for g in grids], ["particles", "markers"])
+            self.assertEqual(len(grids[1].findall("./Grid")), len(times))
+            for item in root.iter("DataItem"):
+                if item.get("Format") == "HDF":
+                    dataset = item.text.strip().partition(":")[2]
+                    dims = tuple(int(x) for x in item.get("Dimensions").split())
+                    self.assertEqual(dims, f[dataset].shape, dataset)
+                if item.get("ItemType") == "HyperSlab":
+                    sel = [int(x) for x in item.find("./DataItem[@Format='XML']").text.split()]
+                    start, stride, count = sel[0:2], sel[2:4], sel[4:6]
+                    self.assertEqual(count, [1, nm])
+                    self.assertTrue(0 <= start[0] < len(times))
+                    self.assertEqual(stride, [1, 1])
 
     def test_check_accepts_shipped_scenes(self):
         for name in sorted(os.listdir(SCENES)):
