@@ -295,7 +295,7 @@ int main(int argc, char** argv) {
         r.case_name = label;
         r.variant = "dh=" + number_text(dh) + ",order";
         records.add(seep::verification::observed_order_record(
-            r, "head_rms_error_order", spacings, rms_errors, spacings.size(), std::nullopt));
+            r, "observed_order_head_rms_error", spacings, rms_errors, spacings.size(), std::nullopt));
       }
     }
   } catch (const seep::SceneError& e) {
