@@ -553,6 +553,10 @@ private:
     }
   }
 
+  bool in_pore_lattice(std::int64_t i) const {
+    return lattice_[i] < 1.0 - 1e-9;
+  }
+
   // Fickian shifting (Lind et al. 2012): dr_i = -D grad C_i, C_i = sum_j V_j W_ij, D = c h^2,
   // on interior fluid only (at the surface grad C points out of the water), capped at 0.2 dx.
   void shift_open_water(ParticleStore<Dim>& p) {
@@ -561,13 +565,15 @@ private:
     std::vector<Vec<Dim>> dr(p.size(), Vec<Dim>::Zero());
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(p.size()); ++i) {
-      // Not in or near pore-water lattices: there the particles are sparser on purpose.
-      if (p.type[i] != ParticleType::fluid || surface_[i] || lattice_[i] < 1.0) continue;
+      // Not in or near pore-water lattices: there the particles are sparser on purpose. Open
+      // water's kernel-averaged porosity is 1 only to rounding (a sum of normalised weights),
+      // so the test allows for it: a strict < 1 had switched shifting off everywhere.
+      if (p.type[i] != ParticleType::fluid || surface_[i] || in_pore_lattice(i)) continue;
       bool skip = false;
       Vec<Dim> grad_c = Vec<Dim>::Zero();
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        skip |= surface_[j] || lattice_[j] < 1.0;
+        skip |= surface_[j] || in_pore_lattice(j);
         grad_c += volume_[j] * pairs_.grad_w[k];
       }
       if (skip) continue;
