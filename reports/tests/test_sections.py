@@ -148,6 +148,34 @@ class Gauges(unittest.TestCase):
         self.assertAlmostEqual(g.sim["ppe=cholmod,H/dx=50"]["G1"], 0.12 * 1.08)
         self.assertTrue(charts.gauge_plot(g).startswith(PNG))
 
+    def test_profiles_per_time_are_sets_of_their_own(self):
+        # The porous dam break's records: one free-surface profile per measured time, the
+        # time in the quantity (gauge_eta_t0.35:P0), x in the message, a diverged variant.
+        recs = []
+        for t in ("0.35", "1.95"):
+            for k, (x, ref) in enumerate([(0.0, 0.27), (0.45, 0.15), (0.8, 0.03)]):
+                recs.append(synthetic.record("dam", "measured", f"reference_eta_t{t}:P{k}", ref,
+                                             message=f"x={x} unit=m", suite="validation"))
+                recs.append(synthetic.record("dam", "drag=irmay,dx=0.005",
+                                             f"gauge_eta_t{t}:P{k}", ref + 0.01,
+                                             message=f"x={x} unit=m", suite="validation"))
+                recs.append(synthetic.record("dam", "drag=ergun,dx=0.005",
+                                             f"gauge_eta_t{t}:P{k}", None, status="diverged",
+                                             message=f"x={x} unit=m blow-up",
+                                             suite="validation"))
+        sets = gauges.gauge_sets(frame(recs))
+        self.assertEqual([g.quantity for g in sets], ["eta_t0.35", "eta_t1.95"])
+        for g in sets:
+            self.assertEqual(g.unit, "m")
+            self.assertTrue(g.has_profile())
+            self.assertEqual(g.gauges, ["P0", "P1", "P2"])
+            self.assertEqual(g.ref["P1"], 0.15)
+            self.assertAlmostEqual(g.sim["drag=irmay,dx=0.005"]["P1"], 0.16)
+            self.assertIsNone(g.sim["drag=ergun,dx=0.005"]["P1"])
+            self.assertEqual(g.status["drag=ergun,dx=0.005"][0], "diverged")
+            self.assertNotIn("measured", g.sim)
+            self.assertTrue(charts.gauge_plot(g).startswith(PNG))
+
     def test_within_band(self):
         self.assertTrue(gauges.within_band(1.04, 1.0, 0.05))
         self.assertFalse(gauges.within_band(1.06, 1.0, 0.05))

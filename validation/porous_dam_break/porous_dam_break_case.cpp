@@ -1,0 +1,371 @@
+// Porous dam break (Liu, Lin, Chang & Sakakiyama 1999, crushed rock): a water column released
+// at t = 0 runs into and through a porous block; the free surface eta(x) at t = 0.35, 0.75, 1.15,
+// 1.55 and 1.95 s is compared with the measured profiles (validation/README.md).
+//
+// The run is driven step by step and its last steps before each measured time are split
+// equally, so every profile is taken exactly at that time (no interpolation in time).
+//
+// Free surface: the column volume per unit length, eta(x) = sum_i V_i W(x - x_i), W a 1D cubic
+// spline of smoothing length 2 dx (support 4 dx), with the particles mirrored at the side walls
+// (x = 0 and x = L) so that a flat layer reads flat up to the wall. V_i is the total volume
+// (water and grains) that particle i occupies: dx^2 in open water; in the block dx^2/eps with
+// pore-velocity advection (a particle carries the open-water mass, so its pore water is dx^2,
+// spread over dx^2/eps of rock and pores) and dx^2 with Darcy-velocity advection (a particle is
+// a fixed total volume there; docs/method.md, section 10). *Why a column volume, not the top
+// particle:* single particles thrown above the surface (the run-up at the block's face and the
+// right wall) move a top-particle surface by their height, but a column volume by only their
+// own volume; and it needs no bins whose particle count jumps by one as particles cross them.
+// It assumes no air below the surface, which holds except in the plunging front at the block.
+//
+// Records per variant (drag law, dx) and measured time: rms_eta_t<t> (RMS of eta - measured over
+// the measured x; tolerance 0.015 m at dx = 5 mm, the target; recorded at other dx),
+// gauge_eta_t<t>:P<k> and reference_eta_t<t>:P<k> (the profiles, x in the message, for the
+// report's gauge section), and the change of the water volume since t = 0 (relative). With three
+// or more resolutions per drag law: the observed order of each rms_eta (recorded: the RMS against
+// measurements tends to a model and measurement floor, not to zero), and the self-convergence of
+// the profiles, the RMS difference between successive resolutions (recorded, with its order).
+#include "../../verification/common/case_records.hpp"
+#include "../../verification/common/convergence.hpp"
+#include "../../verification/common/number_text.hpp"
+#include "seep/porous_media.hpp"
+#include "seep/scene.hpp"
+#include "seep/scene_schema.hpp"
+#include "seep/simulation.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using seep::MetricRecord;
+using seep::verification::number_text;
+
+// Measured profile at one time: positions and elevations.
+struct Profile {
+  double t = 0;
+  std::vector<double> x, eta;
+};
+
+// The measured profiles (columns t_s, x_m, eta_m), without the t = 0 rows (the initial shape).
+std::vector<Profile> read_profiles(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw seep::SceneError(path + ": cannot read the measured profiles");
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("t_s,x_m,eta_m", 0) != 0)
+    throw seep::SceneError(path + ": expected the header t_s,x_m,eta_m");
+  std::vector<Profile> out;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::istringstream s(line);
+    double t, x, eta;
+    char c1, c2;
+    if (!(s >> t >> c1 >> x >> c2 >> eta) || c1 != ',' || c2 != ',')
+      throw seep::SceneError(path + ": cannot read the line '" + line + "'");
+    if (t <= 0) continue;
+    if (out.empty() || std::abs(out.back().t - t) > 1e-9) out.push_back({t, {}, {}});
+    out.back().x.push_back(x);
+    out.back().eta.push_back(eta);
+  }
+  if (out.empty()) throw seep::SceneError(path + ": no profile after t = 0");
+  return out;
+}
+
+// 1D cubic spline of smoothing length h (support 2h), unit integral.
+double kernel_1d(double r, double h) {
+  const double q = std::abs(r) / h;
+  const double w = q < 1   ? 1 - 1.5 * q * q + 0.75 * q * q * q
+                   : q < 2 ? 0.25 * std::pow(2 - q, 3)
+                           : 0;
+  return w * 2.0 / (3.0 * h);
+}
+
+// The column volume of water particles at the particles' current positions (see the header).
+class Surface {
+public:
+  Surface(const seep::Simulation<2>& sim) : sim_(sim) {
+    const auto& s = sim.scene();
+    lo_ = s.domain_lo[0], hi_ = s.domain_hi[0];
+    h_ = 2.0 * s.dx;
+    pore_ = s.mound_advection == "pore";
+  }
+
+  // Total volume (per unit depth) particle i occupies.
+  double volume(std::size_t i) const {
+    const auto& s = sim_.scene();
+    const double eps = porosity(i);
+    return pore_ ? s.dx * s.dx / eps : s.dx * s.dx;
+  }
+  // Water (per unit depth) particle i stands for: dx^2 (pore), eps dx^2 in the block (Darcy).
+  double water(std::size_t i) const {
+    const auto& s = sim_.scene();
+    return pore_ ? s.dx * s.dx : s.dx * s.dx * porosity(i);
+  }
+  double total_water() const {
+    const auto& p = sim_.particles();
+    double sum = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.type[i] == seep::ParticleType::fluid) sum += water(i);
+    return sum;
+  }
+
+  double eta(double x) const {
+    const auto& p = sim_.particles();
+    double sum = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.type[i] != seep::ParticleType::fluid) continue;
+      const double xi = p.position[i][0];
+      // The particle and its images in the side walls.
+      const double w = kernel_1d(x - xi, h_) + kernel_1d(x - (2 * lo_ - xi), h_) +
+                       kernel_1d(x - (2 * hi_ - xi), h_);
+      if (w > 0) sum += w * volume(i);
+    }
+    return sum;
+  }
+
+private:
+  // The porosity of the region particle i is in (sharp: the lattice it was laid on), 1 outside.
+  double porosity(std::size_t i) const {
+    const auto& s = sim_.scene();
+    const auto& x = sim_.particles().position[i];
+    for (const auto& r : s.porous)
+      if (seep::region_contains<2>(r.region, x)) return r.porosity;
+    return 1.0;
+  }
+
+  const seep::Simulation<2>& sim_;
+  double lo_ = 0, hi_ = 0, h_ = 0;
+  bool pore_ = false;
+};
+
+// What one run produced: eta at the measured points per time reached, the water volume change.
+struct RunResult {
+  seep::RunSummary run;
+  std::vector<std::optional<std::vector<double>>> eta; // per measured time; empty if not reached
+  std::vector<double> water_change;                    // per time reached
+};
+
+RunResult run_case(const seep::Scene& scene, const std::vector<Profile>& measured) {
+  RunResult out;
+  out.eta.resize(measured.size());
+  const auto start = std::chrono::steady_clock::now();
+  seep::Simulation<2> sim(scene);
+  const Surface surface(sim);
+  const double water0 = surface.total_water();
+  auto& run = out.run;
+  run.particles = sim.particles().size();
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    run.fluid_particles += sim.particles().type[i] == seep::ParticleType::fluid;
+  double t = 0;
+  try {
+    for (std::size_t k = 0; k < measured.size() && run.status == seep::RunStatus::ok; ++k) {
+      const double target = measured[k].t;
+      while (t < target * (1 - 1e-12)) {
+        // What remains to the measured time split into equal steps, as run() does for outputs:
+        // a sliver of a step would scale the PPE's density source by 1/dt^2.
+        const double remaining = target - t;
+        const double dt = remaining / std::ceil(remaining / sim.stable_dt() * (1.0 - 1e-12));
+        sim.advance(dt);
+        t = (remaining - dt) <= 1e-12 * target ? target : t + dt;
+        ++run.steps;
+        if (const auto bad = sim.check_state(run.steps, t); !bad.empty()) {
+          run.status = seep::RunStatus::diverged;
+          run.message = bad;
+          break;
+        }
+        if (run.steps >= scene.max_steps) {
+          run.status = seep::RunStatus::failed;
+          run.message = "reached time.max_steps";
+          break;
+        }
+        for (std::size_t i = 0; i < sim.particles().size(); ++i)
+          if (sim.particles().type[i] == seep::ParticleType::fluid)
+            run.max_speed = std::max(run.max_speed, sim.particles().velocity[i].norm());
+      }
+      if (run.status != seep::RunStatus::ok) break;
+      std::vector<double> eta;
+      for (double x : measured[k].x)
+        eta.push_back(surface.eta(x));
+      out.eta[k] = std::move(eta);
+      out.water_change.push_back(surface.total_water() / water0 - 1.0);
+    }
+  } catch (const seep::PpeError& e) {
+    run.status = seep::RunStatus::diverged;
+    run.message = e.what();
+  }
+  run.time = t;
+  run.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+double rms(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    s += (a[k] - b[k]) * (a[k] - b[k]);
+  return std::sqrt(s / static_cast<double>(a.size()));
+}
+
+std::string time_tag(double t) {
+  return "t" + number_text(t, 3);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Porous dam break validation case (Liu et al. 1999)"};
+  std::string scene_path, reference_path, results = "results", label = "porous_dam_break_2d";
+  std::vector<double> dxs;
+  std::vector<std::string> drag_laws, overrides;
+  double target_dx = 0.005, target_rms = 0.015; // the issue's: RMS <= 1.5 cm at dx = 5 mm
+  app.add_option("scene", scene_path, "Scene file")->required();
+  app.add_option("--reference", reference_path, "Measured profiles (t_s,x_m,eta_m)")->required();
+  app.add_option("--dx", dxs, "Particle spacings (>= 3 for observed orders)");
+  app.add_option("--drag-law", drag_laws, "Drag laws of the block (default: the scene's)");
+  app.add_option("--results", results, "Folder for metrics.jsonl");
+  app.add_option("--case", label, "Case name in the records");
+  app.add_option("--set", overrides, "Scene overrides key.path=value");
+  CLI11_PARSE(app, argc, argv);
+
+  seep::verification::CaseRecords records(results);
+  try {
+    const auto measured = read_profiles(reference_path);
+    const seep::Scene base = seep::load_scene(scene_path, overrides);
+    if (base.dim != 2 || base.porous.size() != 1)
+      throw seep::SceneError(scene_path + ": the dam break case needs a 2D scene with one block");
+    if (dxs.empty()) dxs.push_back(base.dx);
+    if (drag_laws.empty()) drag_laws.push_back(base.porous[0].drag_law);
+    // The reference profiles, once (the report takes the newest per point).
+    {
+      MetricRecord r;
+      r.suite = "validation";
+      r.case_name = label;
+      r.variant = "measured";
+      for (const auto& prof : measured)
+        for (std::size_t k = 0; k < prof.x.size(); ++k) {
+          r.metric = "reference_eta_" + time_tag(prof.t) + ":P" + std::to_string(k);
+          r.value = prof.eta[k];
+          r.t_end = prof.t;
+          r.message = "x=" + number_text(prof.x[k]) + " unit=m";
+          records.add(r);
+        }
+    }
+    for (const auto& law : drag_laws) {
+      const auto* named = seep::find_drag_law(law);
+      if (!named) throw seep::SceneError("--drag-law " + law + ": not a named drag law");
+      // Per resolution: rms per time, and the profiles for the self-convergence.
+      std::vector<double> run_dx;
+      std::vector<std::vector<double>> run_rms;
+      std::vector<RunResult> results_of;
+      for (double dx : dxs) {
+        auto set = overrides;
+        set.push_back("discretisation.dx=" + number_text(dx, 17));
+        seep::Scene scene = seep::load_scene(scene_path, set);
+        // [[porous]] entries take no overrides: the drag law is set on the loaded scene.
+        auto& block = scene.porous[0];
+        block.drag_law = std::string(named->name);
+        block.alpha_c = named->alpha_c;
+        block.beta_c = named->beta_c;
+        RunResult res = run_case(scene, measured);
+
+        MetricRecord r;
+        r.suite = "validation";
+        r.case_name = label;
+        r.variant =
+            "drag=" + law + ",advection=" + scene.mound_advection + ",dx=" + number_text(dx);
+        r.dim = 2;
+        r.dx = dx;
+        seep::verification::fill_run_fields(r, res.run);
+        const bool judged = std::abs(dx - target_dx) < 1e-9;
+        std::vector<double> rms_t;
+        for (std::size_t k = 0; k < measured.size(); ++k) {
+          const auto& prof = measured[k];
+          // A time the run reached has its figures (status ok); the times after a divergence
+          // carry the run's status and no value.
+          MetricRecord at = r;
+          at.status = res.eta[k] ? "ok" : r.status;
+          const double e = res.eta[k] ? rms(*res.eta[k], prof.eta) : 0.0;
+          records.add_metric(at, "rms_eta_" + time_tag(prof.t), e,
+                             judged ? std::optional<double>(target_rms) : std::nullopt);
+          records.add_metric(at, "water_volume_change_rel_" + time_tag(prof.t),
+                             res.eta[k] ? res.water_change[k] : 0.0, std::nullopt);
+          for (std::size_t p = 0; p < prof.x.size(); ++p) {
+            MetricRecord g = at;
+            g.message = "x=" + number_text(prof.x[p]) + " unit=m" +
+                        (at.status == "ok" ? "" : " " + r.message);
+            records.add_metric(g, "gauge_eta_" + time_tag(prof.t) + ":P" + std::to_string(p),
+                               res.eta[k] ? (*res.eta[k])[p] : 0.0, std::nullopt);
+          }
+          if (res.eta[k]) rms_t.push_back(e);
+        }
+        records.add_metric(r, "particle_steps_per_s",
+                           res.run.wall_seconds > 0
+                               ? res.run.steps * static_cast<double>(res.run.particles) /
+                                     res.run.wall_seconds
+                               : 0.0,
+                           std::nullopt);
+        std::printf(
+            "drag %s dx %g: %s, %ld steps to t = %.4g s, %.1f s wall; rms eta [cm]:", law.c_str(),
+            dx, r.status.c_str(), res.run.steps, res.run.time, res.run.wall_seconds);
+        for (double e : rms_t)
+          std::printf(" %.2f", 100 * e);
+        std::printf("\n");
+        std::fflush(stdout);
+        if (res.run.status == seep::RunStatus::ok) {
+          run_dx.push_back(dx);
+          run_rms.push_back(rms_t);
+        }
+        results_of.push_back(std::move(res));
+      }
+      if (dxs.size() < 3) continue;
+      // Observed orders (recorded): of the RMS against measurements, and of the difference
+      // between successive resolutions (self-convergence), per time.
+      MetricRecord r;
+      r.suite = "validation";
+      r.case_name = label;
+      r.variant = "drag=" + law + ",advection=" + base.mound_advection + ",order";
+      for (std::size_t k = 0; k < measured.size(); ++k) {
+        std::vector<double> errors;
+        for (const auto& e : run_rms)
+          errors.push_back(e[k]);
+        records.add(seep::verification::observed_order_record(
+            r, "observed_order_rms_eta_" + time_tag(measured[k].t), run_dx, errors, dxs.size(),
+            std::nullopt));
+        // Self-convergence: RMS of eta(dx_j) - eta(dx_{j+1}) over the measured points, at the
+        // coarser spacing of each pair.
+        std::vector<double> pair_dx, diffs;
+        for (std::size_t j = 0; j + 1 < results_of.size(); ++j) {
+          const auto& a = results_of[j].eta[k];
+          const auto& b = results_of[j + 1].eta[k];
+          if (!a || !b) continue;
+          pair_dx.push_back(dxs[j]);
+          diffs.push_back(rms(*a, *b));
+          MetricRecord d = r;
+          d.variant =
+              "drag=" + law + ",advection=" + base.mound_advection + ",dx=" + number_text(dxs[j]);
+          d.dx = dxs[j];
+          d.metric = "self_difference_eta_" + time_tag(measured[k].t);
+          d.value = diffs.back();
+          d.message = "RMS of eta(dx) - eta(dx=" + number_text(dxs[j + 1]) + ")";
+          records.add(d);
+        }
+        records.add(seep::verification::observed_order_record(
+            r, "observed_order_self_difference_eta_" + time_tag(measured[k].t), pair_dx, diffs,
+            results_of.size() - 1, std::nullopt));
+      }
+    }
+  } catch (const seep::SceneError& e) {
+    std::fprintf(stderr, "porous_dam_break_case: %s\n", e.what());
+    return 2;
+  }
+  return records.finish();
+}
