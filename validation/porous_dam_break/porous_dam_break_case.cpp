@@ -20,10 +20,11 @@
 // Records per variant (drag law, dx) and measured time: rms_eta_t<t> (RMS of eta - measured over
 // the measured x; tolerance 0.015 m at dx = 5 mm, the target; recorded at other dx),
 // gauge_eta_t<t>:P<k> and reference_eta_t<t>:P<k> (the profiles, x in the message, for the
-// report's gauge section), and the change of the water volume since t = 0 (relative). With three
-// or more resolutions per drag law: the observed order of each rms_eta (recorded: the RMS against
-// measurements tends to a model and measurement floor, not to zero), and the self-convergence of
-// the profiles, the RMS difference between successive resolutions (recorded, with its order).
+// report's gauge section), and the change of the water volume since t = 0 (relative). Per drag
+// law and time, over the runs that reached that time: the self-convergence of the profiles, the
+// RMS difference between successive resolutions (recorded), and with three or more resolutions
+// the observed orders of it and of rms_eta (recorded: the RMS against measurements tends to a
+// model and measurement floor, not to zero).
 #include "../../verification/common/case_records.hpp"
 #include "../../verification/common/convergence.hpp"
 #include "../../verification/common/number_text.hpp"
@@ -262,9 +263,7 @@ int main(int argc, char** argv) {
     for (const auto& law : drag_laws) {
       const auto* named = seep::find_drag_law(law);
       if (!named) throw seep::SceneError("--drag-law " + law + ": not a named drag law");
-      // Per resolution: rms per time, and the profiles for the self-convergence.
-      std::vector<double> run_dx;
-      std::vector<std::vector<double>> run_rms;
+      // Per resolution: the profiles, for the orders and the self-convergence.
       std::vector<RunResult> results_of;
       for (double dx : dxs) {
         auto set = overrides;
@@ -318,28 +317,30 @@ int main(int argc, char** argv) {
             dx, r.status.c_str(), res.run.steps, res.run.time, res.run.wall_seconds);
         for (double e : rms_t)
           std::printf(" %.2f", 100 * e);
-        std::printf("\n");
+        std::printf("%s%s\n", r.message.empty() ? "" : "; ", r.message.c_str());
         std::fflush(stdout);
-        if (res.run.status == seep::RunStatus::ok) {
-          run_dx.push_back(dx);
-          run_rms.push_back(rms_t);
-        }
         results_of.push_back(std::move(res));
       }
-      if (dxs.size() < 3) continue;
-      // Observed orders (recorded): of the RMS against measurements, and of the difference
-      // between successive resolutions (self-convergence), per time.
+      if (dxs.size() < 2) continue;
+      // Per time, over the runs that reached it (a later divergence does not void an earlier
+      // profile): the difference between successive resolutions (self-convergence) and, with
+      // three or more resolutions, the observed orders (recorded) of it and of the RMS against
+      // the measurements.
       MetricRecord r;
       r.suite = "validation";
       r.case_name = label;
       r.variant = "drag=" + law + ",advection=" + base.mound_advection + ",order";
       for (std::size_t k = 0; k < measured.size(); ++k) {
-        std::vector<double> errors;
-        for (const auto& e : run_rms)
-          errors.push_back(e[k]);
-        records.add(seep::verification::observed_order_record(
-            r, "observed_order_rms_eta_" + time_tag(measured[k].t), run_dx, errors, dxs.size(),
-            std::nullopt));
+        std::vector<double> reached_dx, errors;
+        for (std::size_t j = 0; j < results_of.size(); ++j)
+          if (const auto& eta = results_of[j].eta[k]) {
+            reached_dx.push_back(dxs[j]);
+            errors.push_back(rms(*eta, measured[k].eta));
+          }
+        if (dxs.size() >= 3)
+          records.add(seep::verification::observed_order_record(
+              r, "observed_order_rms_eta_" + time_tag(measured[k].t), reached_dx, errors,
+              dxs.size(), std::nullopt));
         // Self-convergence: RMS of eta(dx_j) - eta(dx_{j+1}) over the measured points, at the
         // coarser spacing of each pair.
         std::vector<double> pair_dx, diffs;
@@ -358,9 +359,10 @@ int main(int argc, char** argv) {
           d.message = "RMS of eta(dx) - eta(dx=" + number_text(dxs[j + 1]) + ")";
           records.add(d);
         }
-        records.add(seep::verification::observed_order_record(
-            r, "observed_order_self_difference_eta_" + time_tag(measured[k].t), pair_dx, diffs,
-            results_of.size() - 1, std::nullopt));
+        if (dxs.size() >= 3)
+          records.add(seep::verification::observed_order_record(
+              r, "observed_order_self_difference_eta_" + time_tag(measured[k].t), pair_dx, diffs,
+              results_of.size() - 1, std::nullopt));
       }
     }
   } catch (const seep::SceneError& e) {
