@@ -1,2 +1,3 @@
 add_subdirectory(reference)
 add_subdirectory(kasama)
+add_subdirectory(porous_dam_break)

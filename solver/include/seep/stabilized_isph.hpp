@@ -553,36 +553,34 @@ private:
     }
   }
 
+  bool in_pore_lattice(std::int64_t i) const {
+    return lattice_[i] < 1.0 - 1e-9;
+  }
+
   // Fickian shifting (Lind et al. 2012): dr_i = -D grad C_i, C_i = sum_j V_j W_ij, D = c h^2,
-  // capped at 0.2 dx. At and next to the free surface (a surface particle in the support) only
-  // the part of the shift along the surface is kept, dr = -D (I - n n^T) grad C with the
-  // outward normal n = -grad C / |grad C|: there grad C points into the water because the
-  // support is cut off, not because the particles are disordered, and the full shift would
-  // pull the surface in.
+  // on interior fluid only (at the surface grad C points out of the water), capped at 0.2 dx.
+  // (Keeping the shift's part along the surface at and next to it, Lind's free-surface form, was
+  // measured on a 4 cm surge over 30 cm water at dx = 2 cm: no gain, largest speeds 0.43, 0.85,
+  // 1.09, 2.3 m/s at t = 0.5, 1.5, 2.5, 4 s against 0.43, 0.85, 0.97, 2.3 without it.)
   void shift_open_water(ParticleStore<Dim>& p) {
     const double D = s_.shifting_coefficient * kernel_.h() * kernel_.h();
     const double cap = 0.2 * s_.dx;
     std::vector<Vec<Dim>> dr(p.size(), Vec<Dim>::Zero());
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(p.size()); ++i) {
-      // Not in or near pore-water lattices: there the particles are sparser on purpose.
-      if (p.type[i] != ParticleType::fluid || lattice_[i] < 1.0) continue;
-      bool skip = false, near_surface = surface_[i] != 0;
+      // Not in or near pore-water lattices: there the particles are sparser on purpose. Open
+      // water's kernel-averaged porosity is 1 only to rounding (a sum of normalised weights),
+      // so the test allows for it: a strict < 1 had switched shifting off everywhere.
+      if (p.type[i] != ParticleType::fluid || surface_[i] || in_pore_lattice(i)) continue;
+      bool skip = false;
       Vec<Dim> grad_c = Vec<Dim>::Zero();
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        skip |= lattice_[j] < 1.0;
-        near_surface |= surface_[j] != 0;
+        skip |= surface_[j] || in_pore_lattice(j);
         grad_c += volume_[j] * pairs_.grad_w[k];
       }
       if (skip) continue;
       Vec<Dim> d = -D * grad_c;
-      if (near_surface) {
-        const double len = grad_c.norm();
-        if (!(len > 0)) continue;
-        const Vec<Dim> normal = -grad_c / len;
-        d -= normal.dot(d) * normal;
-      }
       const double len = d.norm();
       if (len > cap) d *= cap / len;
       dr[i] = d;
