@@ -14,6 +14,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -157,6 +159,14 @@ public:
       // Boundary particles keep their lattice volume: their own support is cut off outside.
       volume_[i] = fluid ? p.mass[i] / p.density[i] : 1.0 / s_.n0;
       surface_[i] = fluid && (n_[i] / (target_[i] * s_.n0) < s_.beta);
+    }
+    near_surface_.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.type[i] != ParticleType::fluid) continue;
+      bool near = surface_[i];
+      for (std::int64_t k = list_.begin(i); k < list_.end(i) && !near; ++k)
+        near = surface_[list_.index[k]];
+      near_surface_[i] = near;
     }
     timings_.neighbors += seconds(t0, t1);
     timings_.kernel_pairs += seconds(t1, clock::now());
@@ -314,7 +324,28 @@ public:
       p.position[i] += dt * v / move_eps_[i];
       search_.box().wrap(p.position[i]);
     }
+    static const int diag = std::getenv("SEEP_DIAG") ? std::atoi(std::getenv("SEEP_DIAG")) : 0;
+    if (diag > 0) {
+      if (prev_surface_.size() == n) {
+        for (std::size_t i = 0; i < n; ++i) flips_ += prev_surface_[i] != surface_[i];
+      }
+      prev_surface_ = surface_;
+      if (steps_ % diag == 0) {
+        double vmax = 0, pmin = 0, ndef = 0; std::size_t im = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+          if (p.type[i] != ParticleType::fluid) continue;
+          if (p.velocity[i].norm() > vmax) { vmax = p.velocity[i].norm(); im = i; }
+          pmin = std::min(pmin, p.pressure[i]);
+          if (!surface_[i]) ndef = std::max(ndef, 1.0 - n_[i] / s_.n0);
+        }
+        std::fprintf(stderr, "step %ld dt %.2e vmax %.3f (i %zu surf %d near %d n/n0 %.3f P %.0f x %.3f %.3f) pmin %.0f maxdef_nonsurf %.3f flips %ld\n",
+                     steps_, dt, vmax, im, int(surface_[im]), int(near_surface_[im]), n_[im] / s_.n0, p.pressure[im], p.position[im][0], p.position[im][Dim-1], pmin, ndef, flips_);
+        flips_ = 0;
+      }
+    }
+    ++diag_steps_;
     if (remesher_ && ++steps_ % remesh_interval_ == 0) remesher_->remesh(p, &visc_prev_);
+    else if (!remesher_) ++steps_;
     timings_.update += seconds(t3, clock::now());
     return report;
   }
@@ -499,8 +530,12 @@ private:
         if (s_.corrected_divergence) div = (correction_[i] * grad).trace();
         // At a porosity jump the alpha term fed a growing flow in still water (docs/method.md,
         // section 10): there only the divergence condition holds the water.
-        const double alpha = at_jump_[i] && !s_.alpha_at_jumps ? 0.0 : s_.alpha;
-        rhs = -(s_.rho0 / dt * div + alpha * (target_[i] * s_.rho0 - p.density[i]) / (dt * dt));
+        double alpha = at_jump_[i] && !s_.alpha_at_jumps ? 0.0 : s_.alpha;
+        double deficit = target_[i] * s_.rho0 - p.density[i];
+        static const int amode = std::getenv("SEEP_AMODE") ? std::atoi(std::getenv("SEEP_AMODE")) : 0;
+        if ((amode & 1) && deficit > 0) deficit = 0.0;
+        if ((amode & 2) && near_surface_[i]) alpha = 0.0;
+        rhs = -(s_.rho0 / dt * div + alpha * deficit / (dt * dt));
       }
       row.emplace_back(u, u, diag);
       b_[u] = rhs + known;
@@ -558,25 +593,46 @@ private:
   void shift_open_water(ParticleStore<Dim>& p) {
     const double D = s_.shifting_coefficient * kernel_.h() * kernel_.h();
     const double cap = 0.2 * s_.dx;
-    std::vector<Vec<Dim>> dr(p.size(), Vec<Dim>::Zero());
+    const std::size_t n = p.size();
+    static const int smode = std::getenv("SEEP_SHIFT") ? std::atoi(std::getenv("SEEP_SHIFT")) : 0;
+    std::vector<Vec<Dim>> grad_c(n, Vec<Dim>::Zero()), normal(n, Vec<Dim>::Zero());
 #pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(p.size()); ++i) {
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      if (p.type[i] != ParticleType::fluid) continue;
+      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
+        grad_c[i] += volume_[list_.index[k]] * pairs_.grad_w[k];
+      if (surface_[i] && grad_c[i].norm() > 0) normal[i] = -grad_c[i].normalized();
+    }
+    std::vector<Vec<Dim>> dr(n, Vec<Dim>::Zero());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       // Not in or near pore-water lattices: there the particles are sparser on purpose.
-      if (p.type[i] != ParticleType::fluid || surface_[i] || lattice_[i] < 1.0) continue;
-      bool skip = false;
-      Vec<Dim> grad_c = Vec<Dim>::Zero();
+      if (p.type[i] != ParticleType::fluid || lattice_[i] < 1.0) continue;
+      if (smode == 0 && surface_[i]) continue;
+      bool skip = false, near = surface_[i];
+      Vec<Dim> nrm = normal[i];
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        skip |= surface_[j] || lattice_[j] < 1.0;
-        grad_c += volume_[j] * pairs_.grad_w[k];
+        skip |= lattice_[j] < 1.0;
+        if (surface_[j]) {
+          near = true;
+          if (!surface_[i]) nrm += pairs_.w[k] * normal[j];
+        }
       }
-      if (skip) continue;
-      Vec<Dim> d = -D * grad_c;
+      if (skip || (near && smode == 0)) continue;
+      Vec<Dim> d = -D * grad_c[i];
+      if (near) {
+        // Lind et al. (2012): near the free surface only the tangential part of the shift,
+        // the normal one would move particles out of the water.
+        if (n_[i] / s_.n0 < 0.6 || nrm.norm() == 0) continue;
+        nrm.normalize();
+        d -= d.dot(nrm) * nrm;
+      }
       const double len = d.norm();
       if (len > cap) d *= cap / len;
       dr[i] = d;
     }
-    for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t i = 0; i < n; ++i)
       p.position[i] += dr[i];
   }
 
@@ -592,7 +648,7 @@ private:
   PairData<Dim> pairs_;
   std::vector<double> n_, volume_, k_, eps_w_, target_, lattice_, h_, move_eps_;
   std::vector<PorousCoefficients> coef_;
-  std::vector<std::uint8_t> surface_, at_jump_;
+  std::vector<std::uint8_t> surface_, at_jump_, near_surface_;
   std::vector<Vec<Dim>> vstar_, vdyn_;
   std::vector<double> hydro_, increment_;
   std::vector<Vec<Dim>> velocity_old_, force_, grad_p_old_, visc_now_, visc_prev_;
@@ -600,6 +656,8 @@ private:
   std::optional<LatticeRemesher<Dim>> remesher_;
   int remesh_interval_ = 0;
   long steps_ = 0;
+  long flips_ = 0, diag_steps_ = 0;
+  std::vector<std::uint8_t> prev_surface_;
   std::vector<Mat<Dim>> correction_;
   std::vector<int> unknown_of_;
   std::vector<std::int32_t> unknown_particle_;
