@@ -14,8 +14,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -159,14 +157,6 @@ public:
       // Boundary particles keep their lattice volume: their own support is cut off outside.
       volume_[i] = fluid ? p.mass[i] / p.density[i] : 1.0 / s_.n0;
       surface_[i] = fluid && (n_[i] / (target_[i] * s_.n0) < s_.beta);
-    }
-    near_surface_.assign(n, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (p.type[i] != ParticleType::fluid) continue;
-      bool near = surface_[i];
-      for (std::int64_t k = list_.begin(i); k < list_.end(i) && !near; ++k)
-        near = surface_[list_.index[k]];
-      near_surface_[i] = near;
     }
     timings_.neighbors += seconds(t0, t1);
     timings_.kernel_pairs += seconds(t1, clock::now());
@@ -324,28 +314,7 @@ public:
       p.position[i] += dt * v / move_eps_[i];
       search_.box().wrap(p.position[i]);
     }
-    static const int diag = std::getenv("SEEP_DIAG") ? std::atoi(std::getenv("SEEP_DIAG")) : 0;
-    if (diag > 0) {
-      if (prev_surface_.size() == n) {
-        for (std::size_t i = 0; i < n; ++i) flips_ += prev_surface_[i] != surface_[i];
-      }
-      prev_surface_ = surface_;
-      if (steps_ % diag == 0) {
-        double vmax = 0, pmin = 0, ndef = 0; std::size_t im = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-          if (p.type[i] != ParticleType::fluid) continue;
-          if (p.velocity[i].norm() > vmax) { vmax = p.velocity[i].norm(); im = i; }
-          pmin = std::min(pmin, p.pressure[i]);
-          if (!surface_[i]) ndef = std::max(ndef, 1.0 - n_[i] / s_.n0);
-        }
-        std::fprintf(stderr, "step %ld dt %.2e vmax %.3f (i %zu surf %d near %d n/n0 %.3f P %.0f x %.3f %.3f) pmin %.0f maxdef_nonsurf %.3f flips %ld\n",
-                     steps_, dt, vmax, im, int(surface_[im]), int(near_surface_[im]), n_[im] / s_.n0, p.pressure[im], p.position[im][0], p.position[im][Dim-1], pmin, ndef, flips_);
-        flips_ = 0;
-      }
-    }
-    ++diag_steps_;
     if (remesher_ && ++steps_ % remesh_interval_ == 0) remesher_->remesh(p, &visc_prev_);
-    else if (!remesher_) ++steps_;
     timings_.update += seconds(t3, clock::now());
     return report;
   }
@@ -530,12 +499,8 @@ private:
         if (s_.corrected_divergence) div = (correction_[i] * grad).trace();
         // At a porosity jump the alpha term fed a growing flow in still water (docs/method.md,
         // section 10): there only the divergence condition holds the water.
-        double alpha = at_jump_[i] && !s_.alpha_at_jumps ? 0.0 : s_.alpha;
-        double deficit = target_[i] * s_.rho0 - p.density[i];
-        static const int amode = std::getenv("SEEP_AMODE") ? std::atoi(std::getenv("SEEP_AMODE")) : 0;
-        if ((amode & 1) && deficit > 0) deficit = 0.0;
-        if ((amode & 2) && near_surface_[i]) alpha = 0.0;
-        rhs = -(s_.rho0 / dt * div + alpha * deficit / (dt * dt));
+        const double alpha = at_jump_[i] && !s_.alpha_at_jumps ? 0.0 : s_.alpha;
+        rhs = -(s_.rho0 / dt * div + alpha * (target_[i] * s_.rho0 - p.density[i]) / (dt * dt));
       }
       row.emplace_back(u, u, diag);
       b_[u] = rhs + known;
@@ -589,12 +554,18 @@ private:
   }
 
   // Fickian shifting (Lind et al. 2012): dr_i = -D grad C_i, C_i = sum_j V_j W_ij, D = c h^2,
-  // on interior fluid only (at the surface grad C points out of the water), capped at 0.2 dx.
+  // capped at 0.2 dx. At the free surface and next to it (a surface particle among the
+  // neighbors) only the tangential part, dr - (dr.n) n: there grad C points out of the water
+  // (the truncated support), and its normal part would pull particles off the surface. The
+  // normal n = -grad C / |grad C| at a surface particle, the W-weighted mean of the surface
+  // neighbors' normals next to it. Sparse splash (n_i < 0.6 n_0) has no normal to speak of and
+  // is not shifted. *Why the surface band is shifted at all:* left out, it is where the
+  // particles clump and disorder grows in a moving free-surface flow (docs/method.md, section 5,
+  // item 6).
   void shift_open_water(ParticleStore<Dim>& p) {
     const double D = s_.shifting_coefficient * kernel_.h() * kernel_.h();
     const double cap = 0.2 * s_.dx;
     const std::size_t n = p.size();
-    static const int smode = std::getenv("SEEP_SHIFT") ? std::atoi(std::getenv("SEEP_SHIFT")) : 0;
     std::vector<Vec<Dim>> grad_c(n, Vec<Dim>::Zero()), normal(n, Vec<Dim>::Zero());
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
@@ -608,7 +579,6 @@ private:
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       // Not in or near pore-water lattices: there the particles are sparser on purpose.
       if (p.type[i] != ParticleType::fluid || lattice_[i] < 1.0) continue;
-      if (smode == 0 && surface_[i]) continue;
       bool skip = false, near = surface_[i];
       Vec<Dim> nrm = normal[i];
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
@@ -619,12 +589,10 @@ private:
           if (!surface_[i]) nrm += pairs_.w[k] * normal[j];
         }
       }
-      if (skip || (near && smode == 0)) continue;
+      if (skip) continue;
       Vec<Dim> d = -D * grad_c[i];
       if (near) {
-        // Lind et al. (2012): near the free surface only the tangential part of the shift,
-        // the normal one would move particles out of the water.
-        if (n_[i] / s_.n0 < 0.6 || nrm.norm() == 0) continue;
+        if (n_[i] < 0.6 * s_.n0 || nrm.norm() == 0) continue;
         nrm.normalize();
         d -= d.dot(nrm) * nrm;
       }
@@ -648,7 +616,7 @@ private:
   PairData<Dim> pairs_;
   std::vector<double> n_, volume_, k_, eps_w_, target_, lattice_, h_, move_eps_;
   std::vector<PorousCoefficients> coef_;
-  std::vector<std::uint8_t> surface_, at_jump_, near_surface_;
+  std::vector<std::uint8_t> surface_, at_jump_;
   std::vector<Vec<Dim>> vstar_, vdyn_;
   std::vector<double> hydro_, increment_;
   std::vector<Vec<Dim>> velocity_old_, force_, grad_p_old_, visc_now_, visc_prev_;
@@ -656,8 +624,6 @@ private:
   std::optional<LatticeRemesher<Dim>> remesher_;
   int remesh_interval_ = 0;
   long steps_ = 0;
-  long flips_ = 0, diag_steps_ = 0;
-  std::vector<std::uint8_t> prev_surface_;
   std::vector<Mat<Dim>> correction_;
   std::vector<int> unknown_of_;
   std::vector<std::int32_t> unknown_particle_;
