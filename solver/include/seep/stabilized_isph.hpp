@@ -579,17 +579,21 @@ private:
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       // Not in or near pore-water lattices: there the particles are sparser on purpose.
       if (p.type[i] != ParticleType::fluid || lattice_[i] < 1.0) continue;
-      bool skip = false, near = surface_[i];
+      bool skip = false, near = surface_[i], wall = false;
       Vec<Dim> nrm = normal[i];
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
         skip |= lattice_[j] < 1.0;
+        wall |= p.type[j] != ParticleType::fluid;
         if (surface_[j]) {
           near = true;
           if (!surface_[i]) nrm += pairs_.w[k] * normal[j];
         }
       }
-      if (skip) continue;
+      // Where the surface meets a wall, the wall above the water line skews -grad C off the
+      // surface normal, and the tangential shift of that skewed normal moved still water
+      // (0.006 -> 0.013 m/s in a still tank): there the surface band is not shifted.
+      if (skip || (near && wall)) continue;
       Vec<Dim> d = -D * grad_c[i];
       if (near) {
         if (n_[i] < 0.6 * s_.n0 || nrm.norm() == 0) continue;
