@@ -11,6 +11,7 @@ add_executable(seep_unit_tests
   unit/test_thread_determinism.cpp
   unit/test_body_force.cpp
   unit/test_time_scheme.cpp
+  unit/test_shifting.cpp
 )
 target_link_libraries(seep_unit_tests PRIVATE seep seep_warnings HDF5::HDF5 GTest::gtest GTest::gtest_main)
 target_compile_definitions(seep_unit_tests PRIVATE
