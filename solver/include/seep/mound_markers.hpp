@@ -48,17 +48,7 @@ public:
     if (s.markers.spacing) {
       const PorousRegion& region = s.porous[s.markers.porous];
       const double h = *s.markers.spacing;
-      Vec<Dim> lo, hi;
-      if (region.region.shape == Region::Shape::box) {
-        for (int d = 0; d < Dim; ++d)
-          lo[d] = region.region.lo[d], hi[d] = region.region.hi[d];
-      } else {
-        lo.setConstant(1e300);
-        hi.setConstant(-1e300);
-        for (const auto& v : region.region.vertices)
-          for (int d = 0; d < Dim; ++d)
-            lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
-      }
+      const auto [lo, hi] = region_bounds<Dim>(region.region);
       std::array<long, Dim> n, k{};
       for (int d = 0; d < Dim; ++d)
         n[d] = std::max(1L, static_cast<long>(std::floor((hi[d] - lo[d]) / h + 1e-9)));

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace seep {
@@ -122,18 +123,24 @@ template <int Dim> struct PoreLattice {
   }
 };
 
-template <int Dim> PoreLattice<Dim> pore_lattice(const Scene& s, const PorousRegion& pr) {
+/// The bounding box (lo, hi) of a region.
+template <int Dim> std::pair<Vec<Dim>, Vec<Dim>> region_bounds(const Region& r) {
   Vec<Dim> lo, hi;
-  if (pr.region.shape == Region::Shape::box) {
+  if (r.shape == Region::Shape::box) {
     for (int d = 0; d < Dim; ++d)
-      lo[d] = pr.region.lo[d], hi[d] = pr.region.hi[d];
-  } else {
-    lo.setConstant(1e300);
-    hi.setConstant(-1e300);
-    for (const auto& v : pr.region.vertices)
-      for (int d = 0; d < Dim; ++d)
-        lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
+      lo[d] = r.lo[d], hi[d] = r.hi[d];
+    return {lo, hi};
   }
+  lo.setConstant(1e300);
+  hi.setConstant(-1e300);
+  for (const auto& v : r.vertices)
+    for (int d = 0; d < Dim; ++d)
+      lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
+  return {lo, hi};
+}
+
+template <int Dim> PoreLattice<Dim> pore_lattice(const Scene& s, const PorousRegion& pr) {
+  const auto [lo, hi] = region_bounds<Dim>(pr.region);
   PoreLattice<Dim> lattice;
   lattice.lo = lo;
   const double target = s.dx * std::pow(pr.porosity, -1.0 / Dim);

@@ -558,34 +558,59 @@ private:
   }
 
   // Fickian shifting (Lind et al. 2012): dr_i = -D grad C_i, C_i = sum_j V_j W_ij, D = c h^2,
-  // on interior fluid only (at the surface grad C points out of the water), capped at 0.2 dx.
-  // (Keeping the shift's part along the surface at and next to it, Lind's free-surface form, was
-  // measured on a 4 cm surge over 30 cm water at dx = 2 cm: no gain, largest speeds 0.43, 0.85,
-  // 1.09, 2.3 m/s at t = 0.5, 1.5, 2.5, 4 s against 0.43, 0.85, 0.97, 2.3 without it.)
+  // capped at 0.2 dx. At the free surface and next to it (a surface particle among the
+  // neighbors) only the tangential part, dr - (dr.n) n: there grad C points out of the water
+  // (the truncated support), and its normal part would pull particles off the surface. The
+  // normal n = -grad C / |grad C| at a surface particle, the W-weighted mean of the surface
+  // neighbors' normals next to it. Sparse splash (n_i < 0.6 n_0) has no normal to speak of and
+  // is not shifted. *Why the surface band is shifted at all:* left out, it is where the
+  // particles clump and disorder grows in a moving free-surface flow (docs/method.md, section 5,
+  // item 6).
   void shift_open_water(ParticleStore<Dim>& p) {
     const double D = s_.shifting_coefficient * kernel_.h() * kernel_.h();
     const double cap = 0.2 * s_.dx;
-    std::vector<Vec<Dim>> dr(p.size(), Vec<Dim>::Zero());
+    const std::size_t n = p.size();
+    std::vector<Vec<Dim>> grad_c(n, Vec<Dim>::Zero()), normal(n, Vec<Dim>::Zero());
 #pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(p.size()); ++i) {
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      if (p.type[i] != ParticleType::fluid) continue;
+      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
+        grad_c[i] += volume_[list_.index[k]] * pairs_.grad_w[k];
+      if (surface_[i] && grad_c[i].norm() > 0) normal[i] = -grad_c[i].normalized();
+    }
+    std::vector<Vec<Dim>> dr(n, Vec<Dim>::Zero());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       // Not in or near pore-water lattices: there the particles are sparser on purpose. Open
       // water's kernel-averaged porosity is 1 only to rounding (a sum of normalised weights),
       // so the test allows for it: a strict < 1 had switched shifting off everywhere.
-      if (p.type[i] != ParticleType::fluid || surface_[i] || in_pore_lattice(i)) continue;
-      bool skip = false;
-      Vec<Dim> grad_c = Vec<Dim>::Zero();
+      if (p.type[i] != ParticleType::fluid || in_pore_lattice(i)) continue;
+      bool skip = false, near = surface_[i], wall = false;
+      Vec<Dim> nrm = normal[i];
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        skip |= surface_[j] || in_pore_lattice(j);
-        grad_c += volume_[j] * pairs_.grad_w[k];
+        skip |= in_pore_lattice(j);
+        wall |= p.type[j] != ParticleType::fluid;
+        if (surface_[j]) {
+          near = true;
+          if (!surface_[i]) nrm += pairs_.w[k] * normal[j];
+        }
       }
-      if (skip) continue;
-      Vec<Dim> d = -D * grad_c;
+      // Where the surface meets a wall, the wall above the water line skews -grad C off the
+      // surface normal, and the tangential shift of that skewed normal moved still water
+      // (0.006 -> 0.013 m/s in a still tank): there the surface band is not shifted.
+      if (skip || (near && wall)) continue;
+      Vec<Dim> d = -D * grad_c[i];
+      if (near) {
+        if (n_[i] < 0.6 * s_.n0 || nrm.norm() == 0) continue;
+        nrm.normalize();
+        d -= d.dot(nrm) * nrm;
+      }
       const double len = d.norm();
       if (len > cap) d *= cap / len;
       dr[i] = d;
     }
-    for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t i = 0; i < n; ++i)
       p.position[i] += dr[i];
   }
 
