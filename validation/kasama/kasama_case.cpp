@@ -294,8 +294,9 @@ int main(int argc, char** argv) {
         r.suite = "validation";
         r.case_name = label;
         r.variant = "dh=" + number_text(dh) + ",order";
-        records.add(seep::verification::observed_order_record(
-            r, "observed_order_head_rms_error", spacings, rms_errors, spacings.size(), std::nullopt));
+        records.add(seep::verification::observed_order_record(r, "observed_order_head_rms_error",
+                                                              spacings, rms_errors, spacings.size(),
+                                                              std::nullopt));
       }
     }
   } catch (const seep::SceneError& e) {
