@@ -376,6 +376,7 @@ struct RunFile::Impl {
     c.attr_string(g.get(), "interpolation", ms.interpolation, "/markers");
     c.attr_string(g.get(), "gradient", ms.gradient, "/markers");
     c.attr_double(g.get(), "head_datum", ms.datum, "/markers");
+    c.attr_double(g.get(), "averaging_time", ms.averaging_time, "/markers");
     Handle str = c.string_type("/markers/names");
     std::vector<const char*> names;
     for (const auto& s : ms.names)

@@ -723,6 +723,7 @@ private:
     s.alpha_at_porosity_jumps = value(solver, "solver.alpha_at_porosity_jumps").as_string()->get();
     s.projection_positions = value(solver, "solver.projection_positions").as_string()->get();
     s.velocity_divergence = value(solver, "solver.velocity_divergence").as_string()->get();
+    s.surface_pressure = value(solver, "solver.surface_pressure").as_string()->get();
     s.laplacian_normalisation = value(solver, "solver.laplacian_normalisation").as_string()->get();
     s.mound_advection = value(solver, "solver.mound_advection").as_string()->get();
     s.time_scheme = value(solver, "solver.time_scheme").as_string()->get();
@@ -787,6 +788,7 @@ private:
     if (const toml::node* v = markers ? markers->get("specific_gravity") : nullptr)
       s.markers.specific_gravity = real_of(*v);
     s.markers.interval = real_of(value(markers, "markers.interval"));
+    s.markers.averaging_time = real_of(value(markers, "markers.averaging_time"));
     if (const toml::node* gauges = root_.get("gauges")) {
       for (const auto& entry : *gauges->as_array()) {
         const toml::table* gauge = entry.as_table();

@@ -307,6 +307,13 @@ std::vector<SchemaKey> make_keys() {
           .choices({"plain", "corrected"})
           .describe("Divergence of v* in the PPE source: the plain SPH sum or the kernel-gradient-"
                     "corrected one (exact for linear fields on strained particle arrangements)."),
+      key("solver.surface_pressure", string, "-")
+          .defaults("\"zero\"")
+          .choices({"zero", "half_spacing"})
+          .describe("Pressure at free-surface particles: 0 (the paper's), or rho (-g.n) s/2, the "
+                    "hydrostatic pressure of the half particle spacing s/2 between a surface "
+                    "particle and the water's edge (n the outward normal): removes the O(dx) "
+                    "offset of every pressure below the surface (docs/method.md, section 3)."),
       key("solver.laplacian_normalisation", string, "-")
           .defaults("\"none\"")
           .choices({"none", "lattice"})
@@ -494,6 +501,15 @@ std::vector<SchemaKey> make_keys() {
           .defaults("0.05")
           .range(above(0))
           .describe("Time between marker samples."),
+      key("markers.averaging_time", real, "s")
+          .defaults("0.0")
+          .range(at_least(0))
+          .describe("0: each sample is the instant's fields (the paper's reading). > 0: the "
+                    "fields are averaged over every step with an exponential window of this "
+                    "time constant, and the state is decided on the average: the ISPH pressure "
+                    "of moving water carries step-to-step noise (about 1 kPa in the 2D Kasama "
+                    "flume at dx = 2 cm) that the grains do not feel (docs/method.md, section "
+                    "13)."),
 
       key("gauges[].name", string, "-")
           .required()

@@ -101,6 +101,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.alpha_at_jumps = scene.alpha_at_porosity_jumps == "on";
   s.project_at_predicted = scene.projection_positions == "predicted";
   s.corrected_divergence = scene.velocity_divergence == "corrected";
+  s.surface_half_spacing = scene.surface_pressure == "half_spacing";
   s.midpoint_time = scene.time_scheme == "midpoint";
   s.pressure_theta = s.midpoint_time ? 0.5 : 0.0;
   s.pore_velocity_advection = scene.mound_advection == "pore";
@@ -338,6 +339,7 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
           sum.particles_removed += a.removed;
         }
       }
+      markers_->observe(particles_, t, dt);
       if (t >= next_probe || t >= t_stop) sample(t);
       if (t >= next_marker * (1.0 - 1e-12) || t >= t_stop) sample_markers(t);
       if (scene_.output_interval > 0 && t >= next_output * (1.0 - 1e-12)) {

@@ -6,10 +6,17 @@ add_test(NAME verification.hydrostatic_2d
          COMMAND hydrostatic_case ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.toml
                  --resolutions 25 50 100 --case hydrostatic_2d
                  --results ${SEEP_RESULTS_DIR} --runs ${SEEP_RESULTS_DIR}/runs)
+# The half-spacing surface pressure removes the dx/(2H) offset (docs/method.md, section 5).
+add_test(NAME verification.hydrostatic_2d.half_spacing
+         COMMAND hydrostatic_case ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.toml
+                 --resolutions 25 50 100 --case hydrostatic_2d
+                 --set solver.surface_pressure=half_spacing
+                 --results ${SEEP_RESULTS_DIR} --runs ${SEEP_RESULTS_DIR}/runs)
 add_test(NAME verification.hydrostatic_3d
          COMMAND hydrostatic_case ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_3d.toml
                  --resolutions 25 --case hydrostatic_3d
                  --results ${SEEP_RESULTS_DIR} --runs ${SEEP_RESULTS_DIR}/runs)
-set_tests_properties(verification.hydrostatic_2d verification.hydrostatic_3d
+set_tests_properties(verification.hydrostatic_2d verification.hydrostatic_2d.half_spacing
+                     verification.hydrostatic_3d
                      PROPERTIES LABELS "verification;quick" TIMEOUT 1500
                      PROCESSORS 2) # OpenMP cases own both cores of the CI machine

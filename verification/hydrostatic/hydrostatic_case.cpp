@@ -1,10 +1,12 @@
 // Hydrostatic tank: still water of depth H at rest must keep P = rho g (H - z), stay still
 // and keep its surface height, at every resolution; the pressure error converges with dx.
 //
-// Reference and expected errors (docs/method.md, "Free surface"): P = 0 is imposed on the top
-// particle row, half a spacing below the nominal surface H, so the error against rho g (H - z)
-// is the fixed offset dx/(2H) (first order); against the actual surface (the top row) the
-// profile is linear and the corrected gradient reproduces it to round-off.
+// Reference and expected errors (docs/method.md, "Free surface"): with the paper's P = 0 on the
+// top particle row, half a spacing below the nominal surface H, the error against rho g (H - z)
+// is the fixed offset dx/(2H) (first order); against the hydraulic surface (the top row) the
+// profile is linear and the corrected gradient reproduces it to round-off. With
+// solver.surface_pressure = "half_spacing" the top row carries rho g dx/2 instead: the
+// hydraulic surface is then the nominal one and the offset is gone.
 #include "../common/case_records.hpp"
 #include "../common/convergence.hpp"
 #include "../common/number_text.hpp"
@@ -24,7 +26,7 @@ using seep::MetricRecord;
 
 struct Figures {
   double pressure_l2_rel = 0;         // against rho g (H - z), relative to rho g H
-  double pressure_l2_rel_surface = 0; // against rho g (z_s - z), z_s the top particle row
+  double pressure_l2_rel_surface = 0; // against rho g (z_h - z), z_h the hydraulic surface
   double max_speed_rel = 0;           // max over the run of |v| / sqrt(g H)
   double surface_drift_rel = 0;       // |z_s(t_end) - z_s(0)| / dx
 };
@@ -49,7 +51,9 @@ Figures measure(seep::Simulation<Dim>& sim, const seep::RunSummary& run, double 
   const auto& s = sim.scene();
   const auto& p = sim.particles();
   const double rho_g = s.rho * std::abs(s.gravity[Dim - 1]);
-  const double zs = surface_height(p, s.dx);
+  // The hydraulic surface, where P = 0: the top row, or half a spacing above it.
+  const double zs =
+      surface_height(p, s.dx) + (s.surface_pressure == "half_spacing" ? 0.5 * s.dx : 0.0);
   double e2 = 0, e2s = 0;
   long n = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -119,15 +123,16 @@ int main(int argc, char** argv) {
       r.case_name = label;
       r.variant = "ppe=" + scene.ppe_backend +
                   ",alpha=" + std::to_string(scene.alpha).substr(0, 5) +
-                  ",H/dx=" + std::to_string(res);
+                  ",surface_p=" + scene.surface_pressure + ",H/dx=" + std::to_string(res);
       r.dim = dim;
       r.dx = scene.dx;
       seep::verification::fill_run_fields(r, run);
-      // Tolerances: the known offset dx/(2H) plus 0.25% for the discretisation (so the issue's
-      // bound of 1% at H/100 is met with room: 0.75%); the profile against the actual surface
-      // is linear, reproduced exactly by the corrected gradient: 0.1% allows for the
-      // free-surface rows.
-      records.add_metric(r, "pressure_L2_rel", f.pressure_l2_rel, scene.dx / (2 * H) + 0.0025);
+      // Tolerances: the known offset dx/(2H) (none with the half-spacing surface pressure)
+      // plus 0.25% for the discretisation (so the bound of 1% at H/100 is met with
+      // room: 0.75%); the profile against the hydraulic surface is linear, reproduced exactly
+      // by the corrected gradient: 0.1% allows for the free-surface rows.
+      const double offset = scene.surface_pressure == "half_spacing" ? 0.0 : scene.dx / (2 * H);
+      records.add_metric(r, "pressure_L2_rel", f.pressure_l2_rel, offset + 0.0025);
       records.add_metric(r, "pressure_L2_rel_surface", f.pressure_l2_rel_surface, 1e-3);
       records.add_metric(r, "max_speed_rel", f.max_speed_rel, 1e-3);
       records.add_metric(r, "surface_drift_rel", f.surface_drift_rel, 0.1);
@@ -145,7 +150,7 @@ int main(int argc, char** argv) {
       MetricRecord r;
       r.suite = "verification";
       r.case_name = label;
-      r.variant = "ppe=" + base.ppe_backend + ",order";
+      r.variant = "ppe=" + base.ppe_backend + ",surface_p=" + base.surface_pressure + ",order";
       r.dim = dim;
       records.add(seep::verification::observed_order_record(r, "observed_order_pressure_L2", dxs,
                                                             errors, resolutions.size(),

@@ -224,6 +224,50 @@ TEST(MoundMarkers, ReadALinearHeadAndItsGradientAndFlagTheCriticalGradient) {
   }
 }
 
+TEST(MoundMarkers, AveragingRemovesAStepToStepOscillationAndDecidesTheStateOnTheMean) {
+  // The head gradient alternates 0.3 +- 0.4 from step to step (0.7 is above i_c = 0.5665, -0.1
+  // below): the instant's samples flag the marker movable; averaged over the steps (time
+  // constant 20 steps) the gradient settles at 0.3 and the marker stays fixed, the start-up's
+  // first 0.7 included (no state before one time constant).
+  for (const double tau : {0.0, 0.2}) {
+    const seep::Scene s = seep::parse_scene(
+        replaced(kFlume, "specific_gravity = 2.03",
+                 "specific_gravity = 2.03\ngradient = \"corrected\"\naveraging_time = " +
+                     std::to_string(tau)),
+        "flume.toml");
+    const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
+    auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p.density[i] = s.rho;
+    seep::MoundMarkers<2> markers(s, kernel, seep::periodic_box<2>(s));
+    const double dt = 0.01;
+    int movable = 0;
+    for (int step = 1; step <= 400; ++step) {
+      set_head(p, s, 0.3 + (step % 2 ? 0.4 : -0.4), 0.0);
+      markers.observe(p, step * dt, dt);
+      if (step % 10 == 5) { // odd steps: 0.7 at the instant
+        markers.sample(p, step * dt);
+        movable +=
+            markers.series()
+                .shepard.movable[(markers.series().times.size() - 1) * markers.series().size()];
+      }
+    }
+    const auto& m = markers.series();
+    const double last = m.shepard.gradient[(m.times.size() - 1) * m.size() * 2];
+    if (tau == 0.0) {
+      EXPECT_EQ(movable, 40);
+      EXPECT_NEAR(last, 0.7, 1e-9);
+    } else {
+      EXPECT_EQ(movable, 0);
+      // The mean of an alternating +-0.4 under weights a(1-a)^k, a = 1 - exp(-dt/tau): the
+      // last sample (an odd step) sits 0.4 a/(2 - a) above 0.3.
+      const double a = 1.0 - std::exp(-dt / tau);
+      EXPECT_NEAR(last, 0.3 + 0.4 * a / (2.0 - a), 1e-6);
+      EXPECT_EQ(m.averaging_time, 0.2);
+    }
+  }
+}
+
 TEST(SceneErrors, FlumeKeys) {
   EXPECT_NE(error_of(replaced(kFlume, "level = 0.24", "level = 0.5"))
                 .find("level_zones[0].level = 0.5: must lie inside the zone's height"),

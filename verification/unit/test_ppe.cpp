@@ -1,9 +1,12 @@
 // The PPE of a still-water tank: symmetric matrix, positive definite, and the three backends
-// agree; a solve that cannot reach its tolerance is an error.
+// agree; a solve that cannot reach its tolerance is an error; the surface pressure sets where
+// the hydraulic surface is.
 #include "seep/simulation.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace {
 
@@ -52,6 +55,35 @@ TEST(Ppe, BackendsAgree) {
     EXPECT_LT((iterative - direct).norm(), 1e-5 * direct.norm()) << backend;
   }
   EXPECT_GT(direct.maxCoeff(), 0.0);
+}
+
+// RMS of P - rho g (z_h - z) over the water below the top row, relative to rho g z_h.
+double hydrostatic_error(const std::string& surface_pressure, double z_h) {
+  auto scene = small_tank("cholmod");
+  scene.surface_pressure = surface_pressure;
+  seep::Simulation<2> sim(scene);
+  sim.advance(sim.stable_dt());
+  const auto& p = sim.particles();
+  const double rho_g = 1000.0 * 9.81;
+  double e2 = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.type[i] != seep::ParticleType::fluid || p.position[i][1] > 0.18) continue;
+    e2 += std::pow(p.pressure[i] - rho_g * (z_h - p.position[i][1]), 2);
+    ++n;
+  }
+  return std::sqrt(e2 / n) / (rho_g * z_h);
+}
+
+TEST(Ppe, SurfacePressureSetsTheHydraulicSurface) {
+  // The tank is filled to 0.2 m; its top row sits at 0.19 m. P = 0 there puts the hydraulic
+  // surface on the top row; rho g dx/2 puts it at the water's edge. Measured against the other
+  // surface the error is the offset dx/2 = 5% of the depth; against its own, what is left is
+  // the first step's start-up at the walls (0.13%): a tenth of the offset tells them apart.
+  EXPECT_LT(hydrostatic_error("zero", 0.19), 5e-3);
+  EXPECT_GT(hydrostatic_error("zero", 0.20), 0.02);
+  EXPECT_LT(hydrostatic_error("half_spacing", 0.20), 5e-3);
+  EXPECT_GT(hydrostatic_error("half_spacing", 0.19), 0.02);
 }
 
 TEST(Ppe, MissedToleranceIsAnError) {

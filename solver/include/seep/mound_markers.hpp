@@ -11,8 +11,10 @@
 #include "seep/scene.hpp"
 #include "seep/scene_builder.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,7 +24,7 @@ template <int Dim> class MoundMarkers {
 public:
   MoundMarkers(const Scene& s, const Kernel<Dim>& kernel, const PeriodicBox<Dim>& box)
       : kernel_(kernel), search_(kernel.support(), box), rho_(s.rho),
-        corrected_(s.markers.gradient == "corrected") {
+        corrected_(s.markers.gradient == "corrected"), tau_(s.markers.averaging_time) {
     double g = 0.0;
     for (double c : s.gravity)
       g += c * c;
@@ -31,6 +33,7 @@ public:
     series_.interpolation = s.markers.interpolation;
     series_.gradient = s.markers.gradient;
     series_.datum = s.head_datum;
+    series_.averaging_time = s.markers.averaging_time;
     if (!s.has_markers()) return;
     const double gs = *s.markers.specific_gravity;
     // Terzaghi: i_c = (Gs - 1)/(1 + e), e = eps/(1 - eps), so i_c = (Gs - 1)(1 - eps).
@@ -77,9 +80,47 @@ public:
   bool empty() const { return positions_.empty(); }
   const MarkerSeries& series() const { return series_; }
 
-  /// Samples every marker from the water particles at time t.
+  /// Folds the fields at the end of a step (time t, size dt) into the running averages
+  /// (markers.averaging_time > 0; else nothing): a_k = a_(k-1) + (1 - exp(-dt/tau)) (f_k -
+  /// a_(k-1)), from the first call on. No marker turns movable before one time constant has
+  /// passed: until then the average is mostly the start-up's first pressures.
+  void observe(const ParticleStore<Dim>& p, double t, double dt) {
+    if (empty() || !(tau_ > 0)) return;
+    const Fields now = interpolate(p);
+    if (!mean_) {
+      mean_ = now;
+      formed_at_ = t + tau_;
+      return;
+    }
+    const double a = 1.0 - std::exp(-dt / tau_);
+    for (int v = 0; v < 2; ++v)
+      for (std::size_t k = 0; k < size(); ++k) {
+        // A dry marker's average restarts when it is wet again.
+        auto blend = [&](double& m, double f) { m = std::isnan(m) ? f : m + a * (f - m); };
+        blend(mean_->head[v][k], now.head[v][k]);
+        for (int d = 0; d < Dim; ++d) {
+          blend(mean_->gradient[v][k][d], now.gradient[v][k][d]);
+          blend(mean_->velocity[v][k][d], now.velocity[v][k][d]);
+        }
+      }
+  }
+
+  /// Records every marker at time t: the instant's fields from the water particles, or with
+  /// averaging their running averages (the instant's before the first observe()).
   void sample(const ParticleStore<Dim>& p, double t) {
     if (empty()) return;
+    record(mean_ ? *mean_ : interpolate(p), t, !(tau_ > 0) || (mean_ && t >= formed_at_));
+  }
+
+private:
+  // Per marker, for the two interpolations (0: eq. 14, 1: Shepard): head, hydraulic gradient
+  // and Darcy velocity; NaN where no water reaches the marker.
+  struct Fields {
+    std::array<std::vector<double>, 2> head;
+    std::array<std::vector<Vec<Dim>>, 2> gradient, velocity;
+  };
+
+  Fields interpolate(const ParticleStore<Dim>& p) {
     const std::size_t n = p.size(), m = size();
     // One search over particles and markers: markers query the particles around them.
     std::vector<Vec<Dim>> points(p.position);
@@ -128,15 +169,13 @@ public:
 
     // Interpolation to the markers, paper eq. 14 (sum_j phi_j W_ij m_j / rho_j) and divided
     // by sum_j W_ij m_j / rho_j (Shepard), over the water particles.
-    series_.times.push_back(t);
-    const std::size_t k0 = series_.times.size() - 1;
-    for (MarkerFields* f : {&series_.eq14, &series_.shepard}) {
-      f->head.resize((k0 + 1) * m);
-      f->gradient.resize((k0 + 1) * m * Dim);
-      f->permeability.resize((k0 + 1) * m);
-      f->movable.resize((k0 + 1) * m);
-    }
     const double nan = std::numeric_limits<double>::quiet_NaN();
+    Fields out;
+    for (int v = 0; v < 2; ++v) {
+      out.head[v].assign(m, nan);
+      out.gradient[v].assign(m, Vec<Dim>::Constant(nan));
+      out.velocity[v].assign(m, Vec<Dim>::Constant(nan));
+    }
 #pragma omp parallel for schedule(static)
     for (std::int64_t a = 0; a < static_cast<std::int64_t>(m); ++a) {
       const std::size_t i = n + static_cast<std::size_t>(a);
@@ -151,25 +190,45 @@ public:
         gsum += w * grad[j];
         vsum += w * p.velocity[j];
       }
-      for (int variant = 0; variant < 2; ++variant) {
-        MarkerFields& f = variant == 0 ? series_.eq14 : series_.shepard;
-        const double scale = variant == 0 ? 1.0 : (wsum > 0 ? 1.0 / wsum : nan);
-        const std::size_t at = k0 * m + static_cast<std::size_t>(a);
-        const bool dry = !(wsum > 0);
-        f.head[at] = dry ? nan : hsum * scale;
-        const Vec<Dim> gi = gsum * scale;
+      if (!(wsum > 0)) continue; // dry
+      for (int v = 0; v < 2; ++v) {
+        const double scale = v == 0 ? 1.0 : 1.0 / wsum;
+        out.head[v][a] = hsum * scale;
+        out.gradient[v][a] = gsum * scale;
+        out.velocity[v][a] = vsum * scale;
+      }
+    }
+    return out;
+  }
+
+  void record(const Fields& f, double t, bool judge_state) {
+    const std::size_t m = size();
+    series_.times.push_back(t);
+    const std::size_t k0 = series_.times.size() - 1;
+    for (int v = 0; v < 2; ++v) {
+      MarkerFields& out = v == 0 ? series_.eq14 : series_.shepard;
+      out.head.resize((k0 + 1) * m);
+      out.gradient.resize((k0 + 1) * m * Dim);
+      out.permeability.resize((k0 + 1) * m);
+      out.movable.resize((k0 + 1) * m);
+      for (std::size_t a = 0; a < m; ++a) {
+        const std::size_t at = k0 * m + a;
+        const double h = f.head[v][a];
+        const Vec<Dim>& g = f.gradient[v][a];
+        out.head[at] = h;
         for (int d = 0; d < Dim; ++d)
-          f.gradient[at * Dim + d] = dry ? nan : gi[d];
-        const double gnorm = gi.norm();
-        f.permeability[at] = dry || !(gnorm > 0) ? nan : (vsum * scale).norm() / gnorm;
-        const bool movable = !dry && gnorm > series_.critical_gradient[a];
-        f.movable[at] = movable;
-        if (movable && std::isnan(f.onset[a])) f.onset[a] = t;
+          out.gradient[at * Dim + d] = g[d];
+        const double gnorm = g.norm();
+        out.permeability[at] = std::isnan(h) || !(gnorm > 0)
+                                   ? std::numeric_limits<double>::quiet_NaN()
+                                   : f.velocity[v][a].norm() / gnorm;
+        const bool movable = judge_state && !std::isnan(h) && gnorm > series_.critical_gradient[a];
+        out.movable[at] = movable;
+        if (movable && std::isnan(out.onset[a])) out.onset[a] = t;
       }
     }
   }
 
-private:
   void push(const std::string& name, const Vec<Dim>& x, bool gauge, double ic, double area) {
     positions_.push_back(x);
     series_.names.push_back(name);
@@ -184,7 +243,10 @@ private:
   CellListSearch<Dim> search_;
   double rho_, rho_g_ = 1.0;
   bool corrected_;
+  double tau_ = 0.0;       // averaging time constant; 0: instantaneous samples
+  double formed_at_ = 0.0; // the first time the average has seen one time constant
   std::vector<Vec<Dim>> positions_;
+  std::optional<Fields> mean_;
   MarkerSeries series_;
 };
 

@@ -65,6 +65,7 @@ struct MarkerSeries {
   std::string interpolation = "shepard"; // the one that decides the state
   std::string gradient = "symmetric";    // how i is computed on the water particles
   double datum = 0.0;                    // head datum
+  double averaging_time = 0.0;           // s; > 0: samples are running averages over steps
   std::vector<double> times;
   MarkerFields eq14, shepard;
 

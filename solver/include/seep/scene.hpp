@@ -68,6 +68,7 @@ struct MarkerSettings {
   std::string gradient = "symmetric";     // symmetric (paper eq. 12) | corrected
   std::optional<double> specific_gravity; // Gs of the grains: i_c = (Gs - 1)/(1 + e)
   double interval = 0.05;                 // s between samples
+  double averaging_time = 0.0;            // s; > 0: fields averaged over every step (EMA)
 };
 
 /// A named marker (a pressure gauge in the mound).
@@ -126,6 +127,7 @@ struct Scene {
   std::string alpha_at_porosity_jumps = "off";          // off | on (the paper's literal form)
   std::string projection_positions = "current";         // current | predicted (x + dt v*)
   std::string velocity_divergence = "plain";            // plain | corrected (PPE source)
+  std::string surface_pressure = "zero";                // zero | half_spacing (rho g.n dx/2)
   std::string laplacian_normalisation = "none";         // none | lattice (Morris weights / m2)
   std::string mound_advection = "darcy";                // darcy (v_D) | pore (v_D / eps)
   std::string time_scheme = "euler"; // euler (the paper's) | midpoint (2nd order)

@@ -52,6 +52,11 @@ template <int Dim> struct IsphSettings {
   // scene default), or with the pore velocity v_D/eps at number density eps_W n_0 (true;
   // docs/method.md, section 10).
   bool pore_velocity_advection = false;
+  // Free-surface Dirichlet value: 0 (the paper's), or rho (-g.n) s/2, the hydrostatic pressure
+  // over the half spacing s/2 between a surface particle and the water's edge (docs/method.md,
+  // section 3): P = 0 on the top row puts the hydraulic surface s/2 below the water's edge, an
+  // O(dx) offset of every pressure beneath it.
+  bool surface_half_spacing = false;
 };
 
 /// Seconds spent in each part of the step, accumulated over the run.
@@ -284,15 +289,16 @@ public:
     }
     auto t3 = clock::now();
     timings_.ppe_solve += seconds(t2, t3);
-    // The increment dP: solved on the unknowns, Dirichlet -theta P^n on the surface (so that
-    // P^(n+1) = theta P^n + dP = 0 there). With theta = 0, dP is P^(n+1).
+    // The increment dP: solved on the unknowns, Dirichlet P_s - theta P^n on the surface (so
+    // that P^(n+1) = theta P^n + dP = P_s there). With theta = 0, dP is P^(n+1).
     increment_.assign(n, 0.0);
     for (std::size_t i = 0; i < n; ++i)
-      if (surface_[i]) increment_[i] = -theta * p.pressure[i];
+      if (surface_[i]) increment_[i] = surface_pressure_[i] - theta * p.pressure[i];
     for (std::size_t u = 0; u < unknown_particle_.size(); ++u)
       increment_[unknown_particle_[u]] = x[u] + hydro_[unknown_particle_[u]];
     for (std::size_t i = 0; i < n; ++i)
-      p.pressure[i] = unknown_of_[i] >= 0 ? theta * p.pressure[i] + increment_[i] : 0.0;
+      p.pressure[i] = unknown_of_[i] >= 0 ? theta * p.pressure[i] + increment_[i]
+                                          : (surface_[i] ? surface_pressure_[i] : 0.0);
 
     // 3. Corrector and 4. move.
     const std::span<const double> P(increment_);
@@ -447,6 +453,7 @@ private:
       hydro_[i] = s_.rho0 * g_s.dot(p.position[i]);
       vdyn_[i] = is_fluid(i) ? Vec<Dim>(vstar_[i] - dt * k_[i] * g_s) : vstar_[i];
     }
+    compute_surface_pressure(p);
     const double v0 = 1.0 / s_.n0;
     const std::span<const Vec<Dim>> vstar(vdyn_);
     auto pair_weight = [&](std::int64_t i, std::int64_t j, double w, double& volume) {
@@ -476,10 +483,8 @@ private:
         diag += w;
         if (unknown_of_[j] >= 0)
           row.emplace_back(u, unknown_of_[j], -w);
-        else if (is_fluid(j))
-          known -=
-              w * (hydro_[j] + s_.pressure_theta * p.pressure[j]); // surface: P = 0, so
-                                                                   // dP' = -rho g_s.x - theta P^n
+        else if (is_fluid(j)) // surface: P = P_s, so dP' = P_s - rho g_s.x - theta P^n
+          known += w * (surface_pressure_[j] - hydro_[j] - s_.pressure_theta * p.pressure[j]);
       }
       if (fluid_row) {
         // Divergence over water neighbors only: the wall's flux condition is the boundary
@@ -550,6 +555,26 @@ private:
         rows[at] = t.col();
         values[at++] = t.value();
       }
+    }
+  }
+
+  // P_s = rho max(0, -g.n) s/2 at each surface particle (surface_half_spacing), n = -grad C /
+  // |grad C| the outward normal (C_i = sum_j V_j W_ij, walls counted as filled), s the local
+  // lattice spacing; 0 elsewhere. Splash (n_i < 0.6 n_0) has no edge to measure from: P_s = 0.
+  void compute_surface_pressure(const ParticleStore<Dim>& p) {
+    const std::size_t n = p.size();
+    surface_pressure_.assign(n, 0.0);
+    if (!s_.surface_half_spacing) return;
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      if (!surface_[i] || n_[i] < 0.6 * target_[i] * s_.n0) continue;
+      Vec<Dim> grad_c = Vec<Dim>::Zero();
+      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
+        grad_c += volume_[list_.index[k]] * pairs_.grad_w[k];
+      if (grad_c.norm() == 0.0) continue;
+      const double spacing = s_.dx * std::pow(lattice_[i], -1.0 / Dim);
+      const double g_in = s_.gravity.dot(grad_c.normalized()); // -g.n
+      surface_pressure_[i] = s_.rho0 * std::max(0.0, g_in) * 0.5 * spacing;
     }
   }
 
@@ -628,7 +653,7 @@ private:
   std::vector<PorousCoefficients> coef_;
   std::vector<std::uint8_t> surface_, at_jump_;
   std::vector<Vec<Dim>> vstar_, vdyn_;
-  std::vector<double> hydro_, increment_;
+  std::vector<double> hydro_, increment_, surface_pressure_;
   std::vector<Vec<Dim>> velocity_old_, force_, grad_p_old_, visc_now_, visc_prev_;
   double dt_prev_ = 0.0;
   std::optional<LatticeRemesher<Dim>> remesher_;
