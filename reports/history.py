@@ -24,7 +24,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import charts  # noqa: E402
 import metric_kinds  # noqa: E402
 from html_report import Html, Image, Section, esc  # noqa: E402
-from metric_records import latest, read_records, verdict  # noqa: E402
+from metric_records import latest, read_records, sweep_cases, verdict  # noqa: E402
 from series import run_rows  # noqa: E402
 from tables import Table, g4, slug  # noqa: E402
 from variants import split_resolution  # noqa: E402
@@ -99,6 +99,7 @@ def trends(runs, last=LAST):
     keys = key_figures(runs[-1][2])
     rows = []
     for label, _, df in runs:
+        sweeps = sweep_cases(df)
         idx = df.set_index(["suite", "case", "variant", "metric"])
         for key in keys:
             if key in idx.index:
@@ -107,7 +108,7 @@ def trends(runs, last=LAST):
                 row = {"suite": key[0], "case": key[1], "variant": key[2], "metric": key[3],
                        **{k: r[k] for k in ("value", "tolerance", "comparison", "passed",
                                             "status")}, "message": r["message"]}
-                row["verdict"] = verdict(row)
+                row["verdict"] = verdict(row, sweeps)
                 row["usage"] = _usage(r["value"], r["tolerance"], r["comparison"])
             else:
                 row = {"suite": key[0], "case": key[1], "variant": key[2], "metric": key[3],

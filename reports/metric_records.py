@@ -1,7 +1,8 @@
 """Reading metric records (<results>/metrics.jsonl, one JSON object per line, written by
 seep::append_metric_records) and judging them.
 
-read_records(paths) -> DataFrame, latest(df) -> newest record per key, verdict(row) -> str.
+read_records(paths) -> DataFrame, latest(df) -> newest record per key, verdict(row) -> str,
+sweep_cases(df) -> the stability sweeps, whose findings verdict() calls 'mapped'.
 """
 import json
 import math
@@ -87,13 +88,37 @@ def _is_number(x):
     return _number_or_null(x) and x is not None and math.isfinite(x)
 
 
-def verdict(row):
+STABILITY_CLASS = "stability_class"
+STABILITY_EXPECTATION = "stability_expectation"
+
+
+def sweep_cases(df):
+    """The (suite, case) pairs that are stability sweeps (they have `stability_class`
+    records). A sweep sets out to find where a method fails: its diverged runs and its figures
+    beyond tolerance are findings, drawn on its map, not failures. What the sweep asserts is in
+    its `stability_expectation` records, judged as any record."""
+    if df.empty:
+        return frozenset()
+    rows = df[df["metric"] == STABILITY_CLASS]
+    return frozenset(zip(rows["suite"], rows["case"]))
+
+
+def verdict(row, sweeps=frozenset()):
     """'diverged' / 'failed' for a run that did not finish ok; 'recorded' when there is no
-    tolerance to judge against; else 'pass' or 'FAIL'.
+    tolerance to judge against; else 'pass' or 'FAIL'. In a stability sweep (`sweeps`, from
+    sweep_cases) a diverged run's record or a figure beyond its tolerance is 'mapped'.
 
     The value is judged again here rather than trusting 'passed', so a record whose stored
     verdict disagrees with its own numbers cannot pass; a null value with a tolerance fails.
     """
+    v = _verdict(row)
+    if (v in ("diverged", "FAIL") and (row["suite"], row["case"]) in sweeps
+            and row["metric"] != STABILITY_EXPECTATION):
+        return "mapped"
+    return v
+
+
+def _verdict(row):
     status = row["status"]
     if status != "ok":
         return "diverged" if status == "diverged" else "failed"

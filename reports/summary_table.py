@@ -15,7 +15,7 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from metric_records import latest, read_records, verdict  # noqa: E402
+from metric_records import latest, read_records, sweep_cases, verdict  # noqa: E402
 
 COLUMNS = ["case", "variant", "metric", "value", "tolerance", "verdict", "wall_s", "message"]
 MISSING_SUITE = "(missing)"
@@ -35,6 +35,7 @@ def build_table(records, expect=()):
     MISSING row per expected case without records. Raw numbers are kept next to the
     formatted columns for the CSV."""
     df = latest(records)
+    sweeps = sweep_cases(df)
     rows = []
     for _, r in df.iterrows():
         rows.append({
@@ -42,7 +43,7 @@ def build_table(records, expect=()):
             "metric": r["metric"], "value": _g4(r["value"]),
             "tolerance": "-" if pd.isna(r["tolerance"])
             else f"{r['comparison']} {_g4(r['tolerance'])}",
-            "verdict": verdict(r),
+            "verdict": verdict(r, sweeps),
             "wall_s": "-" if pd.isna(r["wall_s"]) else f"{r['wall_s']:.2f}",
             "message": _text(r["message"]),
             "raw_value": r["value"], "comparison": r["comparison"],
@@ -67,13 +68,15 @@ def build_table(records, expect=()):
 
 def totals(table, superseded=0):
     v = table["verdict"]
-    n = {k: int((v == k).sum()) for k in ("pass", "diverged", "recorded", "MISSING")}
+    n = {k: int((v == k).sum()) for k in ("pass", "diverged", "recorded", "mapped", "MISSING")}
     # A missing expected case is a failure, so it is counted in "failed" and named apart.
     failed = f"{int(v.isin(['FAIL', 'failed', 'MISSING']).sum())} failed"
     if n["MISSING"]:
         failed += f" ({n['MISSING']} missing)"
     line = (f"{len(v) - n['MISSING']} records, {n['pass']} passed, {failed}, "
             f"{n['diverged']} diverged, {n['recorded']} recorded only")
+    if n["mapped"]:
+        line += f", {n['mapped']} mapped by stability sweeps"
     if superseded:
         line += f"; {superseded} older record(s) superseded"
     return line + (" -> FAIL" if v.isin(BAD).any() else " -> ok")

@@ -16,7 +16,7 @@ VERDICT_CLASS = {"pass": "pass", "FAIL": "fail", "failed": "fail", "diverged": "
                  "MISSING": "missing", "recorded": "recorded", "yes": "pass", "no": "warn",
                  "monotone": "pass", "oscillatory": "warn", "divergent": "fail",
                  "undetermined": "warn", "stable": "pass", "degraded": "warn",
-                 "unstable": "fail", "no result": "missing", "in band": "pass",
+                 "mapped": "recorded", "unstable": "fail", "no result": "missing", "in band": "pass",
                  "outside band": "fail"}
 
 

@@ -7,6 +7,7 @@
 // profile is linear and the corrected gradient reproduces it to round-off.
 #include "../common/case_records.hpp"
 #include "../common/convergence.hpp"
+#include "../common/free_surface.hpp"
 #include "../common/number_text.hpp"
 #include "seep/scene.hpp"
 #include "seep/simulation.hpp"
@@ -29,27 +30,12 @@ struct Figures {
   double surface_drift_rel = 0;       // |z_s(t_end) - z_s(0)| / dx
 };
 
-template <int Dim> double surface_height(const seep::ParticleStore<Dim>& p, double dx) {
-  // Mean height of the top particle row.
-  double top = -1e300;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.type[i] == seep::ParticleType::fluid) top = std::max(top, p.position[i][Dim - 1]);
-  double sum = 0;
-  int n = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.type[i] == seep::ParticleType::fluid && p.position[i][Dim - 1] > top - 0.5 * dx) {
-      sum += p.position[i][Dim - 1];
-      ++n;
-    }
-  return sum / n;
-}
-
 template <int Dim>
 Figures measure(seep::Simulation<Dim>& sim, const seep::RunSummary& run, double H) {
   const auto& s = sim.scene();
   const auto& p = sim.particles();
   const double rho_g = s.rho * std::abs(s.gravity[Dim - 1]);
-  const double zs = surface_height(p, s.dx);
+  const double zs = seep::verification::top_row_height(p, s.dx);
   double e2 = 0, e2s = 0;
   long n = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -102,11 +88,11 @@ int main(int argc, char** argv) {
       seep::RunSummary run;
       auto go = [&]<int Dim>() {
         seep::Simulation<Dim> sim(scene);
-        const double z0 = surface_height(sim.particles(), scene.dx);
+        const double z0 = seep::verification::top_row_height(sim.particles(), scene.dx);
         run = sim.run(opt);
         if (run.status == seep::RunStatus::ok) {
           f = measure(sim, run, H);
-          f.surface_drift_rel = std::abs(surface_height(sim.particles(), scene.dx) - z0) / scene.dx;
+          f.surface_drift_rel = std::abs(seep::verification::top_row_height(sim.particles(), scene.dx) - z0) / scene.dx;
         }
       };
       if (dim == 2)

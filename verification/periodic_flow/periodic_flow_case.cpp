@@ -62,12 +62,9 @@ void run_flow(const Flow& flow, const Options& o, seep::verification::CaseRecord
           [&flow](const seep::Vec<2>& x, double t) { return flow.body_force(x, t); });
     const seep::RunSummary run = sim.run();
 
-    double err = 0, norm = 0, vmax = 0, p_mean = 0, q_mean = 0;
+    double vmax = 0, p_mean = 0, q_mean = 0;
     const auto n = static_cast<double>(p.size());
     for (std::size_t i = 0; i < p.size(); ++i) {
-      const auto exact = flow.velocity(p.position[i], run.time);
-      err += (p.velocity[i] - exact).norm();
-      norm += exact.norm();
       vmax = std::max(vmax, p.velocity[i].norm());
       p_mean += p.pressure[i] / n;
       q_mean += flow.pressure(p.position[i], run.time) / n;
@@ -78,7 +75,7 @@ void run_flow(const Flow& flow, const Options& o, seep::verification::CaseRecord
       p_err += std::pow(p.pressure[i] - p_mean - q, 2);
       p_norm += q * q;
     }
-    const double l1 = err / norm;
+    const double l1 = seep::verification::velocity_l1_error(p, flow, run.time);
     const double speed_error = vmax / flow.max_speed(run.time) - 1.0;
     const double pressure_l2 = std::sqrt(p_err / p_norm);
 

@@ -63,4 +63,17 @@ struct ForcedShearCells {
   double max_speed(double t) const { return std::sqrt(2.0) * U * g(t); }
 };
 
+/// The L1 velocity error of the particles against the flow at time t,
+/// sum_i |u_i - u(x_i)| / sum_i |u(x_i)|.
+template <class Flow>
+double velocity_l1_error(const ParticleStore<2>& p, const Flow& flow, double t) {
+  double err = 0, norm = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto exact = flow.velocity(p.position[i], t);
+    err += (p.velocity[i] - exact).norm();
+    norm += exact.norm();
+  }
+  return err / norm;
+}
+
 } // namespace seep::verification

@@ -10,6 +10,7 @@
 #include "../common/case_records.hpp"
 #include "../common/convergence.hpp"
 #include "../common/number_text.hpp"
+#include "../common/riccati.hpp"
 #include "seep/porous_media.hpp"
 #include "seep/scene.hpp"
 #include "seep/simulation.hpp"
@@ -48,16 +49,9 @@ int main(int argc, char** argv) {
     const auto& pr = base.porous[0];
     const auto c = seep::porous_coefficients(pr.porosity, pr.d50, {pr.alpha_c, pr.beta_c}, base.nu,
                                              base.added_mass_coefficient);
-    const double f = base.gravity[0];
-    const double A = c.eps * c.a, B = c.eps * c.b;
-    auto exact = [&](double t) {
-      if (B == 0) return f / A * (1 - std::exp(-A * t / c.cr));
-      const double root = std::sqrt(A * A + 4 * B * f);
-      const double vp = (-A + root) / (2 * B), vm = (-A - root) / (2 * B);
-      const double e = std::exp(-B * (vp - vm) / c.cr * t);
-      return vp * (1 - e) / (1 - vp / vm * e);
-    };
-    const double v_terminal = exact(1e9);
+    const seep::verification::RiccatiStartup startup(base.gravity[0], c);
+    auto exact = [&](double t) { return startup.velocity(t); };
+    const double v_terminal = startup.terminal_velocity();
 
     std::vector<double> errors;
     for (double dt : dts) {
@@ -113,7 +107,7 @@ int main(int argc, char** argv) {
       std::printf("dt = %g: max |v - v_exact| / v_terminal = %.4g over %ld steps (terminal %.6g "
                   "m/s, k dt = %.3g)\n",
                   dt, worst, steps, v_terminal,
-                  B > 0 ? B * 2 * v_terminal / c.cr * dt : A / c.cr * dt);
+                  startup.relaxation_rate() * dt);
     }
     if (dts.size() >= 3) {
       seep::MetricRecord r;

@@ -1,0 +1,84 @@
+add_executable(stability_case stability_case.cpp)
+target_link_libraries(stability_case PRIVATE seep seep_warnings CLI11::CLI11)
+
+# Stability sweeps (verification/README.md, "Stability maps"). Each test runs one study over
+# its swept settings and passes when its --expect lines hold: the paper's settings come out as
+# measured, known-bad settings unstable. Small runs: one OpenMP thread each, two at a time.
+# The paper's settings: alpha = 0.01, cfl = 0.2, implicit drag, no shifting, no remeshing (the
+# project's default porosity profile smoothed_resistance, docs/method.md section 10).
+function(seep_stability_sweep name tier timeout)
+  add_test(NAME verification.${name} COMMAND stability_case ${ARGN} --case ${name}
+           --results ${SEEP_RESULTS_DIR})
+  set_tests_properties(verification.${name} PROPERTIES LABELS "verification;${tier}"
+                       TIMEOUT ${timeout} ENVIRONMENT OMP_NUM_THREADS=1)
+endfunction()
+
+set(tank ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.toml)
+set(dam_break ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.toml)
+
+# 1. The relaxation coefficient alpha: still tank (quick H/20 for 5 s, nightly H/25 for 20 s)
+# and dam break (quick L/16, nightly L/25). The dam break at the paper's settings diverges
+# (known, docs/surface-stability.md): expected unstable until that is fixed; with the
+# surface-band Fickian shifting it runs, and its wall pressure is noisier than the free-surface
+# condition's known error (degraded).
+set(alpha_tank ${tank} --study still_tank --sweep solver.alpha=0,0.001,0.01,0.1,1
+    --expect alpha=0.01:stable)
+seep_stability_sweep(stability_alpha_tank quick 600 ${alpha_tank}
+                     --set discretisation.dx=0.025 --set time.t_end=5)
+seep_stability_sweep(stability_alpha_tank.full nightly 1800 ${alpha_tank}
+                     --set discretisation.dx=0.02 --set time.t_end=20)
+set(alpha_dam_break ${dam_break} --study dam_break
+    --expect shifting=none,alpha=0.01:unstable --expect shifting=fickian,alpha=0.01:degraded)
+seep_stability_sweep(stability_alpha_dam_break quick 600 ${alpha_dam_break}
+                     --sweep solver.alpha=0,0.01,1 --sweep solver.shifting=none,fickian
+                     --set discretisation.dx=0.009125)
+seep_stability_sweep(stability_alpha_dam_break.full nightly 1800 ${alpha_dam_break}
+                     --sweep solver.alpha=0,0.001,0.01,0.1,1 --sweep solver.shifting=none,fickian
+                     --set discretisation.dx=0.00584)
+
+# 2. The time step: cfl for each PPE form (alpha = 0 divergence-free, 0.01 the paper's, 1 the
+# density-invariant form; docs/method.md section 5). The force limit is lifted
+# (force_number = 100) so that cfl sets dt: otherwise dt stops growing at cfl 1.4 (tank).
+set(cfl_tank ${tank} --study still_tank --set time.force_number=100
+    --set discretisation.dx=0.025 --expect alpha=0.01,cfl=0.2:stable)
+seep_stability_sweep(stability_cfl_tank quick 600 ${cfl_tank} --sweep time.cfl=0.05,0.2,0.8,3.2
+                     --sweep solver.alpha=0,0.01,1 --set time.t_end=1)
+seep_stability_sweep(stability_cfl_tank.full nightly 1800 ${cfl_tank}
+                     --sweep time.cfl=0.05,0.1,0.2,0.4,0.8,1.6,3.2,6.4
+                     --sweep solver.alpha=0,0.01,1 --set time.t_end=5)
+set(cfl_dam_break ${dam_break} --study dam_break --set solver.shifting=fickian
+    --set time.force_number=100 --expect alpha=0.01,cfl=0.2:degraded)
+seep_stability_sweep(stability_cfl_dam_break quick 600 ${cfl_dam_break}
+                     --sweep time.cfl=0.05,0.2,0.8 --sweep solver.alpha=0,0.01,1
+                     --set discretisation.dx=0.009125)
+seep_stability_sweep(stability_cfl_dam_break.full nightly 1800 ${cfl_dam_break}
+                     --sweep time.cfl=0.05,0.1,0.2,0.4,0.8,1.6 --sweep solver.alpha=0,0.01,1
+                     --set discretisation.dx=0.00584)
+
+# 3. Drag stiffness, a dt = 0.01 .. 100 (the whole sweep is small: quick only). Explicit drag
+# must fail beyond a dt = 2 Cr/eps = 6.3; implicit (the paper's) must hold everywhere.
+seep_stability_sweep(stability_drag quick 600 ${PROJECT_SOURCE_DIR}/scenes/riccati_box_2d.toml
+                     --study drag_stiffness --sweep solver.drag_treatment=explicit,implicit
+                     --sweep a_dt=0.01,0.1,1,10,100 --expect drag_treatment=implicit:stable
+                     --expect drag_treatment=explicit,a_dt=100:unstable)
+
+# 4. Porosity jump at the block's top face: profile x advection (quick H/25 to 2 s); nightly at
+# H/50 also with the paper's literal alpha term at the jump.
+set(porosity ${PROJECT_SOURCE_DIR}/scenes/porous_hydrostatic_2d.toml --study porosity_jump
+    --sweep solver.porosity_profile=sharp,smoothed,smoothed_resistance
+    --sweep solver.mound_advection=darcy,pore
+    --expect porosity_profile=smoothed_resistance,mound_advection=darcy:stable)
+seep_stability_sweep(stability_porosity_jump quick 600 ${porosity} --set discretisation.dx=0.02)
+seep_stability_sweep(stability_porosity_jump.full nightly 1800 ${porosity}
+                     --sweep solver.alpha_at_porosity_jumps=off,on --set discretisation.dx=0.01)
+
+# 5. Particle disorder: the Taylor-Green vortex to t = 5 with and without shifting, with and
+# without remeshing (quick nx = 25, nightly nx = 50). The paper's (no shifting, no remeshing)
+# loses the vortex to the strained lattice without blowing up (degraded); remeshing holds it.
+set(disorder ${PROJECT_SOURCE_DIR}/scenes/taylor_green_2d.toml --study taylor_green_disorder
+    --sweep solver.shifting=none,fickian --sweep solver.remeshing=none,lattice
+    --set time.t_end=5 --expect shifting=none,remeshing=none:degraded
+    --expect remeshing=lattice:stable)
+seep_stability_sweep(stability_taylor_green quick 600 ${disorder} --set discretisation.dx=0.04)
+seep_stability_sweep(stability_taylor_green.full nightly 1800 ${disorder}
+                     --set discretisation.dx=0.02)
