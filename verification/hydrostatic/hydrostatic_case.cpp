@@ -92,7 +92,9 @@ int main(int argc, char** argv) {
         run = sim.run(opt);
         if (run.status == seep::RunStatus::ok) {
           f = measure(sim, run, H);
-          f.surface_drift_rel = std::abs(seep::verification::top_row_height(sim.particles(), scene.dx) - z0) / scene.dx;
+          f.surface_drift_rel =
+              std::abs(seep::verification::top_row_height(sim.particles(), scene.dx) - z0) /
+              scene.dx;
         }
       };
       if (dim == 2)

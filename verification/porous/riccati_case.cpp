@@ -106,8 +106,7 @@ int main(int argc, char** argv) {
       if (status == "ok") errors.push_back(worst);
       std::printf("dt = %g: max |v - v_exact| / v_terminal = %.4g over %ld steps (terminal %.6g "
                   "m/s, k dt = %.3g)\n",
-                  dt, worst, steps, v_terminal,
-                  startup.relaxation_rate() * dt);
+                  dt, worst, steps, v_terminal, startup.relaxation_rate() * dt);
     }
     if (dts.size() >= 3) {
       seep::MetricRecord r;

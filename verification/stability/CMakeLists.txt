@@ -17,10 +17,10 @@ set(tank ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.toml)
 set(dam_break ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.toml)
 
 # 1. The relaxation coefficient alpha: still tank (quick H/20 for 5 s, nightly H/25 for 20 s)
-# and dam break (quick L/16, nightly L/25). The dam break at the paper's settings diverges
-# (known, docs/surface-stability.md): expected unstable until that is fixed; with the
-# surface-band Fickian shifting it runs, and its wall pressure is noisier than the free-surface
-# condition's known error (degraded).
+# and dam break (quick L/20, nightly L/25). The dam break at the paper's settings diverges at
+# these dx (known, docs/surface-stability.md; at L/16 it reaches t_end, degraded): expected
+# unstable until that is fixed. With the surface-band Fickian shifting it runs, and its wall
+# pressure is noisier than the free-surface condition's known error (degraded).
 set(alpha_tank ${tank} --study still_tank --sweep solver.alpha=0,0.001,0.01,0.1,1
     --expect alpha=0.01:stable)
 seep_stability_sweep(stability_alpha_tank quick 600 ${alpha_tank}
@@ -30,29 +30,28 @@ seep_stability_sweep(stability_alpha_tank.full nightly 1800 ${alpha_tank}
 set(alpha_dam_break ${dam_break} --study dam_break
     --expect shifting=none,alpha=0.01:unstable --expect shifting=fickian,alpha=0.01:degraded)
 seep_stability_sweep(stability_alpha_dam_break quick 600 ${alpha_dam_break}
-                     --sweep solver.alpha=0,0.01,1 --sweep solver.shifting=none,fickian
-                     --set discretisation.dx=0.009125)
+                     --sweep solver.alpha=0,0.01,1 --sweep solver.shifting=none,fickian)
 seep_stability_sweep(stability_alpha_dam_break.full nightly 1800 ${alpha_dam_break}
                      --sweep solver.alpha=0,0.001,0.01,0.1,1 --sweep solver.shifting=none,fickian
                      --set discretisation.dx=0.00584)
 
 # 2. The time step: cfl for each PPE form (alpha = 0 divergence-free, 0.01 the paper's, 1 the
-# density-invariant form; docs/method.md section 5). The force limit is lifted
-# (force_number = 100) so that cfl sets dt: otherwise dt stops growing at cfl 1.4 (tank).
-set(cfl_tank ${tank} --study still_tank --set time.force_number=100
-    --set discretisation.dx=0.025 --expect alpha=0.01,cfl=0.2:stable)
-seep_stability_sweep(stability_cfl_tank quick 600 ${cfl_tank} --sweep time.cfl=0.05,0.2,0.8,3.2
+# density-invariant form; docs/method.md section 14), over the range the scene validator allows,
+# cfl in (0, 1]; the force limit (0.25 sqrt(h/g)) does not bind there in either scene.
+set(cfl_tank ${tank} --study still_tank --set discretisation.dx=0.025
+    --expect alpha=0.01,cfl=0.2:stable)
+seep_stability_sweep(stability_cfl_tank quick 600 ${cfl_tank} --sweep time.cfl=0.05,0.2,1
                      --sweep solver.alpha=0,0.01,1 --set time.t_end=1)
 seep_stability_sweep(stability_cfl_tank.full nightly 1800 ${cfl_tank}
-                     --sweep time.cfl=0.05,0.1,0.2,0.4,0.8,1.6,3.2,6.4
+                     --sweep time.cfl=0.05,0.1,0.2,0.4,0.7,1
                      --sweep solver.alpha=0,0.01,1 --set time.t_end=5)
 set(cfl_dam_break ${dam_break} --study dam_break --set solver.shifting=fickian
-    --set time.force_number=100 --expect alpha=0.01,cfl=0.2:degraded)
+    --expect alpha=0.01,cfl=0.2:degraded)
 seep_stability_sweep(stability_cfl_dam_break quick 600 ${cfl_dam_break}
-                     --sweep time.cfl=0.05,0.2,0.8 --sweep solver.alpha=0,0.01,1
+                     --sweep time.cfl=0.05,0.2,1 --sweep solver.alpha=0,0.01,1
                      --set discretisation.dx=0.009125)
 seep_stability_sweep(stability_cfl_dam_break.full nightly 1800 ${cfl_dam_break}
-                     --sweep time.cfl=0.05,0.1,0.2,0.4,0.8,1.6 --sweep solver.alpha=0,0.01,1
+                     --sweep time.cfl=0.05,0.1,0.2,0.4,0.7,1 --sweep solver.alpha=0,0.01,1
                      --set discretisation.dx=0.00584)
 
 # 3. Drag stiffness, a dt = 0.01 .. 100 (the whole sweep is small: quick only). Explicit drag
@@ -62,15 +61,18 @@ seep_stability_sweep(stability_drag quick 600 ${PROJECT_SOURCE_DIR}/scenes/ricca
                      --sweep a_dt=0.01,0.1,1,10,100 --expect drag_treatment=implicit:stable
                      --expect drag_treatment=explicit,a_dt=100:unstable)
 
-# 4. Porosity jump at the block's top face: profile x advection (quick H/25 to 2 s); nightly at
-# H/50 also with the paper's literal alpha term at the jump.
+# 4. Porosity jump at the block's top face, sharp against kernel-smoothed eps, with and without
+# the paper's literal alpha term at the jump, for pore-velocity advection (two particle
+# lattices meet at the face; with Darcy-velocity advection there is one lattice and the block is
+# exact). Quick H/25 to 2 s; nightly H/50, and both advections.
 set(porosity ${PROJECT_SOURCE_DIR}/scenes/porous_hydrostatic_2d.toml --study porosity_jump
     --sweep solver.porosity_profile=sharp,smoothed,smoothed_resistance
-    --sweep solver.mound_advection=darcy,pore
-    --expect porosity_profile=smoothed_resistance,mound_advection=darcy:stable)
-seep_stability_sweep(stability_porosity_jump quick 600 ${porosity} --set discretisation.dx=0.02)
+    --sweep solver.alpha_at_porosity_jumps=off,on
+    --expect porosity_profile=smoothed_resistance,alpha_at_porosity_jumps=off:stable)
+seep_stability_sweep(stability_porosity_jump quick 600 ${porosity}
+                     --set solver.mound_advection=pore --set discretisation.dx=0.02)
 seep_stability_sweep(stability_porosity_jump.full nightly 1800 ${porosity}
-                     --sweep solver.alpha_at_porosity_jumps=off,on --set discretisation.dx=0.01)
+                     --sweep solver.mound_advection=pore,darcy --set discretisation.dx=0.01)
 
 # 5. Particle disorder: the Taylor-Green vortex to t = 5 with and without shifting, with and
 # without remeshing (quick nx = 25, nightly nx = 50). The paper's (no shifting, no remeshing)

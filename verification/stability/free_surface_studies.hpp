@@ -53,12 +53,8 @@ inline StudyRun still_tank(const std::string& path, const std::vector<std::strin
   const double z0 = top_row_height(sim.particles(), scene.dx);
   const double rho0 = interior_mean_density(sim.particles(), scene);
   const RunSummary run = sim.run();
-  StudyRun out;
-  out.run.dim = 2;
-  out.run.dx = scene.dx;
-  fill_run_fields(out.run, run);
-  const auto& probes = sim.probe_series();
-  const double noise = high_frequency_rms(probes.times, probes.pressure[0], 0.05);
+  StudyRun out = study_run(scene, run);
+  const double noise = high_frequency_rms(sim.probe_series(), 0, 0.05);
   const double density = interior_mean_density(sim.particles(), scene);
   out.figures = {
       {"max_speed_rel", run.max_speed / std::sqrt(g * H), 1e-3},
@@ -87,10 +83,7 @@ inline StudyRun dam_break(const std::string& path, const std::vector<std::string
   Simulation<2> sim(scene);
   const double rho0 = interior_mean_density(sim.particles(), scene);
   const RunSummary run = sim.run();
-  StudyRun out;
-  out.run.dim = 2;
-  out.run.dx = scene.dx;
-  fill_run_fields(out.run, run);
+  StudyRun out = study_run(scene, run);
   const auto& p = sim.particles();
   long inside_walls = 0;
   const double margin = 0.5 * scene.dx;
@@ -99,8 +92,7 @@ inline StudyRun dam_break(const std::string& path, const std::vector<std::string
       inside_walls += p.position[i][0] < scene.domain_lo[0] - margin ||
                       p.position[i][0] > scene.domain_hi[0] + margin ||
                       p.position[i][1] < scene.domain_lo[1] - margin;
-  const auto& probes = sim.probe_series();
-  const double noise = high_frequency_rms(probes.times, probes.pressure[0], 0.1 * std::sqrt(L / g));
+  const double noise = high_frequency_rms(sim.probe_series(), 0, 0.1 * std::sqrt(L / g));
   out.figures = {
       {"density_drift_rel", std::abs(interior_mean_density(p, scene) - rho0), 0.01},
       {"pressure_noise_rel", noise / (scene.rho * g * H), scene.dx / (2 * H)},

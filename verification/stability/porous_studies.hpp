@@ -73,11 +73,9 @@ inline StudyRun drag_stiffness(const std::string& path, const std::vector<std::s
     run.status = RunStatus::diverged;
     run.message = e.what();
   }
-  run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  StudyRun out;
-  out.run.dim = 2;
-  out.run.dx = scene.dx;
-  fill_run_fields(out.run, run);
+  run.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  StudyRun out = study_run(scene, run);
   out.figures = {
       {"terminal_velocity_rel_error", std::abs(v_mean - v_terminal) / v_terminal, 0.01},
       {"startup_max_rel_error", worst, std::nullopt},
@@ -103,12 +101,9 @@ inline StudyRun porosity_jump(const std::string& path, const std::vector<std::st
   const double g = std::abs(scene.gravity.at(1));
   Simulation<2> sim(scene);
   const RunSummary run = sim.run();
-  StudyRun out;
-  out.run.dim = 2;
-  out.run.dx = scene.dx;
-  fill_run_fields(out.run, run);
-  const auto& probes = sim.probe_series();
-  const double noise = high_frequency_rms(probes.times, probes.pressure.back(), 0.05);
+  StudyRun out = study_run(scene, run);
+  const double noise =
+      high_frequency_rms(sim.probe_series(), sim.probe_series().names.size() - 1, 0.05);
   out.figures = {
       {"max_speed_rel", run.max_speed / std::sqrt(g * H), 1e-3},
       {"pressure_noise_rel", noise / (scene.rho * g * H), 1e-3},

@@ -3,6 +3,8 @@
 // against the flow's own time scale, so the physical signal stays in the mean).
 #pragma once
 
+#include "seep/run_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -22,12 +24,19 @@ inline double high_frequency_rms(const std::vector<double>& t, const std::vector
   double sum2 = 0;
   std::size_t lo = first, hi = first; // window [lo, hi)
   for (std::size_t k = first; k < n; ++k) {
-    while (t[lo] < t[k] - 0.5 * window) ++lo;
-    while (hi < n && t[hi] <= t[k] + 0.5 * window) ++hi;
+    while (t[lo] < t[k] - 0.5 * window)
+      ++lo;
+    while (hi < n && t[hi] <= t[k] + 0.5 * window)
+      ++hi;
     const double mean = (prefix[hi] - prefix[lo]) / static_cast<double>(hi - lo);
     sum2 += (p[k] - mean) * (p[k] - mean);
   }
   return std::sqrt(sum2 / static_cast<double>(n - first));
+}
+
+/// The same for the pressure of one probe of a run's series.
+inline double high_frequency_rms(const ProbeSeries& s, std::size_t probe, double window) {
+  return high_frequency_rms(s.times, s.pressure.at(probe), window);
 }
 
 } // namespace seep::verification

@@ -153,7 +153,10 @@ int main(int argc, char** argv) {
         ++failed_runs;
         records.add(cls); // no class: the report shows "no result"
       } else {
+        // Status ok even for a run that diverged: the blow-up is the sweep's finding
+        // (reports/README.md); the run's own status and message are in its figures' records.
         const Classification c = classify(r);
+        cls.status = "ok";
         cls.value = static_cast<double>(c.value);
         cls.message = c.rule;
         records.add(cls);

@@ -8,8 +8,11 @@
 // The tolerances are the studies' own, each from the method's known error (see the study).
 #pragma once
 
+#include "../common/case_records.hpp"
 #include "../common/number_text.hpp"
 #include "seep/metric_records.hpp"
+#include "seep/scene.hpp"
+#include "seep/simulation.hpp"
 
 #include <cmath>
 #include <map>
@@ -35,6 +38,15 @@ struct StudyRun {
   MetricRecord run;
   std::vector<Figure> figures;
 };
+
+/// The StudyRun of a finished (or stopped) run of `scene`, its run fields filled, no figures.
+inline StudyRun study_run(const Scene& scene, const RunSummary& summary) {
+  StudyRun out;
+  out.run.dim = scene.dim;
+  out.run.dx = scene.dx;
+  fill_run_fields(out.run, summary);
+  return out;
+}
 
 enum class StabilityClass { stable = 0, degraded = 1, unstable = 2 };
 

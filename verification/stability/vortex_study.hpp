@@ -32,10 +32,7 @@ inline StudyRun taylor_green_disorder(const std::string& path, const std::vector
     p.pressure[i] = flow.pressure(p.position[i], 0.0);
   }
   const RunSummary run = sim.run();
-  StudyRun out;
-  out.run.dim = 2;
-  out.run.dx = scene.dx;
-  fill_run_fields(out.run, run);
+  StudyRun out = study_run(scene, run);
   double vmax = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     vmax = std::max(vmax, p.velocity[i].norm());
