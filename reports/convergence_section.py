@@ -10,7 +10,7 @@ import charts
 import convergence
 import metric_kinds
 from html_report import Html, Image, Section, esc
-from metric_records import verdict
+from metric_records import sweep_cases, verdict
 from series import resolution_series
 from tables import Table, g4, integer, percent, slug
 from variants import group_label, split_resolution
@@ -130,7 +130,10 @@ def section(latest_df):
     cases = list(dict.fromkeys(zip(latest_df["suite"], latest_df["case"]))) \
         if not latest_df.empty else []
     shown = False
+    sweeps = sweep_cases(latest_df)  # their figures are read on the stability maps
     for suite, case in cases:
+        if (suite, case) in sweeps:
+            continue
         mine = [s for s in series if s.suite == suite and s.case == case]
         orders = _order_records(latest_df, suite, case)
         recs = latest_df[(latest_df["suite"] == suite) & (latest_df["case"] == case)]

@@ -10,6 +10,7 @@ import pandas as pd
 
 import convergence
 import metric_kinds
+from metric_records import sweep_cases
 from variants import split_resolution
 
 
@@ -131,8 +132,11 @@ def cost_points(df):
     if df.empty:
         return out
     errors = set(metric_kinds.error_metrics(df))
+    # A stability sweep's runs differ in settings, not in resolution: their figures belong
+    # on its map, not on a cost line.
+    sweeps = sweep_cases(df)
     for _, r in df.iterrows():
-        if r["metric"] not in errors or r["status"] != "ok":
+        if r["metric"] not in errors or r["status"] != "ok" or (r["suite"], r["case"]) in sweeps:
             continue
         v, w, n = (_num(r[k]) for k in ("value", "wall_s", "n_particles"))
         if not all(math.isfinite(x) and x > 0 for x in (v, w, n)):

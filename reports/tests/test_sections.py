@@ -15,6 +15,7 @@ import gauges  # noqa: E402
 import machine  # noqa: E402
 import stability  # noqa: E402
 import synthetic  # noqa: E402
+from metric_records import sweep_cases, verdict  # noqa: E402
 from series import cost_points, resolution_series, run_rows  # noqa: E402
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -131,6 +132,20 @@ class Stability(unittest.TestCase):
         self.assertEqual((strip[0].x_key, strip[0].y_key, strip[0].y_values),
                          ("cfl", "", [""]))
         self.assertTrue(charts.stability_map(strip[0]).startswith(PNG))
+
+    def test_sweep_findings_are_mapped_and_expectations_judged(self):
+        recs = [synthetic.record("s", "alpha=1", "stability_class", 2.0),
+                synthetic.record("s", "alpha=1", "noise_rel", None, 0.01, status="diverged"),
+                synthetic.record("s", "alpha=0", "noise_rel", 0.5, 0.01),
+                synthetic.record("s", "alpha=0.5", "noise_rel", 0.005, 0.01),
+                synthetic.record("s", "alpha=1", "stability_expectation", 0.0, 1.0, ">="),
+                synthetic.record("t", "H/dx=25", "noise_rel", 0.5, 0.01)]
+        df = frame(recs)
+        sweeps = sweep_cases(df)
+        self.assertEqual(sweeps, {("verification", "s")})
+        self.assertEqual([verdict(r, sweeps) for _, r in df.iterrows()],
+                         ["recorded", "mapped", "mapped", "pass", "FAIL", "FAIL"])
+        self.assertEqual(cost_points(df), {})  # two ok points, but a sweep's: none
 
     def test_no_sweep_records_no_map(self):
         self.assertEqual(stability.stability_maps(frame(synthetic.manufactured())), [])

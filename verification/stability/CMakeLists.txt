@@ -1,7 +1,7 @@
 add_executable(stability_case stability_case.cpp)
 target_link_libraries(stability_case PRIVATE seep seep_warnings CLI11::CLI11)
 
-# Stability sweeps (verification/README.md, "Stability maps"). Each test runs one study over
+# Stability sweeps (docs/method.md, section 14). Each test runs one study over
 # its swept settings and passes when its --expect lines hold: the paper's settings come out as
 # measured, known-bad settings unstable. Small runs: one OpenMP thread each, two at a time.
 # The paper's settings: alpha = 0.01, cfl = 0.2, implicit drag, no shifting, no remeshing (the
