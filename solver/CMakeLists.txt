@@ -4,6 +4,7 @@ add_library(seep
   src/scene_schema.cpp
   src/scene_parse.cpp
   src/run_file.cpp
+  src/checkpoint.cpp
   src/metric_records.cpp
   src/ppe_solvers.cpp
   src/simulation.cpp

@@ -13,6 +13,8 @@ add_executable(seep_unit_tests
   unit/test_time_scheme.cpp
   unit/test_flume.cpp
   unit/test_shifting.cpp
+  unit/test_checkpoint.cpp
+  unit/test_scene_fuzz_regressions.cpp
 )
 target_link_libraries(seep_unit_tests PRIVATE seep seep_warnings HDF5::HDF5 GTest::gtest GTest::gtest_main)
 target_compile_definitions(seep_unit_tests PRIVATE
@@ -43,3 +45,4 @@ set_tests_properties(unit.cli PROPERTIES LABELS "unit;quick")
 add_subdirectory(porous)
 add_subdirectory(periodic_flow)
 add_subdirectory(operators)
+add_subdirectory(fuzz)

@@ -420,6 +420,11 @@ double common_cells(const Region& a, const Region& b, const std::vector<double>&
   return count;
 }
 
+std::string particle_estimate_text(const ParticleEstimate& e) {
+  return "scene needs about " + count_text(e.total()) + " particles (fluid " + count_text(e.fluid) +
+         ", walls " + count_text(e.walls) + ")";
+}
+
 // ---------------------------------------------------------------------------------------------
 // Validation and extraction
 
@@ -462,7 +467,7 @@ private:
   void check_structure() {
     for (const auto& [key, value] : root_)
       if (!find_schema_section(key.str()))
-        fail(key.str(), nullptr, "unknown key (allowed at top level: " + allowed_sections() + ")");
+        fail(key.str(), &value, "unknown key (allowed at top level: " + allowed_sections() + ")");
 
     for (const SchemaSection& section : scene_sections()) {
       const std::string name(section.name);
@@ -493,7 +498,7 @@ private:
     if (table) {
       for (const auto& [key, value] : *table)
         if (!find_schema_key(section.name, key.str()))
-          fail(prefix + "." + std::string(key.str()), nullptr,
+          fail(prefix + "." + std::string(key.str()), &value,
                "unknown key (allowed in " + section_header(section) + ": " +
                    allowed_keys(section.name) + ")");
     }
@@ -1041,47 +1046,11 @@ private:
            "or use remeshing = \"none\"");
   }
 
-  int wall_layers(const Scene& s) const {
-    // Automatic: enough layers to fill a kernel support of radius 2h.
-    return s.wall_layers > 0 ? s.wall_layers
-                             : static_cast<int>(std::ceil(2.0 * s.h_over_dx - 1e-9));
-  }
-
   void check_particle_count(const Scene& s) {
-    // A lattice estimate: the exact count is known only after filling, which is what we avoid.
-    double fluid = 0.0;
-    for (const Region& region : s.fluid) {
-      if (region.shape == Region::Shape::box) {
-        double cells = 1.0;
-        for (int d = 0; d < s.dim; ++d)
-          cells *= (region.hi[d] - region.lo[d]) / s.dx;
-        fluid += cells;
-      } else {
-        fluid += polygon_area(region.vertices) / (s.dx * s.dx);
-      }
-    }
-    // With pore-velocity advection, water inside a porous region sits at porosity times the
-    // open-water density. Porous regions do not overlap each other, so each fluid-porous
-    // overlap is taken off once. (Darcy-velocity advection: one lattice throughout.)
-    if (s.mound_advection == "pore")
-      for (const Region& region : s.fluid)
-        for (const PorousRegion& p : s.porous)
-          fluid -= (1.0 - p.porosity) * common_cells(region, p.region, s.domain_lo, s.dx);
-    fluid = std::max(fluid, 0.0); // lattice counts of polygon overlaps can exceed their area
-    const double layers = wall_layers(s);
-    double walls = 0.0;
-    for (const std::string& face : s.wall_faces) {
-      const int direction = face[0] - 'x';
-      double cells = layers;
-      for (int d = 0; d < s.dim; ++d)
-        if (d != direction) cells *= (s.domain_hi[d] - s.domain_lo[d]) / s.dx + 2.0 * layers;
-      walls += cells;
-    }
-    const double total = fluid + walls;
-    if (total > static_cast<double>(s.max_particles))
+    const ParticleEstimate estimate = estimate_particles(s);
+    if (estimate.total() > static_cast<double>(s.max_particles))
       fail("output.max_particles", &node_at("output.max_particles"),
-           "scene needs about " + count_text(total) + " particles (fluid " + count_text(fluid) +
-               ", walls " + count_text(walls) + ")");
+           particle_estimate_text(estimate));
   }
 
   void check_time_step(const Scene& s) {
@@ -1221,6 +1190,46 @@ std::string comment_safe(const std::string& text) {
 
 } // namespace
 
+// A lattice estimate: the exact count is known only after filling, which is what it avoids.
+ParticleEstimate estimate_particles(const Scene& s) {
+  ParticleEstimate e;
+  for (const Region& region : s.fluid) {
+    if (region.shape == Region::Shape::box) {
+      double cells = 1.0;
+      for (int d = 0; d < s.dim; ++d)
+        cells *= (region.hi[d] - region.lo[d]) / s.dx;
+      e.fluid += cells;
+    } else {
+      e.fluid += polygon_area(region.vertices) / (s.dx * s.dx);
+    }
+  }
+  // With pore-velocity advection, water inside a porous region sits at porosity times the
+  // open-water density. Porous regions do not overlap each other, so each fluid-porous
+  // overlap is taken off once. (Darcy-velocity advection: one lattice throughout.)
+  if (s.mound_advection == "pore")
+    for (const Region& region : s.fluid)
+      for (const PorousRegion& p : s.porous)
+        e.fluid -= (1.0 - p.porosity) * common_cells(region, p.region, s.domain_lo, s.dx);
+  e.fluid = std::max(e.fluid, 0.0); // lattice counts of polygon overlaps can exceed their area
+  // Automatic wall depth: enough layers to fill a kernel support of radius 2h.
+  const double layers = s.wall_layers > 0 ? s.wall_layers : std::ceil(2.0 * s.h_over_dx - 1e-9);
+  for (const std::string& face : s.wall_faces) {
+    const int direction = face[0] - 'x';
+    double cells = layers;
+    for (int d = 0; d < s.dim; ++d)
+      if (d != direction) cells *= (s.domain_hi[d] - s.domain_lo[d]) / s.dx + 2.0 * layers;
+    e.walls += cells;
+  }
+  return e;
+}
+
+void check_particle_limit(const Scene& scene, long limit, const std::string& limit_name) {
+  const ParticleEstimate estimate = estimate_particles(scene);
+  if (estimate.total() > static_cast<double>(limit))
+    throw SceneError(scene.source_path + ": " + limit_name + " = " + std::to_string(limit) + ": " +
+                     particle_estimate_text(estimate));
+}
+
 Scene parse_scene(const std::string& text, const std::string& source_path) {
   const toml::table root = parse_toml(text, source_path);
   const SourceTexts texts{{source_path, text}};
@@ -1234,8 +1243,12 @@ Scene load_scene(const std::string& path) {
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
-  if (overrides.empty()) return load_scene(path);
-  const std::string text = read_scene_file(path);
+  return parse_scene(read_scene_file(path), path, overrides);
+}
+
+Scene parse_scene(const std::string& text, const std::string& path,
+                  const std::vector<std::string>& overrides) {
+  if (overrides.empty()) return parse_scene(text, path);
   toml::table root = parse_toml(text, path);
   SourceTexts texts{{path, text}};
   std::set<std::string, std::less<>> overridden;

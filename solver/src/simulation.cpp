@@ -2,6 +2,7 @@
 
 #include "seep/probes.hpp"
 #include "seep/scene_builder.hpp"
+#include "seep/scene_schema.hpp"
 #include "seep/version.hpp"
 
 #include <unistd.h>
@@ -23,6 +24,8 @@ const char* to_string(RunStatus s) {
     return "diverged";
   case RunStatus::failed:
     return "failed";
+  case RunStatus::interrupted:
+    return "interrupted";
   }
   return "failed";
 }
@@ -208,6 +211,9 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
       std::filesystem::create_directories(dir);
     file = std::make_unique<RunFile>(*options.run_file, Dim);
   }
+  if (options.checkpoint_file)
+    if (const auto dir = options.checkpoint_file->parent_path(); !dir.empty())
+      std::filesystem::create_directories(dir);
 
   ProbeSeries& probes = probes_;
   probes = ProbeSeries{};
@@ -229,7 +235,6 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
     levels_.x.push_back(g.x);
     levels_.width.push_back(columns.back().hi[0] - columns.back().lo[0]);
   }
-  levels_control_->start(particles_);
   for (std::size_t k = 0; k < levels_control_->size(); ++k) {
     const LevelZone& z = levels_control_->zone(k);
     levels_.names.push_back("zone:" + z.name);
@@ -238,7 +243,7 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
   }
   levels_.level.resize(levels_.names.size());
   levels_.target.resize(levels_.names.size());
-  double next_probe = 0.0;
+  LoopState loop;
   auto sample = [&](double t) {
     probes.times.push_back(t);
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -259,7 +264,7 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
       probes.head[k].push_back(s.head);
       probes.velocity[k].insert(probes.velocity[k].end(), s.velocity.begin(), s.velocity.end());
     }
-    next_probe = t + scene_.probe_interval;
+    loop.next_probe = t + scene_.probe_interval;
   };
 
   std::vector<double> flat_x, flat_v;
@@ -281,21 +286,30 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
                           particles_.density, types});
   };
 
-  double next_marker = 0.0;
   auto sample_markers = [&](double t) {
     markers_->sample(particles_, t);
-    next_marker = t + scene_.markers.interval;
+    loop.next_marker = t + scene_.markers.interval;
+  };
+  auto save_checkpoint = [&] {
+    if (options.checkpoint_file) write_checkpoint(*options.checkpoint_file, capture(loop, sum));
   };
 
   Progress progress(options.progress, scene_.t_end);
-  double t = 0.0;
-  long step = 0;
-  snapshot(0, 0.0);
-  sample(0.0);
-  // Markers from the first interval on: at t = 0 no pressure has been solved yet, and a head
-  // of z - datum would read as a gradient of 1 everywhere.
-  next_marker = scene_.markers.interval;
-  double next_output = scene_.output_interval;
+  if (options.restart) {
+    restore(*options.restart, loop, sum);
+  } else {
+    levels_control_->start(particles_);
+    sample(0.0);
+    // Markers from the first interval on: at t = 0 no pressure has been solved yet, and a head
+    // of z - datum would read as a gradient of 1 everywhere.
+    loop.next_marker = scene_.markers.interval;
+    loop.next_output = scene_.output_interval;
+  }
+  // A restarted run file starts with the state it restarted from.
+  snapshot(loop.step, loop.t);
+  double& t = loop.t;
+  long& step = loop.step;
+  double& next_output = loop.next_output;
   // Stop within a tiny fraction of a step of t_end (no sliver step from round-off).
   const double t_stop = scene_.t_end * (1.0 - 1e-12);
   try {
@@ -338,13 +352,20 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
           sum.particles_removed += a.removed;
         }
       }
-      if (t >= next_probe || t >= t_stop) sample(t);
-      if (t >= next_marker * (1.0 - 1e-12) || t >= t_stop) sample_markers(t);
+      if (t >= loop.next_probe || t >= t_stop) sample(t);
+      if (t >= loop.next_marker * (1.0 - 1e-12) || t >= t_stop) sample_markers(t);
       if (scene_.output_interval > 0 && t >= next_output * (1.0 - 1e-12)) {
         if (t < t_stop) snapshot(step, t);
         next_output += scene_.output_interval;
       }
       progress.update(step, t);
+      if (options.stop && *options.stop) {
+        sum.status = RunStatus::interrupted;
+        sum.message = "interrupted at step " + std::to_string(step) + ", t = " + std::to_string(t);
+        save_checkpoint();
+        break;
+      }
+      if (options.checkpoint_every > 0 && step % options.checkpoint_every == 0) save_checkpoint();
     }
   } catch (const PpeError& e) {
     sum.status = RunStatus::diverged;
@@ -353,7 +374,7 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
     sum.message = s.str();
   }
   progress.update(step, t, true);
-  if (sum.status == RunStatus::ok) snapshot(step, t);
+  if (sum.status == RunStatus::ok || sum.status == RunStatus::interrupted) snapshot(step, t);
   sum.steps = step;
   sum.time = t;
   sum.timings = stepper_->timings();
@@ -368,6 +389,9 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
     meta.version = seep::version;
     meta.git_commit = seep::git_commit;
     meta.status = to_string(sum.status);
+    if (options.restart)
+      meta.restarted_from = "step " + std::to_string(options.restart->step) +
+                            ", t = " + format_number(options.restart->time);
     meta.message = sum.message;
     meta.steps = static_cast<int>(sum.steps);
     meta.t_end = t;
@@ -382,6 +406,145 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
     file->finish(probes, meta, levels_, markers_->series());
   }
   return sum;
+}
+
+template <int Dim>
+Checkpoint Simulation<Dim>::capture(const LoopState& loop, const RunSummary& sum) const {
+  Checkpoint c;
+  c.scene_text = scene_.text;
+  c.scene_path = scene_.source_path;
+  c.git_commit = seep::git_commit;
+  c.dim = Dim;
+  c.step = loop.step;
+  c.time = loop.t;
+  c.next_probe = loop.next_probe;
+  c.next_marker = loop.next_marker;
+  c.next_output = loop.next_output;
+  c.max_speed = sum.max_speed;
+  c.dt_min = sum.dt_min;
+  c.dt_max = sum.dt_max;
+  c.ppe_residual_max = sum.ppe_residual_max;
+  c.ppe_iterations = sum.ppe_iterations;
+  c.particles_added = sum.particles_added;
+  c.particles_removed = sum.particles_removed;
+  c.particles_at_start = static_cast<std::int64_t>(sum.particles);
+  c.fluid_particles_at_start = static_cast<std::int64_t>(sum.fluid_particles);
+
+  const ParticleStore<Dim>& p = particles_;
+  auto flat = [](const std::vector<Vec<Dim>>& v) {
+    std::vector<double> out(v.size() * Dim);
+    for (std::size_t i = 0; i < v.size(); ++i)
+      for (int d = 0; d < Dim; ++d)
+        out[i * Dim + d] = v[i][d];
+    return out;
+  };
+  c.position = flat(p.position);
+  c.velocity = flat(p.velocity);
+  c.pressure = p.pressure;
+  c.density = p.density;
+  c.mass = p.mass;
+  c.porosity = p.porosity;
+  for (const ParticleType type : p.type)
+    c.type.push_back(static_cast<std::int8_t>(type));
+
+  const auto carried = stepper_->carried_state();
+  c.viscous_previous = flat(carried.viscous_previous);
+  c.dt_previous = carried.dt_previous;
+  c.stepper_steps = carried.steps;
+  for (const PorousCoefficients& k : carried.coefficients)
+    c.coefficients.insert(c.coefficients.end(), {k.eps, k.cr, k.a, k.b});
+  c.zone_start_levels = levels_control_->start_levels();
+
+  c.probe_times = probes_.times;
+  c.probe_pressure = probes_.pressure;
+  c.probe_head = probes_.head;
+  c.probe_velocity = probes_.velocity;
+  c.level = levels_.level;
+  c.level_target = levels_.target;
+  c.level_fluid_particles = levels_.fluid_particles;
+  const MarkerSeries& m = markers_->series();
+  c.marker_times = m.times;
+  c.markers_eq14 = m.eq14;
+  c.markers_shepard = m.shepard;
+  return c;
+}
+
+template <int Dim>
+void Simulation<Dim>::restore(const Checkpoint& c, LoopState& loop, RunSummary& sum) {
+  auto refuse = [&](const std::string& what) {
+    throw SceneError("checkpoint of " + c.scene_path + " at step " + std::to_string(c.step) + ": " +
+                     what);
+  };
+  if (c.dim != Dim)
+    refuse("written by a " + std::to_string(c.dim) + "D run; the scene is " + std::to_string(Dim) +
+           "D");
+  const std::size_t n = c.pressure.size();
+  if (c.position.size() != n * Dim || c.velocity.size() != n * Dim || c.density.size() != n ||
+      c.mass.size() != n || c.porosity.size() != n || c.type.size() != n)
+    refuse("particle arrays of different lengths");
+  if (c.viscous_previous.size() % Dim != 0 || c.coefficients.size() % 4 != 0)
+    refuse("stepper state of a wrong length");
+  const std::size_t probes = scene_.probes.size(), columns = levels_.names.size();
+  if (c.probe_pressure.size() != probes || c.probe_head.size() != probes ||
+      c.probe_velocity.size() != probes || c.level.size() != columns ||
+      c.level_target.size() != columns)
+    refuse("series for " + std::to_string(c.probe_pressure.size()) + " probes and " +
+           std::to_string(c.level.size()) + " level columns; the scene has " +
+           std::to_string(probes) + " and " + std::to_string(columns));
+
+  auto vectors = [](const std::vector<double>& flat) {
+    std::vector<Vec<Dim>> out(flat.size() / Dim);
+    for (std::size_t i = 0; i < out.size(); ++i)
+      for (int d = 0; d < Dim; ++d)
+        out[i][d] = flat[i * Dim + d];
+    return out;
+  };
+  ParticleStore<Dim>& p = particles_;
+  p.position = vectors(c.position);
+  p.velocity = vectors(c.velocity);
+  p.pressure = c.pressure;
+  p.density = c.density;
+  p.mass = c.mass;
+  p.porosity = c.porosity;
+  p.type.clear();
+  for (const std::int8_t type : c.type) {
+    if (type < 0 || type > 2) refuse("particle type " + std::to_string(type));
+    p.type.push_back(static_cast<ParticleType>(type));
+  }
+
+  typename StabilizedIsph<Dim>::CarriedState carried;
+  carried.viscous_previous = vectors(c.viscous_previous);
+  carried.dt_previous = c.dt_previous;
+  carried.steps = static_cast<long>(c.stepper_steps);
+  for (std::size_t i = 0; i + 3 < c.coefficients.size(); i += 4)
+    carried.coefficients.push_back(
+        {c.coefficients[i], c.coefficients[i + 1], c.coefficients[i + 2], c.coefficients[i + 3]});
+  stepper_->restore(std::move(carried));
+  levels_control_->restore_start_levels(c.zone_start_levels);
+
+  probes_.times = c.probe_times;
+  probes_.pressure = c.probe_pressure;
+  probes_.head = c.probe_head;
+  probes_.velocity = c.probe_velocity;
+  levels_.level = c.level;
+  levels_.target = c.level_target;
+  levels_.fluid_particles = c.level_fluid_particles;
+  markers_->restore_samples(c.marker_times, c.markers_eq14, c.markers_shepard);
+
+  loop.t = c.time;
+  loop.step = static_cast<long>(c.step);
+  loop.next_probe = c.next_probe;
+  loop.next_marker = c.next_marker;
+  loop.next_output = c.next_output;
+  sum.max_speed = c.max_speed;
+  sum.dt_min = c.dt_min;
+  sum.dt_max = c.dt_max;
+  sum.ppe_residual_max = c.ppe_residual_max;
+  sum.ppe_iterations = static_cast<long>(c.ppe_iterations);
+  sum.particles_added = static_cast<long>(c.particles_added);
+  sum.particles_removed = static_cast<long>(c.particles_removed);
+  sum.particles = static_cast<std::size_t>(c.particles_at_start);
+  sum.fluid_particles = static_cast<std::size_t>(c.fluid_particles_at_start);
 }
 
 RunSummary run_scene(const Scene& scene, const RunOptions& options) {

@@ -3,10 +3,14 @@ naming file, key and value, and no output folder left behind by bad input.
 
 Run: /usr/bin/python3 test_cli.py SEEPSPH_BINARY SCENES_DIR
 """
+import hashlib
+import math
 import os
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import unittest
 
 SEEPSPH = None
@@ -77,6 +81,55 @@ interval = 0.02
 name = "G1"
 position = [0.5, 0.05]
 """
+
+
+POROUS = """
+[[porous]]
+lo = [0.0, 0.0]
+hi = [0.1, 0.06]
+porosity = 0.4
+d50 = 0.01
+"""
+
+# (class, scene text (None: GOOD), extra arguments, fragments of the one-line message). FILE
+# stands for the scene's path: every message starts with the file it is about.
+BAD_INPUT = [
+    ("syntax_error", GOOD.replace("dx = 0.02", "dx = = 0.02"), [],
+     ["FILE:9:6: syntax error"]),
+    ("wrong_type", GOOD.replace("dx = 0.02", 'dx = "0.02"'), [],
+     ["FILE: discretisation.dx = \"0.02\"", "must be a number"]),
+    ("unknown_key", GOOD.replace("[time]", "[time]\nt_ned = 1.0"), [],
+     ["FILE: time.t_ned = 1.0: unknown key (allowed in [time]: t_end,"]),
+    ("porosity_above_one", GOOD + POROUS.replace("porosity = 0.4", "porosity = 1.5"), [],
+     ["FILE: porous[0].porosity = 1.5: must be in (0, 1]"]),
+    ("porosity_not_positive", GOOD + POROUS.replace("porosity = 0.4", "porosity = 0"), [],
+     ["FILE: porous[0].porosity = 0: must be in (0, 1]"]),
+    ("d50_not_positive", GOOD + POROUS.replace("d50 = 0.01", "d50 = -0.01"), [],
+     ["FILE: porous[0].d50 = -0.01: must be > 0"]),
+    ("dx_not_positive", GOOD.replace("dx = 0.02", "dx = -0.02"), [],
+     ["FILE: discretisation.dx = -0.02: must be > 0"]),
+    ("dx_zero", GOOD.replace("dx = 0.02", "dx = 0"), [],
+     ["FILE: discretisation.dx = 0: must be > 0"]),
+    ("overlapping_regions", GOOD + POROUS + POROUS.replace("lo = [0.0, 0.0]", "lo = [0.05, 0.0]"),
+     [], ["FILE: porous[1]", "overlaps porous[0]"]),
+    ("empty_region", GOOD.replace("hi = [0.2, 0.1]", "hi = [0.2, 0.005]"), [],
+     ["FILE: fluid[0]", "no lattice point"]),
+    ("probe_outside_domain", GOOD.replace("position = [0.1, 0.05]", "position = [0.3, 0.05]"), [],
+     ["FILE: probes[0].position = [0.3, 0.05]: must lie inside the domain"]),
+    ("unstable_fixed_dt", GOOD.replace("t_end = 0.02", "t_end = 0.02\ndt = 0.5"), [],
+     ["FILE: time.dt = 0.5: unstable dt: above the force limit"]),
+    ("dimension", GOOD.replace("dimension = 2", "dimension = 4"), [],
+     ["FILE: scene.dimension = 4: must be 2 or 3"]),
+    ("bad_override", None, ["--set", "solver.alpha=2"],
+     ["FILE: --set solver.alpha = 2: must be in [0, 1]"]),
+    ("too_many_particles_scene", GOOD + "[output]\nmax_particles = 50\n", [],
+     ["FILE: output.max_particles = 50: scene needs about 194 particles (fluid 50, walls 144)"]),
+    ("too_many_particles_cli", None, ["--max-particles", "150"],
+     ["FILE: --max-particles = 150: scene needs about 194 particles (fluid 50, walls 144)"]),
+    ("missing_file", None, [], ["FILE: cannot read scene file (No such file or directory)"]),
+    ("missing_checkpoint", None, [],
+     ["FILE: cannot read checkpoint (No such file or directory)"]),
+]
 
 
 def run(*args):
@@ -168,33 +221,128 @@ class Cli(unittest.TestCase):
                 r = run("check", os.path.join(SCENES, name))
                 self.assertEqual(r.returncode, 0, name + ": " + r.stderr)
 
-    def test_negative_dx(self):
-        path = self.scene(GOOD.replace("dx = 0.02", "dx = -0.02"))
-        self.assert_bad_input(["run", path], path, "discretisation.dx", "-0.02")
+    def test_bad_input_table(self):
+        """One row per class of bad input: exit 2, one line naming the file, the key path, the
+        value and what is allowed, and no output folder."""
+        good = self.scene(GOOD, "good.toml")
+        missing = os.path.join(self.dir, "nope.toml")
+        for name, text, extra, fragments in BAD_INPUT:
+            with self.subTest(name):
+                path = self.scene(text, name + ".toml") if text is not None else good
+                if name in ("missing_file", "missing_checkpoint"):
+                    path = missing
+                if name == "missing_checkpoint":
+                    args = ["run", "--restart", missing]
+                else:
+                    args = ["run", path, *extra]
+                self.assert_bad_input(args, *[f.replace("FILE", path) for f in fragments])
+                if args[0] == "run" and name != "missing_checkpoint":
+                    self.assert_bad_input(["check", path, *extra],
+                                          *[f.replace("FILE", path) for f in fragments])
 
-    def test_unknown_key(self):
-        path = self.scene(GOOD.replace("[time]", "[time]\nt_ned = 1.0"))
-        self.assert_bad_input(["run", path], path, "time.t_ned", "unknown key")
+    def start(self, *args):
+        return subprocess.Popen([SEEPSPH, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True)
 
-    def test_syntax_error(self):
-        path = self.scene(GOOD.replace("dx = 0.02", "dx = = 0.02"))
-        self.assert_bad_input(["run", path], path, "syntax error")
+    def wait_for(self, condition, what, timeout=60):
+        deadline = time.monotonic() + timeout
+        while not condition():
+            self.assertLess(time.monotonic(), deadline, "timed out waiting for " + what)
+            time.sleep(0.02)
 
-    def test_missing_file(self):
-        path = os.path.join(self.dir, "nope.toml")
-        self.assert_bad_input(["run", path], path)
+    def test_sigint_writes_a_checkpoint_and_the_restart_matches_the_continuous_run(self):
+        import h5py
+        import numpy as np
+        path = self.scene(GOOD.replace("t_end = 0.02", "t_end = 20.0"))
+        a = os.path.join(self.dir, "a")
+        proc = self.start("run", path, "-o", a, "-q")
+        self.wait_for(lambda: os.path.exists(os.path.join(a, "cli_tank.h5.partial")), "the run")
+        time.sleep(0.5)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+        self.assertEqual(proc.returncode, 130, err)
+        self.assertEqual(len(err.strip().splitlines()), 1, err)
+        self.assertIn("interrupted at step", err)
+        checkpoint = os.path.join(a, "cli_tank.checkpoint.h5")
+        self.assertIn("--restart " + checkpoint, err)
+        with h5py.File(os.path.join(a, "cli_tank.h5"), "r") as f:
+            self.assertEqual(f["/metadata"].attrs["status"], "interrupted")
+        with h5py.File(checkpoint, "r") as f:
+            t_stop, step = f.attrs["time"], f.attrs["step"]
+        self.assertGreater(step, 0)
+        self.assertLess(t_stop, 20.0)
 
-    def test_bad_override(self):
-        path = self.scene(GOOD)
-        self.assert_bad_input(["run", path, "--set", "solver.alpha=2"], "solver.alpha", "2")
+        # Continue past the stop to an output time beyond it, and run the same scene there in
+        # one go: the steps up to the stop are those of the 20 s run (they land on the same
+        # output times), so both must end in the same state, bit for bit.
+        t_end = repr(round((math.floor(t_stop / 0.1) + 2) * 0.1, 12))
+        b, c = os.path.join(self.dir, "b"), os.path.join(self.dir, "c")
+        r = run("run", "--restart", checkpoint, "-o", b, "-q", "--set", "time.t_end=" + t_end)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        r = run("run", path, "-o", c, "-q", "--set", "time.t_end=" + t_end)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with h5py.File(os.path.join(b, "cli_tank.h5"), "r") as fb, \
+                h5py.File(os.path.join(c, "cli_tank.h5"), "r") as fc:
+            self.assertEqual(fb["/metadata"].attrs["restarted_from"].split(",")[0],
+                             "step %d" % step)
+            last_b = fb["/snapshots"][sorted(fb["/snapshots"])[-1]]
+            last_c = fc["/snapshots"][sorted(fc["/snapshots"])[-1]]
+            self.assertEqual(last_b.attrs["step"], last_c.attrs["step"])
+            self.assertEqual(last_b.attrs["time"], last_c.attrs["time"])
+            for field in ("position", "velocity", "pressure"):
+                self.assertTrue(np.array_equal(last_b[field][()], last_c[field][()]), field)
+            # The probe series continues the checkpointed one: the same samples throughout.
+            self.assertTrue(np.array_equal(fb["/probes/pressure"][()], fc["/probes/pressure"][()]))
 
-    def test_unstable_fixed_dt(self):
-        path = self.scene(GOOD.replace("t_end = 0.02", "t_end = 0.02\ndt = 0.5"))
-        self.assert_bad_input(["run", path], "time.dt", "0.5")
+    def test_sigkill_during_output_keeps_the_previous_complete_file(self):
+        import h5py
+        # A snapshot every step of a finer tank: the run spends its time writing.
+        path = self.scene(GOOD.replace("dx = 0.02", "dx = 0.005").replace("t_end = 0.02", "t_end = 5.0")
+                          + "[output]\ninterval = 1e-5\n")
+        out = os.path.join(self.dir, "out")
+        r = run("run", path, "-o", out, "-q", "--set", "time.t_end=0.003")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        h5, xdmf = os.path.join(out, "cli_tank.h5"), os.path.join(out, "cli_tank.xdmf")
+        partial = h5 + ".partial"
+        checkpoint = os.path.join(out, "cli_tank.checkpoint.h5")
 
-    def test_check_reports_bad_scene(self):
-        path = self.scene(GOOD.replace("dimension = 2", "dimension = 4"))
-        self.assert_bad_input(["check", path], "scene.dimension", "4")
+        def digest(p):
+            with open(p, "rb") as f:
+                return hashlib.sha256(f.read()).hexdigest()
+        before = digest(h5), digest(xdmf)
+        with h5py.File(h5, "r") as f:
+            snapshots = f["/snapshots"].attrs["count"]
+        for delay in (0.0, 0.3, 0.7):
+            with self.subTest(delay=delay):
+                proc = self.start("run", path, "-o", out, "-q", "--checkpoint-every", "2")
+                self.wait_for(lambda: os.path.exists(partial) and os.path.getsize(partial) > 200_000,
+                              "snapshots being written")
+                time.sleep(delay)
+                proc.kill()
+                proc.communicate()
+                self.assertEqual(proc.returncode, -signal.SIGKILL)
+                # The complete file of the earlier run is untouched and reads whole.
+                self.assertEqual((digest(h5), digest(xdmf)), before)
+                with h5py.File(h5, "r") as f:
+                    self.assertEqual(f["/metadata"].attrs["status"], "ok")
+                    self.assertEqual(f["/snapshots"].attrs["count"], snapshots)
+                # Nothing else looks complete: the partial file has no metadata, and the only
+                # other file is a checkpoint that a run continues from.
+                if os.path.exists(partial):
+                    try:
+                        with h5py.File(partial, "r") as f:
+                            self.assertNotIn("metadata", f)
+                    except OSError:
+                        pass  # cut off mid-write: not even readable, and named .partial
+                left = set(os.listdir(out)) - {"cli_tank.h5", "cli_tank.xdmf", "cli_tank.h5.partial",
+                                               "cli_tank.checkpoint.h5", "cli_tank.checkpoint.h5.partial"}
+                self.assertEqual(left, set())
+                if os.path.exists(checkpoint):
+                    with h5py.File(checkpoint, "r") as f:
+                        t = f.attrs["time"]
+                    r = run("run", "--restart", checkpoint, "-o", os.path.join(self.dir, "again"),
+                            "-q", "--set", "time.t_end=%r" % (float(t) + 2e-4))
+                    self.assertEqual(r.returncode, 0, r.stderr)
 
     def test_bad_arguments_are_bad_input(self):
         r = run("run")

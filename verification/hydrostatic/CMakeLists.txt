@@ -13,3 +13,22 @@ add_test(NAME verification.hydrostatic_3d
 set_tests_properties(verification.hydrostatic_2d verification.hydrostatic_3d
                      PROPERTIES LABELS "verification;quick" TIMEOUT 1500
                      PROCESSORS 2) # OpenMP cases own both cores of the CI machine
+
+# Under the sanitizers (ctest --preset asan): the 2D tank at H/25 only, same tolerances.
+add_test(NAME verification.hydrostatic_2d.sanitize
+         COMMAND hydrostatic_case ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.toml
+                 --resolutions 25 --case hydrostatic_2d_sanitize --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.hydrostatic_2d.sanitize PROPERTIES LABELS "sanitize"
+                     TIMEOUT 900 ENVIRONMENT OMP_NUM_THREADS=1)
+
+# Long run (nightly): the 2D tank at H/25 for about 1e5 steps (dt fixed at 1.5 ms to t = 150 s)
+# within the quick tier's tolerances, its memory sampled for growth. Probes every 50 ms: the
+# recorded series are the run's only intended growth.
+add_test(NAME verification.hydrostatic_2d.long_run
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/long_run_memory.py
+                 --max-growth-mb 2 -- $<TARGET_FILE:hydrostatic_case>
+                 ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.toml --resolutions 25
+                 --set time.dt=0.0015 --set time.t_end=150 --set output.probe_interval=0.05
+                 --case hydrostatic_2d_long_run --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.hydrostatic_2d.long_run PROPERTIES
+                     LABELS "verification;nightly" TIMEOUT 3600 ENVIRONMENT OMP_NUM_THREADS=1)

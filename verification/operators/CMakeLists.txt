@@ -11,7 +11,7 @@ add_test(NAME verification.operators_mms
 add_test(NAME verification.ppe_mms
          COMMAND ppe_case --resolutions 20 40 80 160 --case ppe_mms --results ${SEEP_RESULTS_DIR})
 set_tests_properties(verification.operators_mms verification.ppe_mms PROPERTIES
-                     LABELS "verification;quick" TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+                     LABELS "verification;quick;sanitize" TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
 
 # Nightly: the same cases with finer resolutions.
 add_test(NAME verification.operators_mms.fine

@@ -562,19 +562,20 @@ TEST(SceneErrors, NonFiniteNumber) {
 TEST(SceneErrors, UnknownTopLevelKey) {
   expect_error(kScene2D + "\n[solvr]\nalpha = 0.1\n",
                {"scenes/tank.toml: solvr: unknown key", "[solver]", "[[fluid]]"});
-  expect_error("verbose = true\n" + kScene2D, {"verbose: unknown key"});
+  expect_error("verbose = true\n" + kScene2D, {"verbose = true: unknown key"});
 }
 
 TEST(SceneErrors, UnknownNestedKey) {
   expect_error(kScene2D + "\n[solver]\nalpah = 0.1\n",
-               {"solver.alpah: unknown key (allowed in [solver]: alpha, beta,"});
+               {"solver.alpah = 0.1: unknown key (allowed in [solver]: alpha, beta,"});
 }
 
 TEST(SceneErrors, UnknownKeyInArrayOfTables) {
-  expect_error(kScene2D + "\n[[fluid]]\nlox = [0.6, 0.0]\nhi = [0.7, 0.1]\n",
-               {"fluid[1].lox: unknown key (allowed in [[fluid]]: shape, lo, hi, vertices)"});
+  expect_error(
+      kScene2D + "\n[[fluid]]\nlox = [0.6, 0.0]\nhi = [0.7, 0.1]\n",
+      {"fluid[1].lox = [0.6, 0.0]: unknown key (allowed in [[fluid]]: shape, lo, hi, vertices)"});
   expect_error(replaced(kScene2D, "position = [0.25, 0.1]", "position = [0.25, 0.1]\nheight = 2"),
-               {"probes[0].height: unknown key (allowed in [[probes]]: name, position)"});
+               {"probes[0].height = 2: unknown key (allowed in [[probes]]: name, position)"});
 }
 
 TEST(SceneErrors, MissingRequiredKey) {
@@ -752,9 +753,10 @@ TEST(SceneErrors, DragLaw) {
 }
 
 TEST(SceneErrors, UnknownKeyInPorous) {
-  expect_error(kScene2D + kPorousBox + "d_50 = 0.01\n",
-               {"porous[0].d_50: unknown key (allowed in [[porous]]: shape, lo, hi, vertices, "
-                "porosity, d50, drag_law, alpha_c, beta_c)"});
+  expect_error(
+      kScene2D + kPorousBox + "d_50 = 0.01\n",
+      {"porous[0].d_50 = 0.01: unknown key (allowed in [[porous]]: shape, lo, hi, vertices, "
+       "porosity, d50, drag_law, alpha_c, beta_c)"});
 }
 
 TEST(SceneErrors, OverlappingPorousRegions) {

@@ -133,6 +133,22 @@ public:
       z.start_level = column_level(p, z.box, dx_);
   }
 
+  /// The levels recorded by start(), for a checkpoint; restore_start_levels puts them back.
+  std::vector<double> start_levels() const {
+    std::vector<double> out;
+    for (const Zone& z : zones_)
+      out.push_back(z.start_level);
+    return out;
+  }
+  void restore_start_levels(const std::vector<double>& levels) {
+    if (levels.size() != zones_.size())
+      throw SceneError("checkpoint holds " + std::to_string(levels.size()) +
+                       " level-zone start levels; the scene has " + std::to_string(zones_.size()) +
+                       " [[level_zones]]");
+    for (std::size_t k = 0; k < zones_.size(); ++k)
+      zones_[k].start_level = levels[k];
+  }
+
   double level(const ParticleStore<Dim>& p, std::size_t k) const {
     return column_level(p, zones_[k].box, dx_);
   }

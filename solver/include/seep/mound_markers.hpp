@@ -77,6 +77,19 @@ public:
   bool empty() const { return positions_.empty(); }
   const MarkerSeries& series() const { return series_; }
 
+  /// Puts back the samples a checkpoint recorded (times and both interpolations' fields).
+  void restore_samples(std::vector<double> times, MarkerFields eq14, MarkerFields shepard) {
+    const std::size_t m = size(), nt = times.size();
+    for (const MarkerFields* f : {&eq14, &shepard})
+      if (f->head.size() != nt * m || f->gradient.size() != nt * m * Dim ||
+          f->permeability.size() != nt * m || f->movable.size() != nt * m || f->onset.size() != m)
+        throw SceneError("checkpoint marker samples do not fit the scene's " + std::to_string(m) +
+                         " markers at " + std::to_string(nt) + " times");
+    series_.times = std::move(times);
+    series_.eq14 = std::move(eq14);
+    series_.shepard = std::move(shepard);
+  }
+
   /// Samples every marker from the water particles at time t.
   void sample(const ParticleStore<Dim>& p, double t) {
     if (empty()) return;

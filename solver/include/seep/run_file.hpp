@@ -78,8 +78,9 @@ struct RunMetadata {
   std::string scene_path;
   std::string version;
   std::string git_commit;
-  std::string status;  // ok | diverged | failed
-  std::string message; // empty when ok
+  std::string status;         // ok | diverged | failed
+  std::string message;        // empty when ok
+  std::string restarted_from; // "step N, t = T" of the checkpoint it continued from; empty: none
   int steps = 0;
   double t_end = 0.0;
   double wall_seconds = 0.0;

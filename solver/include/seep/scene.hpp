@@ -163,6 +163,17 @@ struct Scene {
   bool has_markers() const { return markers.spacing.has_value() || !gauges.empty(); }
 };
 
+/// Lattice estimate of the particles a scene builds, known before anything is allocated.
+struct ParticleEstimate {
+  double fluid = 0.0, walls = 0.0;
+  double total() const { return fluid + walls; }
+};
+ParticleEstimate estimate_particles(const Scene& scene);
+
+/// Refuses (SceneError) a scene whose estimate exceeds a limit given outside it (e.g. the CLI's
+/// --max-particles, named by limit_name); output.max_particles is checked when parsing.
+void check_particle_limit(const Scene& scene, long limit, const std::string& limit_name);
+
 /// Parse and validate scene text. Throws SceneError naming file, key path, value and allowed range.
 Scene parse_scene(const std::string& text, const std::string& source_path = "<string>");
 
@@ -172,5 +183,9 @@ Scene load_scene(const std::string& path);
 /// Apply command-line overrides "key.path=value" (value in TOML syntax) to scene text, then
 /// parse. The returned scene's text holds the overrides, so it stays a complete record of the run.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides);
+
+/// The same for scene text already read (a checkpoint's scene), source_path naming it.
+Scene parse_scene(const std::string& text, const std::string& source_path,
+                  const std::vector<std::string>& overrides);
 
 } // namespace seep

@@ -2,6 +2,7 @@
 // with time-step control, divergence detection, probes and the HDF5 run file.
 #pragma once
 
+#include "seep/checkpoint.hpp"
 #include "seep/level_control.hpp"
 #include "seep/mound_markers.hpp"
 #include "seep/particles.hpp"
@@ -9,6 +10,7 @@
 #include "seep/scene.hpp"
 #include "seep/stabilized_isph.hpp"
 
+#include <csignal>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -17,12 +19,21 @@
 
 namespace seep {
 
-enum class RunStatus { ok, diverged, failed };
+enum class RunStatus { ok, diverged, failed, interrupted };
 const char* to_string(RunStatus s);
 
 struct RunOptions {
   std::optional<std::filesystem::path> run_file; // HDF5 run file to write (none: no output)
   bool progress = false;                         // print progress to stderr
+  // Checkpoint file (none: no checkpoints), written every checkpoint_every steps (0: only when
+  // stopped) and when *stop is raised.
+  std::optional<std::filesystem::path> checkpoint_file;
+  long checkpoint_every = 0;
+  // Continue from this checkpoint instead of t = 0; the scene must be the one it was run with.
+  const Checkpoint* restart = nullptr;
+  // Raised (by a SIGINT handler) to stop after the step in progress: the run writes its
+  // checkpoint and run file and ends with status interrupted.
+  const volatile std::sig_atomic_t* stop = nullptr;
 };
 
 struct RunSummary {
@@ -78,6 +89,15 @@ public:
   const MarkerSeries& marker_series() const { return markers_->series(); }
 
 private:
+  // Where the run loop stands between two steps.
+  struct LoopState {
+    double t = 0.0;
+    long step = 0;
+    double next_probe = 0.0, next_marker = 0.0, next_output = 0.0;
+  };
+  Checkpoint capture(const LoopState& loop, const RunSummary& sum) const;
+  void restore(const Checkpoint& c, LoopState& loop, RunSummary& sum);
+
   Scene scene_;
   double n0_ = 0.0;
   double velocity_scale_ = 0.0;

@@ -390,6 +390,25 @@ public:
     return A_;
   }
 
+  /// What one step hands to the next beside the particles, for checkpoints: the midpoint
+  /// scheme's last viscous term and dt, the remeshing count, and the porous coefficients of the
+  /// last geometry update (read by the explicit-drag dt limit before the next step).
+  struct CarriedState {
+    std::vector<Vec<Dim>> viscous_previous;
+    double dt_previous = 0.0;
+    long steps = 0;
+    std::vector<PorousCoefficients> coefficients;
+  };
+  CarriedState carried_state() const {
+    return {visc_prev_, dt_prev_, steps_, coef_};
+  }
+  void restore(CarriedState state) {
+    visc_prev_ = std::move(state.viscous_previous);
+    dt_prev_ = state.dt_previous;
+    steps_ = state.steps;
+    coef_ = std::move(state.coefficients);
+  }
+
 private:
   using clock = std::chrono::steady_clock;
   static double seconds(clock::time_point a, clock::time_point b) {
