@@ -12,6 +12,17 @@
 
 #include <dlfcn.h>
 
+#if defined(__SANITIZE_ADDRESS__)
+#define SEEP_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SEEP_ADDRESS_SANITIZER 1
+#endif
+#endif
+#ifdef SEEP_ADDRESS_SANITIZER
+#include <sanitizer/lsan_interface.h>
+#endif
+
 #include <cmath>
 #include <cstdlib>
 #include <numeric>
@@ -106,6 +117,11 @@ private:
 // AMG solver, and stop at exit.
 void start_hypre() {
   static const bool started = [] {
+#ifdef SEEP_ADDRESS_SANITIZER
+    // What MPI and hypre allocate to start is theirs to keep (Open MPI frees little of it, and
+    // in plugins it unloads, so no suppression could name it): not a leak of ours.
+    __lsan_disable();
+#endif
     int initialised = 0;
     MPI_Initialized(&initialised);
     if (!initialised) {
@@ -115,8 +131,16 @@ void start_hypre() {
         MPI_Finalized(&finalised);
         if (!finalised) MPI_Finalize();
       });
+#ifdef SEEP_ADDRESS_SANITIZER
+      // The leak check runs before MPI_Finalize (atexit is last in, first out), for the same
+      // reason: what it leaves behind is Open MPI's.
+      std::atexit([] { __lsan_do_leak_check(); });
+#endif
     }
     HYPRE_Init();
+#ifdef SEEP_ADDRESS_SANITIZER
+    __lsan_enable();
+#endif
     return true;
   }();
   (void)started;

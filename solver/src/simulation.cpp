@@ -359,7 +359,7 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
         next_output += scene_.output_interval;
       }
       progress.update(step, t);
-      if (options.stop && *options.stop) {
+      if (options.stop && *options.stop && t < t_stop) {
         sum.status = RunStatus::interrupted;
         sum.message = "interrupted at step " + std::to_string(step) + ", t = " + std::to_string(t);
         save_checkpoint();

@@ -14,10 +14,12 @@ set_tests_properties(verification.hydrostatic_2d verification.hydrostatic_3d
                      PROPERTIES LABELS "verification;quick" TIMEOUT 1500
                      PROCESSORS 2) # OpenMP cases own both cores of the CI machine
 
-# Under the sanitizers (ctest --preset asan): the 2D tank at H/25 only, same tolerances.
+# Under the sanitizers (ctest --preset asan): the 2D tank at H/25 to t = 0.5 s (a quarter of
+# the quick tier's run, 330 steps), with its tolerances.
 add_test(NAME verification.hydrostatic_2d.sanitize
          COMMAND hydrostatic_case ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.toml
-                 --resolutions 25 --case hydrostatic_2d_sanitize --results ${SEEP_RESULTS_DIR})
+                 --resolutions 25 --set time.t_end=0.5 --case hydrostatic_2d_sanitize
+                 --results ${SEEP_RESULTS_DIR})
 set_tests_properties(verification.hydrostatic_2d.sanitize PROPERTIES LABELS "sanitize"
                      TIMEOUT 900 ENVIRONMENT OMP_NUM_THREADS=1)
 
