@@ -286,7 +286,10 @@ double polygon_area(const std::vector<std::array<double, 2>>& vertices) {
   return 0.5 * std::abs(twice_area);
 }
 
-constexpr double max_rows = 1e7; // beyond this, scanning lattice rows costs more than it saves
+// Beyond this many lattice rows a polygon is not scanned (taken as non-empty, not overlapping):
+// a scene 100 times finer than any run here. At 1e7 one polygon took 1.6 s to check (44 s under
+// ASan; the fuzzer's timeout input verification/fuzz/regressions/polygon_of_9e6_rows.toml).
+constexpr double max_rows = 1e5;
 
 // Sorted, disjoint x-intervals where the line at height y lies inside a 2D region.
 using Intervals = std::vector<std::pair<double, double>>;

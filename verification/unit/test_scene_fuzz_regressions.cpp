@@ -1,9 +1,10 @@
-// Replays every input the scene fuzzer found a bug with (verification/fuzz/regressions/): each
-// must now be parsed or refused with a SceneError, nothing else.
+// Replays the kept scene inputs (verification/fuzz/regressions/, see its README): each must be
+// parsed or refused with a SceneError, nothing else, and promptly.
 #include "../fuzz/fuzz_input.hpp"
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -19,7 +20,10 @@ TEST(SceneFuzzRegressions, EveryKeptInputIsParsedOrRefused) {
     std::ostringstream text;
     text << file.rdbuf();
     SCOPED_TRACE(entry.path().filename().string());
+    const auto start = std::chrono::steady_clock::now();
     EXPECT_NO_THROW(seep::fuzz::parse_scene_input(text.str()));
+    // A hang is a bug too: the slowest input took 44 s before its fix, 2 ms after.
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
     ++inputs;
   }
   EXPECT_GT(inputs, 0) << "no inputs in " << dir;
