@@ -6,6 +6,8 @@
 #include "seep/scene.hpp"
 #include "seep/simulation.hpp"
 
+#include "flume_scene.hpp"
+
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -20,53 +22,17 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A flume that exercises every piece of state carried between steps: the midpoint scheme (the
-// last viscous term), explicit drag in a porous mound (the dt limit reads the last geometry's
-// drag coefficients), a level zone raising the level (the particle count changes; its target
-// ramps from the start level), a level gauge, mound markers and a probe.
-const std::string kFlume = R"([scene]
-name = "restart_flume"
-dimension = 2
-[domain]
-lo = [0.0, 0.0]
-hi = [1.0, 0.4]
-[discretisation]
-dx = 0.02
-[[fluid]]
-lo = [0.0, 0.0]
-hi = [0.6, 0.2]
-[[porous]]
-shape = "polygon"
-vertices = [[0.3, 0.0], [0.7, 0.0], [0.6, 0.1], [0.4, 0.1]]
-porosity = 0.45
-d50 = 0.01
-[walls]
-faces = ["x-", "x+", "y-"]
-[solver]
-time_scheme = "midpoint"
-drag_treatment = "explicit"
-[time]
-t_end = 0.06
-[output]
-interval = 0.02
-head_datum = 0.2
-[[probes]]
-name = "p"
-position = [0.3, 0.05]
-[[level_zones]]
-name = "sea"
-lo = [0.0, 0.0]
-hi = [0.2, 0.4]
-level = 0.24
-ramp_time = 0.03
-[[level_gauges]]
-name = "mid"
-x = 0.25
-[markers]
-spacing = 0.04
-specific_gravity = 2.03
-interval = 0.01
-)";
+// The shared flume, run longer with every piece of state carried between steps in play: the
+// midpoint scheme (the last viscous term), explicit drag in the mound (the dt limit reads the
+// last geometry's drag coefficients), the level zone adding water (the count changes), the level
+// gauge, the markers, and a probe.
+seep::Scene flume_scene() {
+  return seep::parse_scene(seep::test::kFlume +
+                               "[[probes]]\nname = \"p\"\nposition = [0.3, 0.05]\n",
+                           "restart_flume.toml",
+                           {"solver.time_scheme=midpoint", "solver.drag_treatment=explicit",
+                            "time.t_end=0.06", "output.interval=0.02", "markers.interval=0.01"});
+}
 
 fs::path scratch(const std::string& name) {
   const fs::path dir = fs::path(SEEP_TEST_OUTPUT_DIR) / "checkpoint" / name;
@@ -125,7 +91,7 @@ void expect_same_run(const seep::Simulation<2>& a, const seep::RunSummary& sa,
 }
 
 TEST(Checkpoint, RestartedRunMatchesTheContinuousRunBitwise) {
-  const seep::Scene scene = seep::parse_scene(kFlume, "restart_flume.toml");
+  const seep::Scene scene = flume_scene();
   seep::Simulation<2> continuous(scene);
   const seep::RunSummary sc = continuous.run();
   ASSERT_EQ(sc.status, seep::RunStatus::ok) << sc.message;
@@ -157,7 +123,7 @@ TEST(Checkpoint, RestartedRunMatchesTheContinuousRunBitwise) {
 // What SIGINT does in the CLI: the flag stops the run after the step in progress, with a
 // checkpoint from which the run continues as if never stopped.
 TEST(Checkpoint, StopFlagEndsTheRunWithACheckpointToContinueFrom) {
-  const seep::Scene scene = seep::parse_scene(kFlume, "restart_flume.toml");
+  const seep::Scene scene = flume_scene();
   seep::Simulation<2> continuous(scene);
   const seep::RunSummary sc = continuous.run();
   ASSERT_EQ(sc.status, seep::RunStatus::ok) << sc.message;
@@ -189,7 +155,7 @@ TEST(Checkpoint, FilesThatAreNoCheckpointAreBadInput) {
   std::ofstream(dir / "text.h5") << "not HDF5";
   EXPECT_THROW(seep::read_checkpoint(dir / "text.h5"), seep::SceneError);
   // A run file is HDF5 but no checkpoint.
-  seep::Simulation<2> sim(seep::parse_scene(kFlume, "restart_flume.toml"));
+  seep::Simulation<2> sim(flume_scene());
   seep::RunOptions options;
   options.run_file = dir / "run.h5";
   volatile std::sig_atomic_t stop = 1;
@@ -206,18 +172,15 @@ TEST(Checkpoint, FilesThatAreNoCheckpointAreBadInput) {
 
 TEST(Checkpoint, CheckpointOfAnotherSceneIsRefused) {
   const fs::path file = scratch("other") / "c.h5";
-  seep::Simulation<2> sim(seep::parse_scene(kFlume, "restart_flume.toml"));
+  seep::Simulation<2> sim(flume_scene());
   seep::RunOptions options;
   options.checkpoint_file = file;
   volatile std::sig_atomic_t stop = 1;
   options.stop = &stop;
   sim.run(options);
   const seep::Checkpoint checkpoint = seep::read_checkpoint(file);
-  // Without the probe the series no longer fit.
-  std::string text = kFlume;
-  text.erase(text.find("[[probes]]"), std::string("[[probes]]\nname = \"p\"\n").size());
-  text.erase(text.find("position = [0.3, 0.05]\n"), std::string("position = [0.3, 0.05]\n").size());
-  seep::Simulation<2> other(seep::parse_scene(text, "other.toml"));
+  // The flume without the probe: the checkpoint's series no longer fit.
+  seep::Simulation<2> other(seep::parse_scene(seep::test::kFlume, "other.toml"));
   seep::RunOptions from;
   from.restart = &checkpoint;
   EXPECT_THROW(other.run(from), seep::SceneError);
