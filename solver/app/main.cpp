@@ -38,25 +38,20 @@ struct RunArguments {
   bool quiet = false;
 };
 
-seep::Scene load(const std::string& scene_path, const std::vector<std::string>& overrides,
-                 std::optional<long> max_particles) {
-  seep::Scene scene = seep::load_scene(scene_path, overrides);
+// The CLI's own particle limit, beside the scene's output.max_particles.
+void check_limit(const seep::Scene& scene, std::optional<long> max_particles) {
   if (max_particles) seep::check_particle_limit(scene, *max_particles, "--max-particles");
-  return scene;
 }
 
 int run_command(const RunArguments& a) {
   if (a.scene_path.empty() == a.restart_path.empty())
     throw seep::SceneError("run: give a scene file or --restart CHECKPOINT, not both or neither");
   std::optional<seep::Checkpoint> restart;
-  seep::Scene scene;
-  if (!a.restart_path.empty()) {
-    restart = seep::read_checkpoint(a.restart_path);
-    scene = seep::parse_scene(restart->scene_text, restart->scene_path, a.overrides);
-    if (a.max_particles) seep::check_particle_limit(scene, *a.max_particles, "--max-particles");
-  } else {
-    scene = load(a.scene_path, a.overrides, a.max_particles);
-  }
+  if (!a.restart_path.empty()) restart = seep::read_checkpoint(a.restart_path);
+  const seep::Scene scene =
+      restart ? seep::parse_scene(restart->scene_text, restart->scene_path, a.overrides)
+              : seep::load_scene(a.scene_path, a.overrides);
+  check_limit(scene, a.max_particles);
   const std::filesystem::path dir = a.out_dir.empty() ? std::filesystem::path("output") / scene.name
                                                       : std::filesystem::path(a.out_dir);
   seep::RunOptions options;
@@ -99,7 +94,8 @@ int run_command(const RunArguments& a) {
 
 int check_command(const std::string& scene_path, const std::vector<std::string>& overrides,
                   std::optional<long> max_particles) {
-  const seep::Scene scene = load(scene_path, overrides, max_particles);
+  const seep::Scene scene = seep::load_scene(scene_path, overrides);
+  check_limit(scene, max_particles);
   std::printf("%s: valid %dD scene '%s'\n", scene_path.c_str(), scene.dim, scene.name.c_str());
   return exit_ok;
 }

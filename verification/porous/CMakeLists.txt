@@ -7,8 +7,7 @@ target_link_libraries(riccati_case PRIVATE seep seep_warnings CLI11::CLI11)
 add_test(NAME verification.riccati_box_2d
          COMMAND riccati_case ${PROJECT_SOURCE_DIR}/scenes/riccati_box_2d.toml
                  --dt 0.0024 0.0012 0.0006 --case riccati_box_2d --results ${SEEP_RESULTS_DIR})
-set_tests_properties(verification.riccati_box_2d PROPERTIES LABELS "verification;quick;sanitize"
-                     TIMEOUT 600)
+set_tests_properties(verification.riccati_box_2d PROPERTIES LABELS "verification;quick" TIMEOUT 600)
 add_test(NAME verification.porous_hydrostatic_2d
          COMMAND hydrostatic_case ${PROJECT_SOURCE_DIR}/scenes/porous_hydrostatic_2d.toml
                  --resolutions 25 50 100 --case porous_hydrostatic_2d
