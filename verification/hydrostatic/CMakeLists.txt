@@ -25,9 +25,10 @@ set_tests_properties(verification.hydrostatic_2d.sanitize PROPERTIES LABELS "san
 
 # Long run (nightly): the 2D tank at H/25 for about 1e5 steps (dt fixed at 1.5 ms to t = 150 s)
 # within the quick tier's tolerances, its memory sampled for growth. Probes every 50 ms: the
-# recorded series are the run's only intended growth.
+# recorded series are the run's only intended growth. It fails today: the tank blows up at its
+# surface by the x+ wall near t = 23 s (step 15 421 with adaptive dt; main's build the same).
 add_test(NAME verification.hydrostatic_2d.long_run
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/long_run_memory.py
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/verification/common/long_run_memory.py
                  --max-growth-mb 2 -- $<TARGET_FILE:hydrostatic_case>
                  ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.toml --resolutions 25
                  --set time.dt=0.0015 --set time.t_end=150 --set output.probe_interval=0.05

@@ -44,3 +44,16 @@ add_test(NAME verification.porous_hydrostatic_2d_pore
 set_tests_properties(verification.darcy_column_2d.fine verification.forchheimer_column_2d.fine
                      verification.porous_hydrostatic_2d_pore
                      PROPERTIES LABELS "verification;nightly" TIMEOUT 3600 PROCESSORS 2)
+
+# Memory over a long run (nightly): the periodic porous box for 1e5 steps (t = 60 s) through the
+# CLI, a checkpoint every 1e4 steps; no free surface, so it outlasts the still tank (which
+# diverges near t = 23 s). No snapshots: HDF5's caches grow with the objects of an open file
+# until they plateau (about 20 MB over the first 200 snapshots), which is not the run's memory.
+add_test(NAME verification.riccati_box_2d.long_run
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/verification/common/long_run_memory.py
+                 --max-growth-mb 2 -- $<TARGET_FILE:seepsph> run
+                 ${PROJECT_SOURCE_DIR}/scenes/riccati_box_2d.toml -q
+                 -o ${CMAKE_BINARY_DIR}/test_output/riccati_long_run --set time.t_end=60
+                 --set output.interval=0 --set output.probe_interval=0.1 --checkpoint-every 10000)
+set_tests_properties(verification.riccati_box_2d.long_run PROPERTIES
+                     LABELS "verification;nightly" TIMEOUT 1800 ENVIRONMENT OMP_NUM_THREADS=1)

@@ -1,4 +1,4 @@
-"""Long run with its memory watched: runs a command (the hydrostatic case for about 1e5 steps),
+"""Long run with its memory watched: runs a command (a case or seepsph for about 1e5 steps),
 samples its resident set size (VmRSS, /proc) every half second, and fails when the command fails
 (a tolerance missed) or when memory grows once warmed up: the largest RSS of the last fifth of
 the samples may exceed the largest of the second fifth by at most --max-growth-mb. (A leak of
