@@ -105,6 +105,57 @@ public:
       }
   }
 
+  /// Puts back the samples a checkpoint recorded (times and both interpolations' fields).
+  void restore_samples(std::vector<double> times, MarkerFields eq14, MarkerFields shepard) {
+    const std::size_t m = size(), nt = times.size();
+    for (const MarkerFields* f : {&eq14, &shepard})
+      if (f->head.size() != nt * m || f->gradient.size() != nt * m * Dim ||
+          f->permeability.size() != nt * m || f->movable.size() != nt * m || f->onset.size() != m)
+        throw SceneError("checkpoint marker samples do not fit the scene's " + std::to_string(m) +
+                         " markers at " + std::to_string(nt) + " times");
+    series_.times = std::move(times);
+    series_.eq14 = std::move(eq14);
+    series_.shepard = std::move(shepard);
+  }
+
+  /// The running averages flattened for a checkpoint (per interpolation: head [m], gradient
+  /// and velocity [m x dim]; empty before the first observe()), and when they were formed.
+  std::vector<double> averages() const {
+    std::vector<double> out;
+    if (!mean_) return out;
+    for (int v = 0; v < 2; ++v) {
+      out.insert(out.end(), mean_->head[v].begin(), mean_->head[v].end());
+      for (const auto* field : {&mean_->gradient[v], &mean_->velocity[v]})
+        for (const Vec<Dim>& x : *field)
+          out.insert(out.end(), x.data(), x.data() + Dim);
+    }
+    return out;
+  }
+  double averages_formed_at() const { return formed_at_; }
+
+  /// Puts back what averages() returned.
+  void restore_averages(const std::vector<double>& flat, double formed_at) {
+    const std::size_t m = size();
+    if (flat.empty()) return;
+    if (flat.size() != 2 * m * (1 + 2 * Dim))
+      throw SceneError("checkpoint marker averages do not fit the scene's " + std::to_string(m) +
+                       " markers");
+    Fields f;
+    auto at = flat.begin();
+    for (int v = 0; v < 2; ++v) {
+      f.head[v].assign(at, at + static_cast<std::ptrdiff_t>(m));
+      at += static_cast<std::ptrdiff_t>(m);
+      for (auto* field : {&f.gradient[v], &f.velocity[v]}) {
+        field->resize(m);
+        for (Vec<Dim>& x : *field)
+          for (int d = 0; d < Dim; ++d)
+            x[d] = *at++;
+      }
+    }
+    mean_ = std::move(f);
+    formed_at_ = formed_at;
+  }
+
   /// Records every marker at time t: the instant's fields from the water particles, or with
   /// averaging their running averages (the instant's before the first observe()).
   void sample(const ParticleStore<Dim>& p, double t) {
