@@ -2,6 +2,7 @@
 // agree; a solve that cannot reach its tolerance is an error; the surface pressure sets where
 // the hydraulic surface is.
 #include "seep/simulation.hpp"
+#include "small_tank_scene.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <gtest/gtest.h>
@@ -11,21 +12,9 @@
 namespace {
 
 seep::Scene small_tank(const std::string& backend) {
-  seep::Scene s;
+  seep::Scene s = seep::test::small_tank();
   s.name = "ppe_tank";
-  s.dim = 2;
-  s.domain_lo = {0.0, 0.0};
-  s.domain_hi = {0.4, 0.3};
-  s.periodic = {false, false};
-  s.dx = 0.02;
-  seep::Region water;
-  water.lo = {0.0, 0.0};
-  water.hi = {0.4, 0.2};
-  s.fluid = {water};
-  s.wall_faces = {"x-", "x+", "y-"};
-  s.gravity = {0.0, -9.81};
   s.ppe_backend = backend;
-  s.t_end = 0.01;
   return s;
 }
 

@@ -1,6 +1,7 @@
 // Fickian shifting next to the free surface: tangential only (Lind et al. 2012), so a particle
 // of the row below the surface displaced along it is moved back, and none leaves the surface.
 #include "seep/simulation.hpp"
+#include "small_tank_scene.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,24 +10,13 @@
 namespace {
 
 TEST(Shifting, NearSurfaceParticleIsShiftedAlongTheSurfaceOnly) {
-  seep::Scene s;
+  seep::Scene s = seep::test::small_tank();
   s.name = "shift_tank";
-  s.dim = 2;
-  s.domain_lo = {0.0, 0.0};
-  s.domain_hi = {0.4, 0.3};
-  s.periodic = {false, false};
-  s.dx = 0.02;
-  seep::Region water;
-  water.lo = {0.0, 0.0};
-  water.hi = {0.4, 0.2};
-  s.fluid = {water};
-  s.wall_faces = {"x-", "x+", "y-"};
   // No gravity and no density term: the pressure is nil, so the step moves particles by the
   // shift alone.
   s.gravity = {0.0, 0.0};
   s.alpha = 0.0;
   s.shifting = "fickian";
-  s.t_end = 0.01;
   seep::Simulation<2> sim(s);
   auto& p = sim.mutable_particles();
   std::size_t moved = p.size();
