@@ -724,11 +724,13 @@ private:
     s.pressure_gradient = value(solver, "solver.pressure_gradient").as_string()->get();
     s.eddy_viscosity = value(solver, "solver.eddy_viscosity").as_string()->get();
     s.smagorinsky_cs = real_of(value(solver, "solver.smagorinsky_cs"));
+    s.artificial_viscosity = real_of(value(solver, "solver.artificial_viscosity"));
     s.shifting = value(solver, "solver.shifting").as_string()->get();
     s.shifting_coefficient = real_of(value(solver, "solver.shifting_coefficient"));
     s.porosity_profile = value(solver, "solver.porosity_profile").as_string()->get();
     s.drag_treatment = value(solver, "solver.drag_treatment").as_string()->get();
     s.alpha_at_porosity_jumps = value(solver, "solver.alpha_at_porosity_jumps").as_string()->get();
+    s.alpha_near_surface = value(solver, "solver.alpha_near_surface").as_string()->get();
     s.projection_positions = value(solver, "solver.projection_positions").as_string()->get();
     s.velocity_divergence = value(solver, "solver.velocity_divergence").as_string()->get();
     s.surface_pressure = value(solver, "solver.surface_pressure").as_string()->get();

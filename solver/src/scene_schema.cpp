@@ -270,6 +270,14 @@ std::vector<SchemaKey> make_keys() {
           .defaults("0.12")
           .range(left_open(0, 1))
           .describe("Smagorinsky constant; used with eddy_viscosity = \"smagorinsky\"."),
+      key("solver.artificial_viscosity", real, "-")
+          .defaults("0")
+          .range(closed(0, 1))
+          .describe("C of an artificial viscosity nu_a = C h U added to physics.nu (h the "
+                    "smoothing length, U the time step's velocity scale), which shrinks with h. "
+                    "0: the paper's. With water's nu the step amplifies a short surface wave "
+                    "and a particle-pairing mode of still water; C = 0.02 holds them at dx = 2 "
+                    "and 1 cm (docs/method.md, section 14)."),
       key("solver.shifting", string, "-")
           .defaults("\"none\"")
           .choices({"none", "fickian"})
@@ -296,6 +304,13 @@ std::vector<SchemaKey> make_keys() {
           .describe("Whether the alpha density term acts on water whose kernel support crosses a "
                     "porosity jump (\"on\": the paper's literal form, unstable in still water; "
                     "docs/method.md, section 10)."),
+      key("solver.alpha_near_surface", string, "-")
+          .defaults("\"off\"")
+          .choices({"off", "on"})
+          .describe("Whether the alpha density term acts on water with a free-surface particle in "
+                    "its kernel support, whose summation density is low from the cut-off support "
+                    "(\"on\": the paper's literal form; a still tank grows a surface wave and "
+                    "blows up near t = 23 s at H/25; docs/method.md, section 3)."),
       key("solver.projection_positions", string, "-")
           .defaults("\"current\"")
           .choices({"current", "predicted"})

@@ -102,6 +102,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.shifting_coefficient = scene.shifting_coefficient;
   s.implicit_drag = scene.drag_treatment == "implicit";
   s.alpha_at_jumps = scene.alpha_at_porosity_jumps == "on";
+  s.alpha_near_surface = scene.alpha_near_surface == "on";
   s.project_at_predicted = scene.projection_positions == "predicted";
   s.corrected_divergence = scene.velocity_divergence == "corrected";
   s.surface_half_spacing = scene.surface_pressure == "half_spacing";
@@ -124,6 +125,16 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
     velocity_scale_ = std::sqrt(2.0 * s.gravity.norm() * height);
     if (!(velocity_scale_ > 0)) velocity_scale_ = 1.0; // no gravity: a unit scale
   }
+  // The artificial part scales with h, so the scheme tends to physics.nu as dx shrinks.
+  s.nu = scene.nu + scene.artificial_viscosity * h * velocity_scale_;
+  viscosity_ = s.nu;
+  if (scene.dt && scene.artificial_viscosity > 0 &&
+      *scene.dt > scene.viscous_number * h * h / viscosity_)
+    throw SceneError(scene.source_path + ": time.dt = " + std::to_string(*scene.dt) +
+                     ": unstable dt: above the viscous limit viscous_number * h^2 / nu = " +
+                     std::to_string(scene.viscous_number * h * h / viscosity_) +
+                     " s with the artificial viscosity (nu = " + std::to_string(viscosity_) +
+                     " m2/s)");
 
   stepper_ = std::make_unique<StabilizedIsph<Dim>>(
       s, kernel, periodic_box<Dim>(scene),
@@ -168,7 +179,7 @@ template <int Dim> double Simulation<Dim>::stable_dt() const {
   double dt = scene_.cfl * h / std::max(umax, velocity_scale_);
   // Explicit drag is stable for dt (eps/Cr)(a + 2 b |v|) < 2: keep to half of that.
   if (scene_.drag_treatment == "explicit" && drag_rate > 0) dt = std::min(dt, 1.0 / drag_rate);
-  if (scene_.nu > 0) dt = std::min(dt, scene_.viscous_number * h * h / scene_.nu);
+  if (viscosity_ > 0) dt = std::min(dt, scene_.viscous_number * h * h / viscosity_);
   const double g = to_vec<Dim>(scene_.gravity).norm();
   if (g > 0) dt = std::min(dt, scene_.force_number * std::sqrt(h / g));
   return dt;

@@ -84,3 +84,20 @@ set(disorder ${PROJECT_SOURCE_DIR}/scenes/taylor_green_2d.toml --study taylor_gr
 seep_stability_sweep(stability_taylor_green quick 600 ${disorder} --set discretisation.dx=0.04)
 seep_stability_sweep(stability_taylor_green.full nightly 1800 ${disorder}
                      --set discretisation.dx=0.02)
+
+# 6. Linear stability of still water: the one-step map's spectrum about a settled still strip
+# (periodic, dx = 2 cm; spectrum_study.hpp). With water's viscosity the paper's step amplifies a
+# particle-pairing mode (growth per step, the same at dx = 2 and 1 cm) and a short surface wave
+# from round-off: the still tank's long-run blow-up (docs/method.md, section 14). An artificial
+# viscosity C h U with C = 0.01 holds every mode at dx = 2 cm, C = 0.005 does not.
+set(spectrum ${PROJECT_SOURCE_DIR}/scenes/still_strip_2d.toml --study surface_spectrum
+    --expect artificial_viscosity=0,alpha=0.01:degraded --expect artificial_viscosity=0.02:stable)
+seep_stability_sweep(stability_surface_spectrum quick 600 ${spectrum}
+                     --sweep solver.artificial_viscosity=0,0.005,0.02 --sweep solver.alpha=0,0.01)
+seep_stability_sweep(stability_surface_spectrum.full nightly 1800 ${spectrum}
+                     --sweep solver.artificial_viscosity=0,0.005,0.01,0.02
+                     --sweep solver.alpha=0,0.01,1 --sweep time.dt=0.0006,0.0015,0.003)
+# dx = 1 cm (3 min a run, the eigenvalues of a 3200 x 3200 matrix): the same modes, the same C.
+seep_stability_sweep(stability_surface_spectrum.fine nightly 1800 ${spectrum}
+                     --sweep solver.artificial_viscosity=0,0.02 --sweep solver.alpha=0.01
+                     --set discretisation.dx=0.01 --set time.dt=0.00075)

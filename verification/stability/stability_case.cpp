@@ -9,6 +9,7 @@
 #include "free_surface_studies.hpp"
 #include "porous_studies.hpp"
 #include "seep/scene.hpp"
+#include "spectrum_study.hpp"
 #include "stability_rule.hpp"
 #include "vortex_study.hpp"
 
@@ -35,6 +36,7 @@ const std::map<std::string, Study> studies{
     {"drag_stiffness", drag_stiffness},
     {"porosity_jump", porosity_jump},
     {"taylor_green_disorder", taylor_green_disorder},
+    {"surface_spectrum", surface_spectrum},
 };
 
 /// One swept key: a scene key path (with a dot, applied as --set) or a study parameter.

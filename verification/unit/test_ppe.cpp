@@ -1,12 +1,13 @@
 // The PPE of a still-water tank: symmetric matrix, positive definite, and the three backends
 // agree; a solve that cannot reach its tolerance is an error; the surface pressure sets where
-// the hydraulic surface is.
+// the hydraulic surface is; the density term is masked next to the surface.
 #include "seep/simulation.hpp"
 #include "small_tank_scene.hpp"
 
 #include <Eigen/SparseCholesky>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace {
@@ -73,6 +74,31 @@ TEST(Ppe, SurfacePressureSetsTheHydraulicSurface) {
   EXPECT_GT(hydrostatic_error("zero", 0.20), 0.02);
   EXPECT_LT(hydrostatic_error("half_spacing", 0.20), 5e-3);
   EXPECT_GT(hydrostatic_error("half_spacing", 0.19), 0.02);
+}
+
+// Largest water speed after `steps` steps of the still tank.
+double still_tank_speed(const std::string& alpha_near_surface, int steps) {
+  auto scene = small_tank("cholmod");
+  scene.alpha_near_surface = alpha_near_surface;
+  seep::Simulation<2> sim(scene);
+  const double dt = sim.stable_dt();
+  for (int n = 0; n < steps; ++n)
+    sim.advance(dt);
+  const auto& p = sim.particles();
+  double top = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == seep::ParticleType::fluid) top = std::max(top, p.velocity[i].norm());
+  return top;
+}
+
+TEST(Ppe, DensityTermIsMaskedNextToTheSurface) {
+  // Next to the surface the cut-off support makes n_i < n_0 in water at rest. With the density
+  // term there, the PPE pulls that band up every step; masked, the still tank stays at the
+  // round-off level of the lattice. The bound is 1e-4 of sqrt(g H) = 1.4 m/s.
+  const double masked = still_tank_speed("off", 100);
+  const double literal = still_tank_speed("on", 100);
+  EXPECT_LT(masked, 1.4e-4);
+  EXPECT_GT(literal, 10.0 * masked) << "the literal form no longer stirs the band";
 }
 
 TEST(Ppe, MissedToleranceIsAnError) {

@@ -261,11 +261,13 @@ void expect_same_scene(const seep::Scene& a, const seep::Scene& b) {
   EXPECT_EQ(a.pressure_gradient, b.pressure_gradient);
   EXPECT_EQ(a.eddy_viscosity, b.eddy_viscosity);
   EXPECT_EQ(a.smagorinsky_cs, b.smagorinsky_cs);
+  EXPECT_EQ(a.artificial_viscosity, b.artificial_viscosity);
   EXPECT_EQ(a.shifting, b.shifting);
   EXPECT_EQ(a.shifting_coefficient, b.shifting_coefficient);
   EXPECT_EQ(a.porosity_profile, b.porosity_profile);
   EXPECT_EQ(a.drag_treatment, b.drag_treatment);
   EXPECT_EQ(a.alpha_at_porosity_jumps, b.alpha_at_porosity_jumps);
+  EXPECT_EQ(a.alpha_near_surface, b.alpha_near_surface);
   EXPECT_EQ(a.projection_positions, b.projection_positions);
   EXPECT_EQ(a.mound_advection, b.mound_advection);
   EXPECT_EQ(a.time_scheme, b.time_scheme);
@@ -335,11 +337,13 @@ TEST(SceneParse, Valid2DSceneGetsValuesAndDefaults) {
   EXPECT_EQ(s.pressure_gradient, d.pressure_gradient);
   EXPECT_EQ(s.eddy_viscosity, d.eddy_viscosity);
   EXPECT_EQ(s.smagorinsky_cs, d.smagorinsky_cs);
+  EXPECT_EQ(s.artificial_viscosity, d.artificial_viscosity);
   EXPECT_EQ(s.shifting, d.shifting);
   EXPECT_EQ(s.shifting_coefficient, d.shifting_coefficient);
   EXPECT_EQ(s.porosity_profile, d.porosity_profile);
   EXPECT_EQ(s.drag_treatment, d.drag_treatment);
   EXPECT_EQ(s.alpha_at_porosity_jumps, d.alpha_at_porosity_jumps);
+  EXPECT_EQ(s.alpha_near_surface, d.alpha_near_surface);
   EXPECT_EQ(s.projection_positions, d.projection_positions);
   EXPECT_EQ(s.mound_advection, d.mound_advection);
   EXPECT_EQ(s.time_scheme, d.time_scheme);

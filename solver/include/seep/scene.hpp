@@ -120,11 +120,13 @@ struct Scene {
   std::string pressure_gradient = "corrected"; // corrected | symmetric
   std::string eddy_viscosity = "none";         // none | smagorinsky
   double smagorinsky_cs = 0.12;
+  double artificial_viscosity = 0.0; // C of nu_a = C h U (U: the velocity scale); 0 the paper's
   std::string shifting = "none";     // none | fickian (Lind et al. 2012)
   double shifting_coefficient = 0.5; // D = coefficient * h^2 (dimensionless prefactor)
   std::string porosity_profile = "smoothed_resistance"; // sharp | smoothed | smoothed_resistance
   std::string drag_treatment = "implicit";              // implicit | explicit
   std::string alpha_at_porosity_jumps = "off";          // off | on (the paper's literal form)
+  std::string alpha_near_surface = "off";               // off | on (the paper's literal form)
   std::string projection_positions = "current";         // current | predicted (x + dt v*)
   std::string velocity_divergence = "plain";            // plain | corrected (PPE source)
   std::string surface_pressure = "zero";                // zero | half_spacing (rho g.n dx/2)

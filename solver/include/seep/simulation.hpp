@@ -79,6 +79,8 @@ public:
   double stable_dt() const;
   /// Speed scale for the CFL limit and blow-up detection: the scene's or sqrt(2|g|H).
   double velocity_scale() const { return velocity_scale_; }
+  /// Kinematic viscosity of the step: physics.nu plus the artificial C h U.
+  double viscosity() const { return viscosity_; }
   /// Empty while the state is sound; else why not (non-finite values, or a speed beyond
   /// 10 x velocity_scale()), naming the particle, the step and the time. run() stops on it.
   std::string check_state(long step, double t) const;
@@ -101,6 +103,7 @@ private:
   Scene scene_;
   double n0_ = 0.0;
   double velocity_scale_ = 0.0;
+  double viscosity_ = 0.0;
   ParticleStore<Dim> particles_;
   std::unique_ptr<StabilizedIsph<Dim>> stepper_;
   std::function<Vec<Dim>(const Vec<Dim>&, double)> body_force_;

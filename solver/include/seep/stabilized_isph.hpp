@@ -37,6 +37,7 @@ template <int Dim> struct IsphSettings {
   double shifting_coefficient = 0.5; // D = coefficient * h^2
   bool implicit_drag = true;         // drag at the new velocity (stable for any a dt)
   bool alpha_at_jumps = false;       // density term also where the support crosses an eps jump
+  bool alpha_near_surface = false;   // density term also on water with a free-surface neighbor
   bool project_at_predicted = false; // PPE and corrector at x* = x + dt v*/eps, not at x
   bool corrected_divergence = false; // PPE source div v* with the kernel-gradient correction
   double laplacian_scale = 1.0;      // on the Morris weights: 1 / m2 removes the lattice floor
@@ -523,7 +524,15 @@ private:
         if (s_.corrected_divergence) div = (correction_[i] * grad).trace();
         // At a porosity jump the alpha term fed a growing flow in still water (docs/method.md,
         // section 10): there only the divergence condition holds the water.
-        const double alpha = at_jump_[i] && !s_.alpha_at_jumps ? 0.0 : s_.alpha;
+        // Next to the free surface the support is cut off, so n_i < n_0 there without any
+        // expansion: the alpha term pulled that band up every step and stirred still water
+        // (docs/method.md, section 3). There, too, only the divergence condition holds.
+        bool near_surface = false;
+        if (!s_.alpha_near_surface)
+          for (std::int64_t k = list_.begin(i); k < list_.end(i) && !near_surface; ++k)
+            near_surface = surface_[list_.index[k]] != 0;
+        const bool masked = (at_jump_[i] && !s_.alpha_at_jumps) || near_surface;
+        const double alpha = masked ? 0.0 : s_.alpha;
         rhs = -(s_.rho0 / dt * div + alpha * (target_[i] * s_.rho0 - p.density[i]) / (dt * dt));
       }
       row.emplace_back(u, u, diag);
