@@ -1074,12 +1074,35 @@ private:
              "unstable dt: above the force limit force_number * sqrt(h / |g|) = " +
                  short_number(limit) + " s");
     }
-    if (s.nu > 0) {
-      const double limit = s.viscous_number * h * h / s.nu;
+    // With the artificial viscosity C h U, U as the run takes it: time.velocity_scale, or
+    // sqrt(2 |g| H) with H the height of the fluid regions (the run measures its particles').
+    double nu = s.nu;
+    if (s.artificial_viscosity > 0) {
+      double lo = 1e300, hi = -1e300;
+      for (const Region& r : s.fluid) {
+        if (r.shape == Region::Shape::box) {
+          lo = std::min(lo, r.lo.back());
+          hi = std::max(hi, r.hi.back());
+        } else {
+          for (const auto& v : r.vertices) {
+            lo = std::min(lo, v[1]);
+            hi = std::max(hi, v[1]);
+          }
+        }
+      }
+      double U = s.velocity_scale ? *s.velocity_scale : std::sqrt(2.0 * g * (hi - lo));
+      if (!(U > 0)) U = 1.0;
+      nu += s.artificial_viscosity * h * U;
+    }
+    if (nu > 0) {
+      const double limit = s.viscous_number * h * h / nu;
       if (*s.dt > limit)
         fail("time.dt", &node_at("time.dt"),
              "unstable dt: above the viscous limit viscous_number * h^2 / nu = " +
-                 short_number(limit) + " s");
+                 short_number(limit) + " s" +
+                 (s.artificial_viscosity > 0
+                      ? " (nu with the artificial viscosity: " + short_number(nu) + " m2/s)"
+                      : ""));
     }
   }
 

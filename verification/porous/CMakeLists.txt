@@ -46,8 +46,8 @@ set_tests_properties(verification.darcy_column_2d.fine verification.forchheimer_
                      PROPERTIES LABELS "verification;nightly" TIMEOUT 3600 PROCESSORS 2)
 
 # Memory over a long run (nightly): the periodic porous box for 1e5 steps (t = 60 s) through the
-# CLI, a checkpoint every 1e4 steps; no free surface, so it outlasts the still tank (which
-# diverges near t = 23 s). No snapshots: HDF5's caches grow with the objects of an open file
+# CLI, a checkpoint every 1e4 steps; no free surface, so it needs no artificial viscosity (the
+# still tank does: docs/method.md, section 14). No snapshots: HDF5's caches grow with the objects of an open file
 # until they plateau (about 20 MB over the first 200 snapshots), which is not the run's memory.
 add_test(NAME verification.riccati_box_2d.long_run
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/verification/common/long_run_memory.py

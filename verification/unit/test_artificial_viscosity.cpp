@@ -1,11 +1,12 @@
 // The artificial viscosity nu_a = C h U: added to physics.nu in the step and in its viscous
-// time-step limit, and a fixed dt beyond that limit is refused before the run.
+// time-step limit, and a fixed dt beyond that limit is refused by the scene check and the run.
 #include "seep/simulation.hpp"
 #include "small_tank_scene.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 namespace {
 
@@ -38,6 +39,21 @@ TEST(ArtificialViscosity, FixedDtAboveItsViscousLimitIsRefused) {
   }
   scene.dt = 0.001;
   EXPECT_NO_THROW(seep::Simulation<2>{scene});
+}
+
+TEST(ArtificialViscosity, SceneCheckRefusesTheSameDt) {
+  // The hydrostatic scene (water 0.5 m deep, dx = 1 cm): nu_a = C h sqrt(2 g H) = 0.0376 m2/s
+  // at C = 1, limit 0.125 h^2 / nu_a = 0.48 ms.
+  const std::string path = std::string(SEEP_SOURCE_DIR) + "/scenes/hydrostatic_2d.toml";
+  try {
+    seep::load_scene(path, {"solver.artificial_viscosity=1", "time.dt=0.002"});
+    FAIL() << "scene check accepted a dt above the viscous limit";
+  } catch (const seep::SceneError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("time.dt"), std::string::npos) << what;
+    EXPECT_NE(what.find("artificial viscosity"), std::string::npos) << what;
+  }
+  EXPECT_NO_THROW(seep::load_scene(path, {"solver.artificial_viscosity=1", "time.dt=0.0004"}));
 }
 
 } // namespace
