@@ -164,6 +164,17 @@ public:
       volume_[i] = fluid ? p.mass[i] / p.density[i] : 1.0 / s_.n0;
       surface_[i] = fluid && (n_[i] / (target_[i] * s_.n0) < s_.beta);
     }
+    // grad C_i = sum_j V_j grad W_ij (walls counted as filled) on water: the surface normal of
+    // the half-spacing surface pressure and the shifting's direction, both at this geometry.
+    grad_c_.clear();
+    if (s_.surface_half_spacing || s_.shifting) {
+      grad_c_.assign(n, Vec<Dim>::Zero());
+#pragma omp parallel for schedule(static)
+      for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
+        if (p.type[i] == ParticleType::fluid)
+          for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
+            grad_c_[i] += volume_[list_.index[k]] * pairs_.grad_w[k];
+    }
     timings_.neighbors += seconds(t0, t1);
     timings_.kernel_pairs += seconds(t1, clock::now());
   }
@@ -596,9 +607,7 @@ private:
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (!surface_[i] || n_[i] < 0.6 * target_[i] * s_.n0) continue;
-      Vec<Dim> grad_c = Vec<Dim>::Zero();
-      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
-        grad_c += volume_[list_.index[k]] * pairs_.grad_w[k];
+      const Vec<Dim>& grad_c = grad_c_[i];
       if (grad_c.norm() == 0.0) continue;
       const double spacing = s_.dx * std::pow(lattice_[i], -1.0 / Dim);
       const double g_in = s_.gravity.dot(grad_c.normalized()); // -g.n
@@ -623,14 +632,10 @@ private:
     const double D = s_.shifting_coefficient * kernel_.h() * kernel_.h();
     const double cap = 0.2 * s_.dx;
     const std::size_t n = p.size();
-    std::vector<Vec<Dim>> grad_c(n, Vec<Dim>::Zero()), normal(n, Vec<Dim>::Zero());
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      if (p.type[i] != ParticleType::fluid) continue;
-      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
-        grad_c[i] += volume_[list_.index[k]] * pairs_.grad_w[k];
+    const std::vector<Vec<Dim>>& grad_c = grad_c_;
+    std::vector<Vec<Dim>> normal(n, Vec<Dim>::Zero());
+    for (std::size_t i = 0; i < n; ++i)
       if (surface_[i] && grad_c[i].norm() > 0) normal[i] = -grad_c[i].normalized();
-    }
     std::vector<Vec<Dim>> dr(n, Vec<Dim>::Zero());
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
@@ -680,7 +685,7 @@ private:
   std::vector<double> n_, volume_, k_, eps_w_, target_, lattice_, h_, move_eps_;
   std::vector<PorousCoefficients> coef_;
   std::vector<std::uint8_t> surface_, at_jump_;
-  std::vector<Vec<Dim>> vstar_, vdyn_;
+  std::vector<Vec<Dim>> vstar_, vdyn_, grad_c_;
   std::vector<double> hydro_, increment_, surface_pressure_;
   std::vector<Vec<Dim>> velocity_old_, force_, grad_p_old_, visc_now_, visc_prev_;
   double dt_prev_ = 0.0;
