@@ -32,14 +32,18 @@ struct Figures {
   double surface_drift_rel = 0;       // |z_s(t_end) - z_s(0)| / dx
 };
 
+// Height of the hydraulic surface (P = 0) above the top particle row: 0 with P = 0 on that row,
+// dx/2 with the half-spacing surface pressure. The nominal surface H is dx/2 above the row.
+double hydraulic_surface_lift(const seep::Scene& s) {
+  return s.surface_pressure == "half_spacing" ? 0.5 * s.dx : 0.0;
+}
+
 template <int Dim>
 Figures measure(seep::Simulation<Dim>& sim, const seep::RunSummary& run, double H) {
   const auto& s = sim.scene();
   const auto& p = sim.particles();
   const double rho_g = s.rho * std::abs(s.gravity[Dim - 1]);
-  // The hydraulic surface, where P = 0: the top row, or half a spacing above it.
-  const double zs = seep::verification::top_row_height(p, s.dx) +
-                    (s.surface_pressure == "half_spacing" ? 0.5 * s.dx : 0.0);
+  const double zs = seep::verification::top_row_height(p, s.dx) + hydraulic_surface_lift(s);
   double e2 = 0, e2s = 0;
   long n = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -119,7 +123,7 @@ int main(int argc, char** argv) {
       // plus 0.25% for the discretisation (so the bound of 1% at H/100 is met with
       // room: 0.75%); the profile against the hydraulic surface is linear, reproduced exactly
       // by the corrected gradient: 0.1% allows for the free-surface rows.
-      const double offset = scene.surface_pressure == "half_spacing" ? 0.0 : scene.dx / (2 * H);
+      const double offset = (0.5 * scene.dx - hydraulic_surface_lift(scene)) / H;
       records.add_metric(r, "pressure_L2_rel", f.pressure_l2_rel, offset + 0.0025);
       records.add_metric(r, "pressure_L2_rel_surface", f.pressure_l2_rel_surface, 1e-3);
       records.add_metric(r, "max_speed_rel", f.max_speed_rel, 1e-3);
