@@ -2,6 +2,7 @@
 // equation reduces to Cr dv/dt = f - A v - B v|v| (A = eps a, B = eps b), a Riccati equation.
 #pragma once
 
+#include "seep/particles.hpp"
 #include "seep/porous_media.hpp"
 
 #include <cmath>
@@ -25,5 +26,14 @@ struct RiccatiStartup {
   /// Rate of the linearised approach to the terminal velocity, (A + 2 B v_terminal)/Cr.
   double relaxation_rate() const { return (A + 2 * B * terminal_velocity()) / cr; }
 };
+
+/// The box's uniform flow: the mean x-velocity of its water particles.
+inline double mean_water_velocity(const ParticleStore<2>& p) {
+  double sum = 0;
+  long n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == ParticleType::fluid) sum += p.velocity[i][0], ++n;
+  return sum / n;
+}
 
 } // namespace seep::verification

@@ -68,12 +68,9 @@ int main(int argc, char** argv) {
           sim.advance(dt);
           t += dt;
           ++steps;
-          const auto& p = sim.particles();
-          double sum = 0;
-          long n = 0;
-          for (std::size_t i = 0; i < p.size(); ++i)
-            if (p.type[i] == seep::ParticleType::fluid) sum += p.velocity[i][0], ++n;
-          const double err = std::abs(sum / n - exact(t)) / v_terminal;
+          const double err =
+              std::abs(seep::verification::mean_water_velocity(sim.particles()) - exact(t)) /
+              v_terminal;
           if (!std::isfinite(err)) {
             status = "diverged";
             message = "non-finite velocity at t = " + number_text(t);

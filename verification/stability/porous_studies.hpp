@@ -61,12 +61,7 @@ inline StudyRun drag_stiffness(const std::string& path, const std::vector<std::s
         run.message = bad;
         break;
       }
-      const auto& p = sim.particles();
-      double sum = 0;
-      long n = 0;
-      for (std::size_t i = 0; i < p.size(); ++i)
-        if (p.type[i] == ParticleType::fluid) sum += p.velocity[i][0], ++n;
-      v_mean = sum / n;
+      v_mean = mean_water_velocity(sim.particles());
       worst = std::max(worst, std::abs(v_mean - exact.velocity(run.time)) / v_terminal);
     }
   } catch (const PpeError& e) {
