@@ -778,7 +778,8 @@ private:
                                  reals_of(value(zone, "level_zones[].hi")),
                                  real_of(value(zone, "level_zones[].level")),
                                  real_of(value(zone, "level_zones[].ramp_time")),
-                                 real_of(value(zone, "level_zones[].damping_time"))});
+                                 real_of(value(zone, "level_zones[].damping_time")),
+                                 value(zone, "level_zones[].measure").as_string()->get()});
       }
     }
     if (const toml::node* gauges = root_.get("level_gauges")) {
@@ -786,7 +787,8 @@ private:
         const toml::table* gauge = entry.as_table();
         s.level_gauges.push_back({value(gauge, "level_gauges[].name").as_string()->get(),
                                   real_of(value(gauge, "level_gauges[].x")),
-                                  real_of(value(gauge, "level_gauges[].width"))});
+                                  real_of(value(gauge, "level_gauges[].width")),
+                                  value(gauge, "level_gauges[].measure").as_string()->get()});
       }
     }
     const toml::table* markers = section("markers");

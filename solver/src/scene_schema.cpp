@@ -30,6 +30,14 @@ constexpr SchemaRange left_open(double lo, double hi) {
 }
 
 constexpr std::string_view name_pattern = "[A-Za-z0-9_-]+";
+// Level zones and level gauges read a level the same two ways (LevelMeter).
+constexpr std::string_view level_measure =
+    "How the level is read: \"volume\", the water volume seen through the window over its "
+    "area (N dx^dim / area: what the level would be at rho_0); \"surface\", the "
+    "window-weighted mean over the lattice columns of the highest water particle within dx/2 of "
+    "the column's axis, plus dx/2 (the water's edge, where the pressure beneath it puts the "
+    "hydraulic surface). They differ by how much the solver has compressed the column (open "
+    "water only: the half spacing is dx).";
 
 std::vector<SchemaSection> make_sections() {
   return {
@@ -61,12 +69,14 @@ std::vector<SchemaSection> make_sections() {
       {"probes", true, 0, "Points that record pressure, velocity and piezometric head over time."},
       {"level_zones", true, 0,
        "Water-level control (inflow and outflow zones): after each step, the zone's level (its "
-       "water volume, N dx^dim, over its horizontal area; the count falls off linearly over dx "
-       "across edges inside the domain) is compared with the target; water "
-       "particles are added at the top of its lowest columns, or its highest ones removed, until "
-       "they differ by less than one particle. The particle count changes during the run."},
+       "water volume, N dx^dim, over its horizontal area, or its surface: `measure`; the window "
+       "falls off linearly over dx across edges inside the domain) is compared with the target; "
+       "water particles are added at rest on top of its lowest columns, or its highest ones "
+       "removed, until they differ by less than one particle. The particle count changes during "
+       "the run."},
       {"level_gauges", true, 0,
-       "Water-level gauges: the level of the water column at x from its water volume, seen "
+       "Water-level gauges: the level of the water column at x from its water volume or its "
+       "surface (`measure`), seen "
        "through a triangular window of base [x - width/2, x + width/2] along x (the whole domain "
        "across the other horizontal directions) so that particles crossing its edges do not "
        "step the level; sampled with the probes. For open water: a column through a porous "
@@ -473,6 +483,10 @@ std::vector<SchemaKey> make_keys() {
           .describe("Velocities in the zone relax to zero on this time scale, v *= exp(-dt / "
                     "damping_time), which absorbs waves that reach the zone (a sponge layer; "
                     "0: none)."),
+      key("level_zones[].measure", string, "-")
+          .defaults("\"volume\"")
+          .choices({"volume", "surface"})
+          .describe(level_measure),
 
       key("level_gauges[].name", string, "-")
           .required()
@@ -485,6 +499,10 @@ std::vector<SchemaKey> make_keys() {
           .defaults("0.0")
           .range(at_least(0))
           .describe("Base of the gauge's triangular window along x; 0: 4 dx."),
+      key("level_gauges[].measure", string, "-")
+          .defaults("\"volume\"")
+          .choices({"volume", "surface"})
+          .describe(level_measure),
 
       key("markers.spacing", real, "m")
           .optional()

@@ -240,12 +240,12 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
   const double rho_g = scene_.rho * to_vec<Dim>(scene_.gravity).norm();
   // Level gauges, then the zones, sampled with the probes.
   levels_ = LevelSeries{};
-  std::vector<WaterColumn<Dim>> columns;
+  std::vector<LevelMeter<Dim>> columns;
   for (const auto& g : scene_.level_gauges) {
-    columns.push_back(gauge_column<Dim>(scene_, g));
+    columns.emplace_back(scene_, gauge_column<Dim>(scene_, g), g.measure);
     levels_.names.push_back(g.name);
     levels_.x.push_back(g.x);
-    levels_.width.push_back(columns.back().hi[0] - columns.back().lo[0]);
+    levels_.width.push_back(columns.back().window.hi[0] - columns.back().window.lo[0]);
   }
   for (std::size_t k = 0; k < levels_control_->size(); ++k) {
     const LevelZone& z = levels_control_->zone(k);
@@ -260,7 +260,7 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
     probes.times.push_back(t);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     for (std::size_t k = 0; k < columns.size(); ++k) {
-      levels_.level[k].push_back(column_level(particles_, columns[k], scene_.dx));
+      levels_.level[k].push_back(columns[k].level(particles_));
       levels_.target[k].push_back(nan);
     }
     for (std::size_t k = 0; k < levels_control_->size(); ++k) {

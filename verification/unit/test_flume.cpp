@@ -73,6 +73,34 @@ TEST(LevelControl, ColumnLevelIsExactOnTheLatticeAndSmoothAcrossEdges) {
   }
 }
 
+// The surface measure reads the water's edge, not its volume: equal on the lattice and under
+// sideways shifts, and lower by the compression where the column is compressed, which the
+// volume measure cannot see.
+TEST(LevelControl, SurfaceLevelReadsTheEdgeAndSeesCompression) {
+  const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
+  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
+  auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+  const seep::LevelMeter<2> surface(s, seep::gauge_column<2>(s, s.level_gauges[0]), "surface");
+  const seep::LevelMeter<2> volume(s, seep::gauge_column<2>(s, s.level_gauges[0]), "volume");
+  EXPECT_NEAR(surface.level(p), 0.2, 1e-12);
+  EXPECT_NEAR(volume.level(p), 0.2, 1e-12);
+  for (double shift : {0.25, 0.5, 0.75}) {
+    auto q = p;
+    for (std::size_t i = 0; i < q.size(); ++i)
+      if (q.type[i] == ParticleType::fluid) q.position[i][0] += shift * s.dx;
+    EXPECT_NEAR(surface.level(q), 0.2, 1e-12) << "shift " << shift;
+  }
+  // 1% compressed toward the floor: the top row's centre at 0.99 (0.2 - dx/2).
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == ParticleType::fluid) p.position[i][1] *= 0.99;
+  EXPECT_NEAR(surface.level(p), 0.99 * (0.2 - 0.5 * s.dx) + 0.5 * s.dx, 1e-12);
+  EXPECT_NEAR(volume.level(p), 0.2, 1e-12);
+  // A dry window reads its floor.
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == ParticleType::fluid) p.position[i][0] = 0.9;
+  EXPECT_NEAR(surface.level(p), 0.0, 1e-12);
+}
+
 TEST(LevelControl, ZoneAddsBelowTargetAndRemovesAbove) {
   const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
   const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
@@ -252,6 +280,9 @@ TEST(SceneErrors, FlumeKeys) {
             std::string::npos);
   EXPECT_NE(error_of(replaced(kFlume, "specific_gravity = 2.03", "specific_gravity = 0.9"))
                 .find("markers.specific_gravity = 0.9: must be > 1"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(kFlume, "x = 0.25", "x = 0.25\nmeasure = \"top\""))
+                .find("level_gauges[0].measure = \"top\""),
             std::string::npos);
   EXPECT_NE(error_of(replaced(kFlume, "spacing = 0.02", "spacing = 0.02\nporous = 3"))
                 .find("markers.porous = 3: no such porous region"),

@@ -1,14 +1,17 @@
-// Water levels: the level of a water column from its water volume, and the inflow/outflow
-// zones that hold a level by adding water particles at the top of the zone or removing the
-// highest ones ([[level_zones]]; docs/method.md, section 13).
+// Water levels: the level of a water column from its water volume or from its surface
+// particles, and the inflow/outflow zones that hold a level by adding water particles at the top
+// of the zone or removing the highest ones ([[level_zones]]; docs/method.md, section 13).
 #pragma once
 
 #include "seep/particles.hpp"
 #include "seep/scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <string>
 #include <vector>
 
 namespace seep {
@@ -74,6 +77,99 @@ template <int Dim> WaterColumn<Dim> gauge_column(const Scene& s, const LevelGaug
   return c;
 }
 
+/// The columns of the domain's lattice (axes at lo + (k + 1/2) dx along each horizontal axis)
+/// whose axes lie in [lo, hi] horizontally: a box of column indices.
+template <int Dim> struct ColumnGrid {
+  std::array<long, Dim - 1> first{}, count{};
+  std::array<double, Dim - 1> origin{};
+  double dx = 0.0;
+
+  ColumnGrid() = default;
+  ColumnGrid(const Scene& s, const Vec<Dim>& lo, const Vec<Dim>& hi) : dx(s.dx) {
+    for (int d = 0; d + 1 < Dim; ++d) {
+      origin[d] = s.domain_lo[d];
+      first[d] = std::max(0L, std::lround(std::ceil((lo[d] - origin[d]) / dx - 0.5 - 1e-9)));
+      const long last = std::lround(std::floor((hi[d] - origin[d]) / dx - 0.5 + 1e-9));
+      count[d] = std::max(0L, last - first[d] + 1);
+    }
+  }
+  std::size_t size() const {
+    std::size_t n = 1;
+    for (long c : count)
+      n *= static_cast<std::size_t>(c);
+    return n;
+  }
+  /// Horizontal position of column `flat` (first axis fastest).
+  Vec<Dim - 1> axis(std::size_t flat) const {
+    Vec<Dim - 1> a;
+    for (int d = 0; d + 1 < Dim; ++d) {
+      const auto c = static_cast<std::size_t>(count[d]);
+      a[d] = origin[d] + (first[d] + static_cast<long>(flat % c) + 0.5) * dx;
+      flat /= c;
+    }
+    return a;
+  }
+  /// The column whose axis is within half a spacing of x, or -1.
+  long slot(const Vec<Dim>& x) const {
+    long flat = 0, stride = 1;
+    for (int d = 0; d + 1 < Dim; ++d) {
+      const long k = std::lround(std::floor((x[d] - origin[d]) / dx)) - first[d];
+      if (k < 0 || k >= count[d]) return -1;
+      flat += k * stride;
+      stride *= count[d];
+    }
+    return flat;
+  }
+};
+
+/// Level of the water's surface in a window: over the lattice columns, weighted by the window
+/// at their axes, the highest water particle within half a spacing of the axis plus half a
+/// spacing (the water's edge above a row of centres; a dry column reads the window's floor).
+/// Unlike column_level it does not count the water's volume: where the solver lets the water
+/// compress, the surface, and the pressure beneath it, sit lower than the volume says. Open
+/// water only (the half spacing is dx).
+template <int Dim>
+double surface_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c,
+                     const ColumnGrid<Dim>& grid) {
+  const int up = Dim - 1;
+  std::vector<double> top(grid.size(), -std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.type[i] != ParticleType::fluid) continue;
+    const Vec<Dim>& x = p.position[i];
+    if (x[up] < c.lo[up] || x[up] > c.hi[up]) continue;
+    if (const long k = grid.slot(x); k >= 0) top[k] = std::max(top[k], x[up]);
+  }
+  double sum = 0.0, weights = 0.0;
+  for (std::size_t k = 0; k < top.size(); ++k) {
+    Vec<Dim> at;
+    const Vec<Dim - 1> a = grid.axis(k);
+    for (int d = 0; d < up; ++d)
+      at[d] = a[d];
+    at[up] = c.lo[up];
+    const double w = c.weight(at);
+    sum += w * (std::isfinite(top[k]) ? top[k] + 0.5 * grid.dx : c.lo[up]);
+    weights += w;
+  }
+  return weights > 0 ? sum / weights : c.lo[up];
+}
+
+/// A window and how its level is read: "volume" (column_level) or "surface" (surface_level).
+template <int Dim> struct LevelMeter {
+  WaterColumn<Dim> window;
+  ColumnGrid<Dim> grid;
+  bool surface = false;
+  double dx = 0.0;
+
+  LevelMeter() = default;
+  // The grid spans the window's ramps too: the columns there count with their weight.
+  LevelMeter(const Scene& s, const WaterColumn<Dim>& c, const std::string& measure)
+      : window(c), grid(s, c.lo - c.ramp_lo, c.hi + c.ramp_hi), surface(measure == "surface"),
+        dx(s.dx) {}
+  double level(const ParticleStore<Dim>& p) const {
+    return surface ? surface_level(p, window, grid) : column_level(p, window, dx);
+  }
+};
+
 /// What a zone did in one step.
 struct LevelAction {
   int added = 0, removed = 0;
@@ -82,7 +178,7 @@ struct LevelAction {
 /// Holds the level of each [[level_zones]] entry. After each step: the deficit in particles,
 /// (target - level) area / dx^dim, is rounded toward zero; that many particles (at most one per
 /// lattice column of the zone per step) are added on top of the lowest columns, one lattice
-/// spacing above the column's highest particle, with its velocity, or the highest particles
+/// spacing above the column's highest particle, at rest, or the highest particles
 /// are removed. So the level dithers within one particle's share of the target.
 template <int Dim> class LevelController {
 public:
@@ -90,35 +186,21 @@ public:
     for (const LevelZone& z : s.level_zones) {
       Zone zone;
       zone.spec = z;
+      WaterColumn<Dim> box;
       for (int d = 0; d < Dim; ++d)
-        zone.box.lo[d] = z.lo[d], zone.box.hi[d] = z.hi[d];
+        box.lo[d] = z.lo[d], box.hi[d] = z.hi[d];
       // Soft edges inside the domain (water flows through them), hard ones on its walls.
       for (int d = 0; d + 1 < Dim; ++d) {
         const double tol = 1e-9 * dx_;
-        zone.box.ramp_lo[d] = z.lo[d] > s.domain_lo[d] + tol ? dx_ : 0.0;
-        zone.box.ramp_hi[d] = z.hi[d] < s.domain_hi[d] - tol ? dx_ : 0.0;
+        box.ramp_lo[d] = z.lo[d] > s.domain_lo[d] + tol ? dx_ : 0.0;
+        box.ramp_hi[d] = z.hi[d] < s.domain_hi[d] - tol ? dx_ : 0.0;
       }
-      // Lattice columns of the domain lattice inside the zone (horizontal coordinates).
-      std::array<std::vector<double>, Dim - 1> axis;
-      for (int d = 0; d + 1 < Dim; ++d) {
-        const long first = std::lround(std::ceil((z.lo[d] - s.domain_lo[d]) / dx_ - 0.5 - 1e-9));
-        for (long k = std::max(0L, first);; ++k) {
-          const double x = s.domain_lo[d] + (k + 0.5) * dx_;
-          if (x > z.hi[d] + 1e-9 * dx_) break;
-          axis[d].push_back(x);
-        }
-      }
-      std::array<std::size_t, Dim - 1> k{};
-      while (!axis[0].empty()) {
-        Vec<Dim - 1> c;
-        for (int d = 0; d + 1 < Dim; ++d)
-          c[d] = axis[d][k[d]];
-        zone.columns.push_back(c);
-        int d = 0;
-        while (d + 1 < Dim && ++k[d] >= axis[d].size())
-          k[d++] = 0;
-        if (d + 1 == Dim) break;
-      }
+      zone.meter = LevelMeter<Dim>(s, box, z.measure);
+      // Lattice columns of the domain lattice inside the zone (horizontal coordinates): where
+      // water is added.
+      const ColumnGrid<Dim> inside(s, box.lo, box.hi);
+      for (std::size_t c = 0; c < inside.size(); ++c)
+        zone.columns.push_back(inside.axis(c));
       zones_.push_back(std::move(zone));
     }
   }
@@ -130,7 +212,7 @@ public:
   /// Records the levels at t = 0, from which the targets ramp.
   void start(const ParticleStore<Dim>& p) {
     for (Zone& z : zones_)
-      z.start_level = column_level(p, z.box, dx_);
+      z.start_level = z.meter.level(p);
   }
 
   /// The levels recorded by start(), for a checkpoint; restore_start_levels puts them back.
@@ -150,7 +232,7 @@ public:
   }
 
   double level(const ParticleStore<Dim>& p, std::size_t k) const {
-    return column_level(p, zones_[k].box, dx_);
+    return zones_[k].meter.level(p);
   }
 
   double target(std::size_t k, double t) const {
@@ -171,10 +253,10 @@ public:
         const double rate = (1.0 - std::exp(-dt / z.spec.damping_time));
         for (std::size_t i = 0; i < p.size(); ++i)
           if (p.type[i] == ParticleType::fluid)
-            if (const double w = z.box.weight(p.position[i]); w > 0)
+            if (const double w = z.meter.window.weight(p.position[i]); w > 0)
               p.velocity[i] *= 1.0 - rate * w;
       }
-      const double per_particle = std::pow(dx_, Dim) / z.box.horizontal_area();
+      const double per_particle = std::pow(dx_, Dim) / z.meter.window.horizontal_area();
       const double deficit = (target(k, t) - level(p, k)) / per_particle;
       const auto count = static_cast<long>(
           std::min<double>(std::abs(std::trunc(deficit)), static_cast<double>(z.columns.size())));
@@ -191,14 +273,17 @@ public:
 private:
   struct Zone {
     LevelZone spec;
-    WaterColumn<Dim> box;
+    LevelMeter<Dim> meter;
     std::vector<Vec<Dim - 1>> columns;
     double start_level = 0.0;
   };
 
   // New water goes one spacing above the highest water particle within one spacing of the
   // column's axis (so never into the water, where a particle closer than dx to its neighbors
-  // would be squeezed out by the density term), with that particle's velocity.
+  // would be squeezed out by the density term), at rest: reservoir water. (With the velocity of
+  // the particle below, water added where the surface was drawn down, at the zone's open edge,
+  // kept its downward motion: a plunging jet there that stirred the Kasama sea basin to
+  // 0.5 m/s rms, against 0.15 m/s at rest; docs/method.md, section 13.)
   int add(ParticleStore<Dim>& p, const Zone& z, long count, double mass) {
     const int up = Dim - 1;
     std::vector<double> top(z.columns.size(), -1e300);
@@ -208,7 +293,8 @@ private:
       const Vec<Dim>& x = p.position[i];
       bool close = true;
       for (int d = 0; d < Dim; ++d)
-        close = close && x[d] > z.box.lo[d] - 2 * dx_ && x[d] < z.box.hi[d] + 2 * dx_;
+        close =
+            close && x[d] > z.meter.window.lo[d] - 2 * dx_ && x[d] < z.meter.window.hi[d] + 2 * dx_;
       if (close) near.push_back(i);
     }
     for (std::size_t c = 0; c < z.columns.size(); ++c)
@@ -234,17 +320,17 @@ private:
       for (int d = 0; d < up; ++d)
         x[d] = z.columns[c][d];
       // A dry column starts at the zone's lowest lattice point.
-      x[up] = top_index[c] >= 0
-                  ? top[c] + dx_
-                  : domain_lo_[up] +
-                        (std::ceil((z.box.lo[up] - domain_lo_[up]) / dx_ - 0.5) + 0.5) * dx_;
-      if (x[up] > z.box.hi[up] || x[up] > domain_hi_[up]) continue;
+      x[up] =
+          top_index[c] >= 0
+              ? top[c] + dx_
+              : domain_lo_[up] +
+                    (std::ceil((z.meter.window.lo[up] - domain_lo_[up]) / dx_ - 0.5) + 0.5) * dx_;
+      if (x[up] > z.meter.window.hi[up] || x[up] > domain_hi_[up]) continue;
       bool free = true;
       for (std::size_t i : near)
         free = free && (p.position[i] - x).squaredNorm() > 0.81 * dx_ * dx_; // 0.9 dx
       if (!free) continue;
       p.add(x, ParticleType::fluid, mass);
-      if (top_index[c] >= 0) p.velocity.back() = p.velocity[top_index[c]];
       near.push_back(p.size() - 1);
       ++added;
     }
@@ -255,7 +341,8 @@ private:
                    std::vector<std::uint8_t>& drop) const {
     std::vector<std::size_t> in;
     for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.type[i] == ParticleType::fluid && z.box.contains(p.position[i])) in.push_back(i);
+      if (p.type[i] == ParticleType::fluid && z.meter.window.contains(p.position[i]))
+        in.push_back(i);
     count = std::min<long>(count, static_cast<long>(in.size()));
     std::partial_sort(in.begin(), in.begin() + count, in.end(), [&](std::size_t a, std::size_t b) {
       return p.position[a][Dim - 1] > p.position[b][Dim - 1];

@@ -45,18 +45,21 @@ struct Probe {
 /// zone's columns, or its highest ones removed, so that the zone's level holds `level`.
 struct LevelZone {
   std::string name;
-  std::vector<double> lo, hi; // the zone: a box spanning the water column, size dim
-  double level = 0.0;         // target level along the last axis (m)
-  double ramp_time = 0.0;     // s: the target goes from the level at t = 0 to `level` over it
-  double damping_time = 0.0;  // s: velocities in the zone relax to 0 on this time (0: none)
+  std::vector<double> lo, hi;     // the zone: a box spanning the water column, size dim
+  double level = 0.0;             // target level along the last axis (m)
+  double ramp_time = 0.0;         // s: the target goes from the level at t = 0 to `level` over it
+  double damping_time = 0.0;      // s: velocities in the zone relax to 0 on this time (0: none)
+  std::string measure = "volume"; // volume | surface: how the level is read (LevelMeter)
 };
 
 /// A water-level gauge: the level of the water column over x in [x - width/2, x + width/2]
-/// (the whole domain across the other horizontal directions), from its water volume.
+/// (the whole domain across the other horizontal directions), from its water volume or its
+/// surface particles.
 struct LevelGauge {
   std::string name;
   double x = 0.0;
-  double width = 0.0; // 0: 4 dx
+  double width = 0.0;             // 0: 4 dx
+  std::string measure = "volume"; // volume | surface
 };
 
 /// Mound markers (paper section 4): fixed points in a porous region carrying piezometric head,
