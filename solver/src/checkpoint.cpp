@@ -54,6 +54,7 @@ template <class C, class Visitor> void visit_fields(C& c, Visitor&& v) {
   v("stepper_steps", c.stepper_steps);
   v("coefficients", c.coefficients);
   v("zone_start_levels", c.zone_start_levels);
+  v("zone_level_offsets", c.zone_level_offsets);
   v("probe_times", c.probe_times);
   v("probe_pressure", c.probe_pressure);
   v("probe_head", c.probe_head);

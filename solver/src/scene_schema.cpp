@@ -37,7 +37,10 @@ constexpr std::string_view level_measure =
     "window-weighted mean over the lattice columns of the highest water particle within dx/2 of "
     "the column's axis, plus dx/2 (the water's edge, where the pressure beneath it puts the "
     "hydraulic surface). They differ by how much the solver has compressed the column (open "
-    "water only: the half spacing is dx).";
+    "water only: the half spacing is dx). \"hydraulic\": the mean piezometric level P/(rho g) + "
+    "z of the window's open water deeper than 3 dx below its volume level; a zone steers by its "
+    "volume level plus that level's offset from it, filtered over 1 s (the pressure of moving "
+    "water is noisy from step to step).";
 
 std::vector<SchemaSection> make_sections() {
   return {
@@ -485,7 +488,7 @@ std::vector<SchemaKey> make_keys() {
                     "0: none)."),
       key("level_zones[].measure", string, "-")
           .defaults("\"volume\"")
-          .choices({"volume", "surface"})
+          .choices({"volume", "surface", "hydraulic"})
           .describe(level_measure),
 
       key("level_gauges[].name", string, "-")
@@ -501,7 +504,7 @@ std::vector<SchemaKey> make_keys() {
           .describe("Base of the gauge's triangular window along x; 0: 4 dx."),
       key("level_gauges[].measure", string, "-")
           .defaults("\"volume\"")
-          .choices({"volume", "surface"})
+          .choices({"volume", "surface", "hydraulic"})
           .describe(level_measure),
 
       key("markers.spacing", real, "m")

@@ -467,6 +467,7 @@ Checkpoint Simulation<Dim>::capture(const LoopState& loop, const RunSummary& sum
   for (const PorousCoefficients& k : carried.coefficients)
     c.coefficients.insert(c.coefficients.end(), {k.eps, k.cr, k.a, k.b});
   c.zone_start_levels = levels_control_->start_levels();
+  c.zone_level_offsets = levels_control_->offsets();
 
   c.probe_times = probes_.times;
   c.probe_pressure = probes_.pressure;
@@ -536,6 +537,7 @@ void Simulation<Dim>::restore(const Checkpoint& c, LoopState& loop, RunSummary& 
         {c.coefficients[i], c.coefficients[i + 1], c.coefficients[i + 2], c.coefficients[i + 3]});
   stepper_->restore(std::move(carried));
   levels_control_->restore_start_levels(c.zone_start_levels);
+  levels_control_->restore_offsets(c.zone_level_offsets);
 
   probes_.times = c.probe_times;
   probes_.pressure = c.probe_pressure;

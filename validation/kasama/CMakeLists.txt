@@ -4,11 +4,22 @@ add_executable(kasama_case kasama_case.cpp)
 target_link_libraries(kasama_case PRIVATE seep seep_reference seep_warnings CLI11::CLI11)
 
 set(kasama_reference ${PROJECT_SOURCE_DIR}/scenes/reference/kasama_reference.toml)
-# dh = 145 mm at dx = 2 cm. Nightly, not quick, while it fails: the free surface of the sea
-# basin does not settle (the levels are not held, docs/method.md section 13), and a failing
-# quick tier would stop every change from landing. It moves to the quick tier once it passes.
+# Every dh at dx = 2 cm (window 5-8 s). Nightly, not quick, while it fails: the sea level (a
+# 4 dx gauge at x = 0.6 m) misses its 2 mm at dh = 120 and 145 mm (validation/README.md), and a
+# failing quick tier would stop every change from landing. It moves to the quick tier once it
+# passes.
 add_test(NAME validation.kasama_2d
-         COMMAND kasama_case ${PROJECT_SOURCE_DIR}/scenes/kasama_dh145_2d.toml --dx 0.02
+         COMMAND kasama_case ${PROJECT_SOURCE_DIR}/scenes/kasama_dh040_2d.toml
+                 ${PROJECT_SOURCE_DIR}/scenes/kasama_dh080_2d.toml
+                 ${PROJECT_SOURCE_DIR}/scenes/kasama_dh120_2d.toml
+                 ${PROJECT_SOURCE_DIR}/scenes/kasama_dh145_2d.toml --dx 0.02 --window 3
                  --reference ${kasama_reference} --case kasama_2d --results ${SEEP_RESULTS_DIR})
 set_tests_properties(validation.kasama_2d PROPERTIES LABELS "validation;nightly" TIMEOUT 3600
                      PROCESSORS 2)
+# dh = 145 mm at dx = 1 cm, where the gauge heads are judged (RMS <= 2%, largest <= 5% of dh):
+# 15 min on this 2-core machine.
+add_test(NAME validation.kasama_2d.fine
+         COMMAND kasama_case ${PROJECT_SOURCE_DIR}/scenes/kasama_dh145_2d.toml --dx 0.01 --window 3
+                 --reference ${kasama_reference} --case kasama_2d --results ${SEEP_RESULTS_DIR})
+set_tests_properties(validation.kasama_2d.fine PROPERTIES LABELS "validation;nightly"
+                     TIMEOUT 3600 PROCESSORS 2)

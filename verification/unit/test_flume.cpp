@@ -101,6 +101,37 @@ TEST(LevelControl, SurfaceLevelReadsTheEdgeAndSeesCompression) {
   EXPECT_NEAR(surface.level(p), 0.0, 1e-12);
 }
 
+// The hydraulic measure reads the head of the water beneath the surface band: exact in a
+// hydrostatic column, and a zone steers by the volume level plus that reading's offset from it,
+// filtered over 1 s, which a checkpoint carries.
+TEST(LevelControl, HydraulicLevelReadsTheHeadAndTheZoneFiltersItsOffset) {
+  const seep::Scene s = seep::parse_scene(
+      replaced(replaced(kFlume, "level = 0.24", "level = 0.2\nmeasure = \"hydraulic\""), "x = 0.25",
+               "x = 0.25\nmeasure = \"hydraulic\""),
+      "flume.toml");
+  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
+  const double n0 = seep::lattice_number_density(kernel, s.dx);
+  auto p = seep::build_particles<2>(s, n0);
+  const double rho_g = s.rho * 9.81;
+  // Hydrostatic under a hydraulic level 5 mm above the water's volume level of 0.2 m.
+  for (std::size_t i = 0; i < p.size(); ++i)
+    p.pressure[i] = rho_g * (0.205 - p.position[i][1]);
+  const seep::LevelMeter<2> gauge(s, seep::gauge_column<2>(s, s.level_gauges[0]), "hydraulic");
+  EXPECT_NEAR(gauge.level(p), 0.205, 1e-9);
+  seep::LevelController<2> zones(s);
+  zones.start(p);
+  EXPECT_NEAR(zones.level(p, 0), 0.2, 1e-12); // no offset yet
+  const double dt = 0.1;
+  zones.apply(p, 0.0, dt, s.rho / n0); // 5 mm * (1 - e^-0.1) = 0.48 mm: under one particle
+  const double offset = 0.005 * (1.0 - std::exp(-dt / 1.0));
+  EXPECT_NEAR(zones.offsets()[0], offset, 1e-9);
+  EXPECT_NEAR(zones.level(p, 0), 0.2 + offset, 1e-9);
+  seep::LevelController<2> restarted(s);
+  restarted.restore_offsets(zones.offsets());
+  EXPECT_NEAR(restarted.level(p, 0), zones.level(p, 0), 1e-15);
+  EXPECT_THROW(restarted.restore_offsets({}), seep::SceneError);
+}
+
 TEST(LevelControl, ZoneAddsBelowTargetAndRemovesAbove) {
   const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
   const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);

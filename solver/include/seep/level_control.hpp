@@ -153,20 +153,59 @@ double surface_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c,
   return weights > 0 ? sum / weights : c.lo[up];
 }
 
-/// A window and how its level is read: "volume" (column_level) or "surface" (surface_level).
+/// Hydraulic level under a window: the window-weighted mean of P/(rho g) + z over its open-water
+/// particles deeper than 3 dx below its volume level (the surface band's pressure is the
+/// half-spacing value, not a reading of the head). NaN where there are none.
+template <int Dim>
+double hydraulic_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c, double dx,
+                       double rho_g) {
+  const int up = Dim - 1;
+  const double below = column_level(p, c, dx) - 3.0 * dx;
+  double sum = 0.0, weights = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.type[i] != ParticleType::fluid || p.porosity[i] < 1.0 - 1e-9) continue;
+    if (p.position[i][up] > below) continue;
+    if (const double w = c.weight(p.position[i]); w > 0) {
+      sum += w * (p.pressure[i] / rho_g + p.position[i][up]);
+      weights += w;
+    }
+  }
+  return weights > 0 ? sum / weights : std::numeric_limits<double>::quiet_NaN();
+}
+
+enum class LevelMeasure { volume, surface, hydraulic };
+
+/// A window and how its level is read: "volume" (column_level), "surface" (surface_level) or
+/// "hydraulic" (hydraulic_level; a level zone filters it in time, LevelController).
 template <int Dim> struct LevelMeter {
   WaterColumn<Dim> window;
   ColumnGrid<Dim> grid;
-  bool surface = false;
-  double dx = 0.0;
+  LevelMeasure measure = LevelMeasure::volume;
+  double dx = 0.0, rho_g = 1.0;
 
   LevelMeter() = default;
   // The grid spans the window's ramps too: the columns there count with their weight.
-  LevelMeter(const Scene& s, const WaterColumn<Dim>& c, const std::string& measure)
-      : window(c), grid(s, c.lo - c.ramp_lo, c.hi + c.ramp_hi), surface(measure == "surface"),
-        dx(s.dx) {}
+  LevelMeter(const Scene& s, const WaterColumn<Dim>& c, const std::string& how)
+      : window(c), grid(s, c.lo - c.ramp_lo, c.hi + c.ramp_hi),
+        measure(how == "surface"     ? LevelMeasure::surface
+                : how == "hydraulic" ? LevelMeasure::hydraulic
+                                     : LevelMeasure::volume),
+        dx(s.dx) {
+    double g2 = 0.0;
+    for (double g : s.gravity)
+      g2 += g * g;
+    rho_g = g2 > 0 ? s.rho * std::sqrt(g2) : 1.0;
+  }
   double level(const ParticleStore<Dim>& p) const {
-    return surface ? surface_level(p, window, grid) : column_level(p, window, dx);
+    switch (measure) {
+    case LevelMeasure::surface:
+      return surface_level(p, window, grid);
+    case LevelMeasure::hydraulic:
+      return hydraulic_level(p, window, dx, rho_g);
+    case LevelMeasure::volume:
+      break;
+    }
+    return column_level(p, window, dx);
   }
 };
 
@@ -231,8 +270,28 @@ public:
       zones_[k].start_level = levels[k];
   }
 
+  /// The zone's level. Hydraulic: the volume level plus the filtered offset of the hydraulic
+  /// level from it (the pressure is too noisy step to step to steer by, the count too blind).
   double level(const ParticleStore<Dim>& p, std::size_t k) const {
-    return zones_[k].meter.level(p);
+    const Zone& z = zones_[k];
+    if (z.meter.measure != LevelMeasure::hydraulic) return z.meter.level(p);
+    return column_level(p, z.meter.window, dx_) + z.offset;
+  }
+
+  /// The hydraulic zones' offsets, for a checkpoint; restore_offsets puts them back.
+  std::vector<double> offsets() const {
+    std::vector<double> out;
+    for (const Zone& z : zones_)
+      out.push_back(z.offset);
+    return out;
+  }
+  void restore_offsets(const std::vector<double>& offsets) {
+    if (offsets.size() != zones_.size())
+      throw SceneError("checkpoint holds " + std::to_string(offsets.size()) +
+                       " level-zone offsets; the scene has " + std::to_string(zones_.size()) +
+                       " [[level_zones]]");
+    for (std::size_t k = 0; k < zones_.size(); ++k)
+      zones_[k].offset = offsets[k];
   }
 
   double target(std::size_t k, double t) const {
@@ -247,7 +306,12 @@ public:
     std::vector<LevelAction> actions(zones_.size());
     std::vector<std::uint8_t> drop;
     for (std::size_t k = 0; k < zones_.size(); ++k) {
-      const Zone& z = zones_[k];
+      Zone& z = zones_[k];
+      if (z.meter.measure == LevelMeasure::hydraulic) {
+        const double sample = z.meter.level(p) - column_level(p, z.meter.window, dx_);
+        if (std::isfinite(sample))
+          z.offset += (1.0 - std::exp(-dt / kHydraulicFilterTime)) * (sample - z.offset);
+      }
       if (z.spec.damping_time > 0.0) {
         // Weighted by the zone's window, so the damping fades in over its soft edges.
         const double rate = (1.0 - std::exp(-dt / z.spec.damping_time));
@@ -274,6 +338,7 @@ private:
   struct Zone {
     LevelZone spec;
     LevelMeter<Dim> meter;
+    double offset = 0.0; // hydraulic: filtered hydraulic minus volume level
     std::vector<Vec<Dim - 1>> columns;
     double start_level = 0.0;
   };
@@ -353,6 +418,10 @@ private:
     return static_cast<int>(count);
   }
 
+  // Time constant of the hydraulic offset's filter: the pressure of moving water oscillates by
+  // about 1 kPa from step to step (docs/method.md, section 13); over 1 s and a zone's
+  // particles that is under 1 mm, and the offset (the column's compression) drifts slower.
+  static constexpr double kHydraulicFilterTime = 1.0;
   double dx_;
   std::vector<double> domain_lo_, domain_hi_;
   std::vector<Zone> zones_;

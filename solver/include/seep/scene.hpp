@@ -49,7 +49,7 @@ struct LevelZone {
   double level = 0.0;             // target level along the last axis (m)
   double ramp_time = 0.0;         // s: the target goes from the level at t = 0 to `level` over it
   double damping_time = 0.0;      // s: velocities in the zone relax to 0 on this time (0: none)
-  std::string measure = "volume"; // volume | surface: how the level is read (LevelMeter)
+  std::string measure = "volume"; // volume | surface | hydraulic: how it is read (LevelMeter)
 };
 
 /// A water-level gauge: the level of the water column over x in [x - width/2, x + width/2]
@@ -59,7 +59,7 @@ struct LevelGauge {
   std::string name;
   double x = 0.0;
   double width = 0.0;             // 0: 4 dx
-  std::string measure = "volume"; // volume | surface
+  std::string measure = "volume"; // volume | surface | hydraulic
 };
 
 /// Mound markers (paper section 4): fixed points in a porous region carrying piezometric head,
