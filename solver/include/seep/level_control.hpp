@@ -1,6 +1,7 @@
-// Water levels: the level of a water column from its water volume or from its surface
-// particles, and the inflow/outflow zones that hold a level by adding water particles at the top
-// of the zone or removing the highest ones ([[level_zones]]; docs/method.md, section 13).
+// Water levels: the level of a water column from its water volume, its surface particles or
+// the head of the water beneath, and the inflow/outflow zones that hold a level by adding water
+// particles at the top of the zone or removing the highest ones ([[level_zones]];
+// docs/method.md, section 13).
 #pragma once
 
 #include "seep/particles.hpp"
