@@ -155,13 +155,13 @@ double surface_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c,
 }
 
 /// Hydraulic level under a window: the window-weighted mean of P/(rho g) + z over its open-water
-/// particles deeper than 3 dx below its volume level (the surface band's pressure is the
-/// half-spacing value, not a reading of the head). NaN where there are none.
+/// particles deeper than 3 dx below its volume level `volume` (column_level; the surface band's
+/// pressure is the half-spacing value, not a reading of the head). NaN where there are none.
 template <int Dim>
-double hydraulic_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c, double dx,
-                       double rho_g) {
+double hydraulic_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c, double volume,
+                       double dx, double rho_g) {
   const int up = Dim - 1;
-  const double below = column_level(p, c, dx) - 3.0 * dx;
+  const double below = volume - 3.0 * dx;
   double sum = 0.0, weights = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.type[i] != ParticleType::fluid || p.porosity[i] < 1.0 - 1e-9) continue;
@@ -202,7 +202,7 @@ template <int Dim> struct LevelMeter {
     case LevelMeasure::surface:
       return surface_level(p, window, grid);
     case LevelMeasure::hydraulic:
-      return hydraulic_level(p, window, dx, rho_g);
+      return hydraulic_level(p, window, column_level(p, window, dx), dx, rho_g);
     case LevelMeasure::volume:
       break;
     }
@@ -308,10 +308,17 @@ public:
     std::vector<std::uint8_t> drop;
     for (std::size_t k = 0; k < zones_.size(); ++k) {
       Zone& z = zones_[k];
+      // The level before the damping, which moves no particle: one volume count per step.
+      double now;
       if (z.meter.measure == LevelMeasure::hydraulic) {
-        const double sample = z.meter.level(p) - column_level(p, z.meter.window, dx_);
+        const double volume = column_level(p, z.meter.window, dx_);
+        const double sample =
+            hydraulic_level(p, z.meter.window, volume, dx_, z.meter.rho_g) - volume;
         if (std::isfinite(sample))
           z.offset += (1.0 - std::exp(-dt / kHydraulicFilterTime)) * (sample - z.offset);
+        now = volume + z.offset;
+      } else {
+        now = z.meter.level(p);
       }
       if (z.spec.damping_time > 0.0) {
         // Weighted by the zone's window, so the damping fades in over its soft edges.
@@ -322,7 +329,7 @@ public:
               p.velocity[i] *= 1.0 - rate * w;
       }
       const double per_particle = std::pow(dx_, Dim) / z.meter.window.horizontal_area();
-      const double deficit = (target(k, t) - level(p, k)) / per_particle;
+      const double deficit = (target(k, t) - now) / per_particle;
       const auto count = static_cast<long>(
           std::min<double>(std::abs(std::trunc(deficit)), static_cast<double>(z.columns.size())));
       if (count == 0) continue;
