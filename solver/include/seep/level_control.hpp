@@ -256,19 +256,9 @@ public:
   }
 
   /// The levels recorded by start(), for a checkpoint; restore_start_levels puts them back.
-  std::vector<double> start_levels() const {
-    std::vector<double> out;
-    for (const Zone& z : zones_)
-      out.push_back(z.start_level);
-    return out;
-  }
+  std::vector<double> start_levels() const { return per_zone(&Zone::start_level); }
   void restore_start_levels(const std::vector<double>& levels) {
-    if (levels.size() != zones_.size())
-      throw SceneError("checkpoint holds " + std::to_string(levels.size()) +
-                       " level-zone start levels; the scene has " + std::to_string(zones_.size()) +
-                       " [[level_zones]]");
-    for (std::size_t k = 0; k < zones_.size(); ++k)
-      zones_[k].start_level = levels[k];
+    restore_per_zone(levels, &Zone::start_level, "start levels");
   }
 
   /// The zone's level. Hydraulic: the volume level plus the filtered offset of the hydraulic
@@ -280,19 +270,9 @@ public:
   }
 
   /// The hydraulic zones' offsets, for a checkpoint; restore_offsets puts them back.
-  std::vector<double> offsets() const {
-    std::vector<double> out;
-    for (const Zone& z : zones_)
-      out.push_back(z.offset);
-    return out;
-  }
+  std::vector<double> offsets() const { return per_zone(&Zone::offset); }
   void restore_offsets(const std::vector<double>& offsets) {
-    if (offsets.size() != zones_.size())
-      throw SceneError("checkpoint holds " + std::to_string(offsets.size()) +
-                       " level-zone offsets; the scene has " + std::to_string(zones_.size()) +
-                       " [[level_zones]]");
-    for (std::size_t k = 0; k < zones_.size(); ++k)
-      zones_[k].offset = offsets[k];
+    restore_per_zone(offsets, &Zone::offset, "offsets");
   }
 
   double target(std::size_t k, double t) const {
@@ -350,6 +330,23 @@ private:
     std::vector<Vec<Dim - 1>> columns;
     double start_level = 0.0;
   };
+
+  // One value of every zone, for a checkpoint, and back; a count that is not the scene's is a
+  // foreign checkpoint.
+  std::vector<double> per_zone(double Zone::*field) const {
+    std::vector<double> out;
+    for (const Zone& z : zones_)
+      out.push_back(z.*field);
+    return out;
+  }
+  void restore_per_zone(const std::vector<double>& values, double Zone::*field,
+                        const std::string& what) {
+    if (values.size() != zones_.size())
+      throw SceneError("checkpoint holds " + std::to_string(values.size()) + " level-zone " + what +
+                       "; the scene has " + std::to_string(zones_.size()) + " [[level_zones]]");
+    for (std::size_t k = 0; k < zones_.size(); ++k)
+      zones_[k].*field = values[k];
+  }
 
   // New water goes one spacing above the highest water particle within one spacing of the
   // column's axis (so never into the water, where a particle closer than dx to its neighbors
