@@ -370,9 +370,24 @@ bool polygon_has_lattice_point(const std::vector<std::array<double, 2>>& vertice
   return false;
 }
 
+// The (x, vertical) section of a region or of the lattice origin, given in a space of
+// origin.size() dimensions: a 3D box's rectangle; a polygon's vertices already are (in 3D, the
+// section of its prism across the domain).
+Region section_of(const Region& r, std::size_t dim) {
+  if (dim != 3) return r;
+  Region out = r;
+  if (r.lo.size() == 3) out.lo = {r.lo[0], r.lo[2]}, out.hi = {r.hi[0], r.hi[2]};
+  return out;
+}
+
+std::vector<double> section_of(const std::vector<double>& origin) {
+  return origin.size() == 3 ? std::vector<double>{origin[0], origin[2]} : origin;
+}
+
 // Whether two regions share volume, not just a face. Boxes (any dimension) are compared exactly.
-// Otherwise (2D) the test is whether a lattice point of b lies inside a, away from a's boundary:
-// that misses overlaps thinner than dx, which hold no particle anyway, so it is good enough.
+// Otherwise the test is whether a lattice point of b's section lies inside a's, away from a's
+// boundary (a prism spans the domain across y, so in 3D the sections decide): that misses
+// overlaps thinner than dx, which hold no particle anyway, so it is good enough.
 bool regions_overlap(const Region& a, const Region& b, const std::vector<double>& origin,
                      double dx) {
   const double touch = 1e-6 * dx; // closer than this to a's boundary counts as touching
@@ -382,6 +397,8 @@ bool regions_overlap(const Region& a, const Region& b, const std::vector<double>
       if (std::min(a.hi[d], b.hi[d]) - std::max(a.lo[d], b.lo[d]) <= touch) return false;
     return true;
   }
+  if (origin.size() == 3)
+    return regions_overlap(section_of(a, 3), section_of(b, 3), section_of(origin), dx);
   const auto [first_row, last_row] = common_rows(a, b, origin, dx);
   if (last_row - first_row > max_rows) return false; // too large to scan: not refused
   for (double row = first_row; row <= last_row; ++row) {
@@ -399,8 +416,9 @@ bool regions_overlap(const Region& a, const Region& b, const std::vector<double>
   return false;
 }
 
-// Volume shared by two regions, in units of dx^dim: exact for boxes, else (2D) the count of
-// lattice points in both, or 0 when there are too many rows to scan.
+// Volume shared by two regions, in units of dx^dim: exact for boxes, else the count of lattice
+// points in both sections (in 3D times their common length across y), or 0 when there are too
+// many rows to scan.
 double common_cells(const Region& a, const Region& b, const std::vector<double>& origin,
                     double dx) {
   if (a.shape == Region::Shape::box && b.shape == Region::Shape::box) {
@@ -408,6 +426,10 @@ double common_cells(const Region& a, const Region& b, const std::vector<double>&
     for (std::size_t d = 0; d < a.lo.size(); ++d)
       cells *= std::max(0.0, std::min(a.hi[d], b.hi[d]) - std::max(a.lo[d], b.lo[d])) / dx;
     return cells;
+  }
+  if (origin.size() == 3) {
+    const double across = std::max(0.0, std::min(a.hi[1], b.hi[1]) - std::max(a.lo[1], b.lo[1]));
+    return across / dx * common_cells(section_of(a, 3), section_of(b, 3), section_of(origin), dx);
   }
   const auto [first_row, last_row] = common_rows(a, b, origin, dx);
   if (last_row - first_row > max_rows) return 0.0;
@@ -643,16 +665,27 @@ private:
     return value_or_default(table, schema_key(path));
   }
 
-  // [[fluid]] and [[porous]] entries share the shape keys.
-  Region region_of(const toml::table* table, const std::string& section) {
+  // [[fluid]], [[porous]] and [[solids]] entries share the shape keys. A polygon gets its
+  // bounding box: its vertices' in (x, vertical), the domain's across y in 3D.
+  Region region_of(const toml::table* table, const std::string& section, const Scene& s) {
     Region region;
     const std::string& shape = value(table, section + "[].shape").as_string()->get();
     region.shape = shape == "polygon" ? Region::Shape::polygon : Region::Shape::box;
     if (region.shape == Region::Shape::box) {
       region.lo = reals_of(value(table, section + "[].lo"));
       region.hi = reals_of(value(table, section + "[].hi"));
-    } else {
-      region.vertices = points_of(value(table, section + "[].vertices"));
+      return region;
+    }
+    region.vertices = points_of(value(table, section + "[].vertices"));
+    region.lo = s.domain_lo;
+    region.hi = s.domain_hi;
+    if (region.vertices.empty() || region.lo.size() < 2) return region; // refused by the checks
+    const std::size_t up = region.lo.size() - 1;
+    region.lo[0] = region.hi[0] = region.vertices[0][0];
+    region.lo[up] = region.hi[up] = region.vertices[0][1];
+    for (const auto& v : region.vertices) {
+      region.lo[0] = std::min(region.lo[0], v[0]), region.hi[0] = std::max(region.hi[0], v[0]);
+      region.lo[up] = std::min(region.lo[up], v[1]), region.hi[up] = std::max(region.hi[up], v[1]);
     }
     return region;
   }
@@ -682,13 +715,13 @@ private:
     s.kernel = value(disc, "discretisation.kernel").as_string()->get();
 
     for (const auto& entry : *root_.get("fluid")->as_array())
-      s.fluid.push_back(region_of(entry.as_table(), "fluid"));
+      s.fluid.push_back(region_of(entry.as_table(), "fluid", s));
 
     if (const toml::node* porous = root_.get("porous")) {
       for (const auto& entry : *porous->as_array()) {
         const toml::table* table = entry.as_table();
         PorousRegion p;
-        p.region = region_of(table, "porous");
+        p.region = region_of(table, "porous", s);
         p.porosity = real_of(value(table, "porous[].porosity"));
         p.d50 = real_of(value(table, "porous[].d50"));
         p.drag_law = value(table, "porous[].drag_law").as_string()->get();
@@ -706,7 +739,7 @@ private:
 
     if (const toml::node* solids = root_.get("solids"))
       for (const auto& entry : *solids->as_array())
-        s.solids.push_back(region_of(entry.as_table(), "solids"));
+        s.solids.push_back(region_of(entry.as_table(), "solids", s));
 
     const toml::table* walls = section("walls");
     s.wall_faces = strings_of(value(walls, "walls.faces"));
@@ -868,12 +901,11 @@ private:
       }
     } else {
       const std::string path = prefix + ".vertices";
-      if (s.dim != 2)
-        fail(prefix + ".shape", &node_at(prefix + ".shape"),
-             "polygon regions are 2D only (scene.dimension = " + std::to_string(s.dim) + ")");
       for (std::size_t k = 0; k < region.vertices.size(); ++k) {
         const auto& v = region.vertices[k];
-        if (!inside_domain(s, {v[0], v[1]}, eps))
+        std::vector<double> point = s.domain_lo; // a 3D vertex is (x, z): any y inside
+        point.front() = v[0], point.back() = v[1];
+        if (!inside_domain(s, point, eps))
           fail(path, &node_at(path), "vertex " + std::to_string(k) + " " + inside);
       }
       std::array<double, 2> lo = region.vertices[0], hi = region.vertices[0];
@@ -886,7 +918,7 @@ private:
       const double box_area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
       if (!(box_area > 0) || !(polygon_area(region.vertices) > 1e-12 * box_area))
         fail(path, &node_at(path), "polygon must enclose a non-zero area");
-      if (!polygon_has_lattice_point(region.vertices, s.domain_lo, s.dx))
+      if (!polygon_has_lattice_point(region.vertices, section_of(s.domain_lo), s.dx))
         fail(prefix, nullptr,
              "empty region: vertices = " + written(node_at(path)) +
                  " enclose no lattice point domain.lo + (i + 1/2) dx for " +
@@ -1232,7 +1264,8 @@ ParticleEstimate estimate_particles(const Scene& s) {
         cells *= (region.hi[d] - region.lo[d]) / s.dx;
       e.fluid += cells;
     } else {
-      e.fluid += polygon_area(region.vertices) / (s.dx * s.dx);
+      const double across = s.dim == 3 ? (s.domain_hi[1] - s.domain_lo[1]) / s.dx : 1.0;
+      e.fluid += across * polygon_area(region.vertices) / (s.dx * s.dx);
     }
   }
   // With pore-velocity advection, water inside a porous region sits at porosity times the

@@ -187,7 +187,8 @@ std::vector<SchemaKey> make_keys() {
       key("fluid[].shape", string, "-")
           .defaults("\"box\"")
           .choices({"box", "polygon"})
-          .describe("Region shape; polygons are 2D only."),
+          .describe("Region shape. A polygon's vertices are (x, vertical) pairs; in 3D it is the "
+                    "prism of that section across the domain in y."),
       key("fluid[].lo", real_vector, "m")
           .required_when("shape = \"box\"")
           .describe("Lower corner of a box region; inside the domain."),
@@ -202,7 +203,8 @@ std::vector<SchemaKey> make_keys() {
       key("porous[].shape", string, "-")
           .defaults("\"box\"")
           .choices({"box", "polygon"})
-          .describe("Region shape; polygons are 2D only."),
+          .describe("Region shape. A polygon's vertices are (x, vertical) pairs; in 3D it is the "
+                    "prism of that section across the domain in y."),
       key("porous[].lo", real_vector, "m")
           .required_when("shape = \"box\"")
           .describe("Lower corner of a box region; inside the domain."),
@@ -441,7 +443,8 @@ std::vector<SchemaKey> make_keys() {
       key("solids[].shape", string, "-")
           .defaults("\"box\"")
           .choices({"box", "polygon"})
-          .describe("Region shape; polygons are 2D only."),
+          .describe("Region shape. A polygon's vertices are (x, vertical) pairs; in 3D it is the "
+                    "prism of that section across the domain in y."),
       key("solids[].lo", real_vector, "m")
           .required_when("shape = \"box\"")
           .describe("Lower corner of a box solid; inside the domain."),
@@ -806,7 +809,7 @@ std::string scene_schema_markdown() {
      << "- `domain.hi` is not greater than `domain.lo` in every direction;\n"
      << "- a fluid or porous region or a probe lies outside the domain, or a fluid or porous "
         "region contains no point of the lattice domain.lo + (i + 1/2) dx (`empty region`);\n"
-     << "- a polygon region is used in 3D, has fewer than 3 vertices or zero area;\n"
+     << "- a polygon region has fewer than 3 vertices or zero area;\n"
      << "- two porous regions overlap (boxes are compared exactly; where a polygon is involved, "
         "the lattice points of the later region are tested against the earlier one);\n"
      << "- `alpha_c` or `beta_c` of a porous region is missing with `drag_law = \"custom\"`, or "

@@ -1,25 +1,33 @@
 # The Kasama-type breakwater (shared/docs/kasama-type-scene.md): SPH gauge heads, held levels and
-# piping against the independent seepage solver (validation/reference).
+# piping against the independent seepage solver (validation/reference). One case, "kasama", for
+# the scene's three models (variant key model=: isph_2d, slab_3d, reference_grid).
 add_executable(kasama_case kasama_case.cpp)
 target_link_libraries(kasama_case PRIVATE seep seep_reference seep_warnings CLI11::CLI11)
 
 set(kasama_reference ${PROJECT_SOURCE_DIR}/scenes/reference/kasama_reference.toml)
+set(kasama_scenes ${PROJECT_SOURCE_DIR}/scenes)
 # Every dh at dx = 2 cm (window 5-8 s). Nightly, not quick, while it fails: the sea level (a
 # 4 dx gauge at x = 0.6 m) misses its 2 mm at dh = 120 and 145 mm (validation/README.md), and a
 # failing quick tier would stop every change from landing. It moves to the quick tier once it
 # passes.
-add_test(NAME validation.kasama_2d
-         COMMAND kasama_case ${PROJECT_SOURCE_DIR}/scenes/kasama_dh040_2d.toml
-                 ${PROJECT_SOURCE_DIR}/scenes/kasama_dh080_2d.toml
-                 ${PROJECT_SOURCE_DIR}/scenes/kasama_dh120_2d.toml
-                 ${PROJECT_SOURCE_DIR}/scenes/kasama_dh145_2d.toml --dx 0.02 --window 3
-                 --reference ${kasama_reference} --case kasama_2d --results ${SEEP_RESULTS_DIR})
-set_tests_properties(validation.kasama_2d PROPERTIES LABELS "validation;nightly" TIMEOUT 3600
+add_test(NAME validation.kasama
+         COMMAND kasama_case ${kasama_scenes}/kasama_dh040_2d.toml ${kasama_scenes}/kasama_dh080_2d.toml
+                 ${kasama_scenes}/kasama_dh120_2d.toml ${kasama_scenes}/kasama_dh145_2d.toml --dx 0.02
+                 --window 3 --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR})
+set_tests_properties(validation.kasama PROPERTIES LABELS "validation;nightly" TIMEOUT 3600
                      PROCESSORS 2)
 # dh = 145 mm at dx = 1 cm, where the gauge heads are judged (RMS <= 2%, largest <= 5% of dh):
 # 15 min on this 2-core machine.
-add_test(NAME validation.kasama_2d.fine
-         COMMAND kasama_case ${PROJECT_SOURCE_DIR}/scenes/kasama_dh145_2d.toml --dx 0.01 --window 3
-                 --reference ${kasama_reference} --case kasama_2d --results ${SEEP_RESULTS_DIR})
-set_tests_properties(validation.kasama_2d.fine PROPERTIES LABELS "validation;nightly"
-                     TIMEOUT 3600 PROCESSORS 2)
+add_test(NAME validation.kasama.fine
+         COMMAND kasama_case ${kasama_scenes}/kasama_dh145_2d.toml --dx 0.01 --window 3
+                 --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR})
+set_tests_properties(validation.kasama.fine PROPERTIES LABELS "validation;nightly" TIMEOUT 3600
+                     PROCESSORS 2)
+# The thin 3D slab (periodic across the flume) beside the 2D section at dx = 2 cm, dh = 145 mm:
+# its gauge heads within 1% of dh of the section's, and both models' wall time.
+add_test(NAME validation.kasama.slab
+         COMMAND kasama_case ${kasama_scenes}/kasama_dh145_2d.toml ${kasama_scenes}/kasama_dh145_3d.toml
+                 --dx 0.02 --window 3 --reference ${kasama_reference} --case kasama
+                 --results ${SEEP_RESULTS_DIR})
+set_tests_properties(validation.kasama.slab PROPERTIES LABELS "validation;nightly" TIMEOUT 5400
+                     PROCESSORS 2)

@@ -13,6 +13,14 @@
 // <= 2% of dh and none worse than 5% of dh; both levels held within +-2 mm of their targets
 // (the window mean at the level gauges 0.3 m from the mound). Coarser runs are recorded, not
 // judged, and their RMS errors give the observed order when there are three spacings.
+//
+// The three models of the scene, side by side (variant key model=): the 2D section
+// ("isph_2d"), a thin 3D slab of it periodic across the flume ("slab_3d", a 3D scene of the
+// same dh), and the reference grid solver ("reference_grid", each grid's gauge error against
+// the Richardson extrapolation of its finest triplet), each with its wall time. When a 2D and a
+// 3D scene of one dh run at one dx, the slab's gauge heads must be the section's within 1% of
+// dh (the slab models nothing the section does not, so they differ only by the kernel's
+// dimension).
 #include "../../verification/common/case_records.hpp"
 #include "../../verification/common/number_text.hpp"
 #include "seep/reference/cvfe_solver.hpp"
@@ -41,6 +49,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct Reference {
   std::map<std::string, double> head, gci_abs;
   double critical_area_fraction = kNaN;
+  ref::ConvergenceStudy study;
   ref::SeepageProblem problem;
   ref::TriangleMesh mesh;
   ref::SeepageSolution solution;
@@ -76,12 +85,65 @@ Reference solve_reference(const std::string& path, double dh, double marker_spac
   if (!study.grids.empty() && study.grids.back().gradient.critical_area_fraction)
     r.critical_area_fraction = *study.grids.back().gradient.critical_area_fraction;
   r.critical_gradient = study.critical_gradient.value_or(kNaN);
+  r.study = study;
   r.problem = file.problem;
   const double h0 = file.study.spacings.front();
   const auto n = static_cast<int>(std::lround(h0 / marker_spacing));
   r.mesh = ref::subdivide(ref::build_base_mesh(file.problem, h0), std::max(1, n));
   r.solution = ref::solve_seepage(file.problem, r.mesh, file.study.solver);
   return r;
+}
+
+// What a run leaves for the case, independent of the dimension it ran in.
+struct Outcome {
+  seep::RunSummary run;
+  seep::MarkerSeries markers;
+  seep::LevelSeries levels;
+  seep::ProbeSeries probes;
+};
+
+template <int Dim> Outcome simulate(const seep::Scene& scene, const seep::RunOptions& options) {
+  seep::Simulation<Dim> sim(scene);
+  Outcome out;
+  out.run = sim.run(options);
+  out.markers = sim.marker_series();
+  out.levels = sim.level_series();
+  out.probes = sim.probe_series();
+  return out;
+}
+
+// The reference grids as a model: per grid, the RMS and largest gauge-head error against the
+// Richardson extrapolation of the finest triplet (the finest grid where there is none), over
+// dh, with the grid's solve time and node count: the grid solver's point on the
+// accuracy-versus-cost chart beside the SPH models'.
+void add_reference_model(seep::verification::CaseRecords& records, const std::string& label,
+                         const ref::ConvergenceStudy& study, double dh) {
+  for (std::size_t k = 0; k < study.grids.size(); ++k) {
+    const ref::GridResult& grid = study.grids[k];
+    double sq = 0, worst = 0;
+    int n = 0;
+    for (const auto& q : study.quantities) {
+      if (q.kind != "head" || q.values.size() != study.grids.size()) continue;
+      const double exact = !q.triplets.empty() && q.triplets.back().extrapolated
+                               ? *q.triplets.back().extrapolated
+                               : q.values.back();
+      const double e = (q.values[k] - exact) / dh;
+      sq += e * e, worst = std::max(worst, std::abs(e));
+      ++n;
+    }
+    MetricRecord r;
+    r.suite = "validation";
+    r.case_name = label;
+    r.variant = "model=reference_grid,dh=" + number_text(dh) + ",dx=" + number_text(grid.spacing);
+    r.dim = 2;
+    r.dx = grid.spacing;
+    r.n_particles = grid.nodes;
+    r.wall_s = grid.wall_s;
+    r.threads = 1;
+    records.add_metric(r, "head_rms_error_over_dh", std::sqrt(sq / std::max(1, n)), std::nullopt);
+    records.last().message = "against the Richardson extrapolation of the finest grids";
+    records.add_metric(r, "head_max_error_over_dh", worst, std::nullopt);
+  }
 }
 
 const seep::LevelZone* zone_named(const seep::Scene& s, const std::string& name) {
@@ -96,7 +158,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Kasama-type breakwater validation case"};
   std::vector<std::string> scenes, overrides;
   std::vector<double> dxs;
-  std::string results = "results", label = "kasama_2d", reference_path, output_dir;
+  std::string results = "results", label = "kasama", reference_path, output_dir;
   double window = 2.0, marker_ref_spacing = 0.0025, judged_dx = 0.01;
   app.add_option("scenes", scenes, "Scene files, one per dh")->required();
   app.add_option("--dx", dxs, "Particle spacings (three for an observed order)");
@@ -114,42 +176,54 @@ int main(int argc, char** argv) {
 
   seep::verification::CaseRecords records(results);
   std::vector<MetricRecord> marker_records; // the piping map: not printed, not judged
+  std::map<double, Reference> references;   // per dh, solved once
+  // Window-mean gauge heads per (dh, dx) and dimension, for the slab against the section.
+  std::map<std::pair<double, double>, std::map<int, std::map<std::string, double>>> heads_of;
   try {
     for (const std::string& path : scenes) {
       const seep::Scene base = seep::load_scene(path, overrides);
       const seep::LevelZone* sea = zone_named(base, "sea");
       const seep::LevelZone* harbour = zone_named(base, "harbour");
-      if (base.dim != 2 || !sea || !harbour || base.gauges.empty())
-        throw seep::SceneError(path + ": the Kasama case needs a 2D scene with level zones "
+      if (!sea || !harbour || base.gauges.empty())
+        throw seep::SceneError(path + ": the Kasama case needs a scene with level zones "
                                       "\"sea\" and \"harbour\" and [[gauges]]");
       const double dh = sea->level - base.head_datum;
-      const Reference reference = solve_reference(reference_path, dh, marker_ref_spacing);
+      if (!references.contains(dh)) {
+        references.emplace(dh, solve_reference(reference_path, dh, marker_ref_spacing));
+        add_reference_model(records, label, references.at(dh).study, dh);
+      }
+      const Reference& reference = references.at(dh);
+      const std::string model = base.dim == 2 ? "isph_2d" : "slab_3d";
       std::vector<double> spacings = dxs.empty() ? std::vector<double>{base.dx} : dxs;
       std::vector<double> rms_errors;
       for (double dx : spacings) {
         std::vector<std::string> set{"discretisation.dx=" + number_text(dx)};
         set.insert(set.end(), overrides.begin(), overrides.end());
         const seep::Scene scene = seep::load_scene(path, set);
-        seep::Simulation<2> sim(scene);
         seep::RunOptions options;
         if (!output_dir.empty())
           options.run_file =
               std::filesystem::path(output_dir) / (scene.name + "_dx" + number_text(dx) + ".h5");
-        const seep::RunSummary run = sim.run(options);
+        const Outcome outcome =
+            scene.dim == 2 ? simulate<2>(scene, options) : simulate<3>(scene, options);
+        const seep::RunSummary& run = outcome.run;
 
         MetricRecord base_record;
         base_record.suite = "validation";
         base_record.case_name = label;
-        base_record.variant = "dh=" + number_text(dh) + ",dx=" + number_text(dx);
-        base_record.dim = 2;
+        base_record.variant =
+            "model=" + model + ",dh=" + number_text(dh) + ",dx=" + number_text(dx);
+        base_record.dim = scene.dim;
         base_record.dx = dx;
         seep::verification::fill_run_fields(base_record, run);
         const bool ok = run.status == seep::RunStatus::ok;
         const bool judged = dx <= judged_dx * (1 + 1e-9);
 
         // Window means at the gauges, both interpolations.
-        const seep::MarkerSeries& m = sim.marker_series();
+        const seep::MarkerSeries& m = outcome.markers;
         const std::size_t nm = m.size();
+        const int D = m.dim; // positions and gradients: D per marker, the last one vertical
+        std::map<std::string, double>& heads = heads_of[{dh, dx}][scene.dim];
         std::vector<std::size_t> in_window;
         for (std::size_t k = 0; k < m.times.size(); ++k)
           if (m.times[k] >= run.time - window - 1e-9 && m.times[k] > 0) in_window.push_back(k);
@@ -170,6 +244,7 @@ int main(int argc, char** argv) {
           if (it == reference.head.end())
             throw std::runtime_error(reference_path + ": the reference has no gauge " + name);
           const double h = mean_head(shepard ? m.shepard : m.eq14, j);
+          if (ok) heads[name] = h;
           const double h_other = mean_head(shepard ? m.eq14 : m.shepard, j);
           const double e = (h - it->second) / dh, e_other = (h_other - it->second) / dh;
           sq += e * e, sq_other += e_other * e_other;
@@ -180,8 +255,8 @@ int main(int argc, char** argv) {
           for (std::size_t k = 0; k < m.times.size(); ++k)
             if (m.times[k] > 0 && std::abs(f.head[k * nm + j] - h) > 0.01 * dh)
               settled = std::max(settled, m.times[k]);
-          const std::string where = "x=" + number_text(m.positions[2 * j]) +
-                                    ",z=" + number_text(m.positions[2 * j + 1]) + " unit=m";
+          const std::string where = "x=" + number_text(m.positions[D * j]) +
+                                    ",z=" + number_text(m.positions[D * j + D - 1]) + " unit=m";
           records.add_metric(base_record, "gauge_head:" + name, h, std::nullopt);
           records.last().message =
               where + " " + (shepard ? "eq14=" : "shepard=") + number_text(h_other);
@@ -212,8 +287,8 @@ int main(int argc, char** argv) {
         if (ok) rms_errors.push_back(rms);
 
         // Levels held: window means and extremes at the level gauges against the targets.
-        const seep::LevelSeries& lv = sim.level_series();
-        const seep::ProbeSeries& pr = sim.probe_series();
+        const seep::LevelSeries& lv = outcome.levels;
+        const seep::ProbeSeries& pr = outcome.probes;
         for (std::size_t g = 0; g < lv.names.size(); ++g) {
           if (lv.names[g].rfind("zone:", 0) == 0) continue;
           const seep::LevelZone* zone = zone_named(scene, lv.names[g]);
@@ -245,7 +320,7 @@ int main(int argc, char** argv) {
         for (std::size_t j = 0; j < nm; ++j) {
           if (m.is_gauge[j]) continue;
           total += m.area[j];
-          const double x = m.positions[2 * j], z = m.positions[2 * j + 1];
+          const double x = m.positions[D * j], z = m.positions[D * j + D - 1];
           const double i_ref = reference.gradient_at(x, z);
           const bool ref_movable = i_ref > m.critical_gradient[j];
           ref_area += ref_movable ? m.area[j] : 0.0;
@@ -255,8 +330,8 @@ int main(int argc, char** argv) {
           double i_max = 0;
           for (std::size_t k = 1; k < m.times.size(); ++k) {
             double s2 = 0;
-            for (int d = 0; d < 2; ++d)
-              s2 += f.gradient[(k * nm + j) * 2 + d] * f.gradient[(k * nm + j) * 2 + d];
+            for (int d = 0; d < D; ++d)
+              s2 += f.gradient[(k * nm + j) * D + d] * f.gradient[(k * nm + j) * D + d];
             i_max = std::max(i_max, std::sqrt(s2));
           }
           const std::string where = "x=" + number_text(x) + ",z=" + number_text(z);
@@ -283,6 +358,22 @@ int main(int argc, char** argv) {
         records.add_metric(base_record, "piping_onset_s", onset, std::nullopt);
         records.last().message =
             first.empty() ? "no marker became movable" : "first movable: " + first;
+        // The slab against the section, once both have run at this dh and dx.
+        if (const auto& by_dim = heads_of[{dh, dx}]; by_dim.contains(2) && by_dim.contains(3)) {
+          double worst_diff = 0;
+          std::string where;
+          for (const auto& [name, h2] : by_dim.at(2))
+            if (const auto it = by_dim.at(3).find(name); it != by_dim.at(3).end()) {
+              const double diff = std::abs(it->second - h2) / dh;
+              if (diff >= worst_diff) worst_diff = diff, where = name;
+            }
+          MetricRecord r = base_record;
+          r.variant = "model=slab_3d,dh=" + number_text(dh) + ",dx=" + number_text(dx);
+          r.dim = 3;
+          const bool complete = by_dim.at(2).size() == by_dim.at(3).size() && !where.empty();
+          records.add_metric(r, "slab_head_max_diff_over_dh", complete ? worst_diff : kNaN, 0.01);
+          records.last().message = "largest at " + where + "; against model=isph_2d";
+        }
         std::printf("%s dh = %s, dx = %s: %s, %ld steps, %.0f s wall, particles %zu (+%ld -%ld)\n",
                     scene.name.c_str(), number_text(dh).c_str(), number_text(dx).c_str(),
                     to_string(run.status), run.steps, run.wall_seconds, run.particles,
@@ -293,7 +384,7 @@ int main(int argc, char** argv) {
         MetricRecord r;
         r.suite = "validation";
         r.case_name = label;
-        r.variant = "dh=" + number_text(dh) + ",order";
+        r.variant = "model=" + model + ",dh=" + number_text(dh) + ",order";
         records.add(seep::verification::observed_order_record(r, "observed_order_head_rms_error",
                                                               spacings, rms_errors, spacings.size(),
                                                               std::nullopt));

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <complex>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,16 @@ inline Eigen::VectorXcd one_step_spectrum(Simulation<2>& sim, const ParticleStor
   for (Eigen::Index c = 0; c < 4 * m; ++c)
     J.col(c) = 0.5 * (stepped(c, 1.0) - stepped(c, -1.0));
   sim.mutable_particles() = rest;
-  return Eigen::EigenSolver<Eigen::MatrixXd>(J, false).eigenvalues();
+  // Eigen's real QR iteration can stall on these matrices (C = 0.02, alpha = 0.01, dt = 3 ms:
+  // no convergence even with 1000 sweeps per row) and its values then are not eigenvalues; the
+  // complex Schur form converges there. Neither converging is an error, never a figure.
+  const Eigen::EigenSolver<Eigen::MatrixXd> real(J, false);
+  if (real.info() == Eigen::Success) return real.eigenvalues();
+  const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> complex(J.cast<std::complex<double>>(), false);
+  if (complex.info() != Eigen::Success)
+    throw std::runtime_error("the eigenvalues of the one-step Jacobian (" +
+                             std::to_string(J.rows()) + " unknowns) did not converge");
+  return complex.eigenvalues();
 }
 
 /// Judged: the spectral radius within 1 + 1e-6. Modes that are neutral in exact arithmetic
@@ -74,9 +84,16 @@ inline StudyRun surface_spectrum(const std::string& path, const std::vector<std:
   for (int n = 0; n < settle; ++n)
     sim.advance(dt);
   const ParticleStore<2> rest = sim.particles();
-  const Eigen::VectorXcd lambda = one_step_spectrum(sim, rest, dt, scene.dx);
+  RunSummary summary;
+  Eigen::VectorXcd lambda;
+  try {
+    lambda = one_step_spectrum(sim, rest, dt, scene.dx);
+  } catch (const std::runtime_error& e) { // no spectrum: a failed run, without a class
+    summary.status = RunStatus::failed;
+    summary.message = e.what();
+  }
 
-  double radius = 0.0, real_growth = 0.0, wave_growth = 0.0;
+  double radius = lambda.size() ? 0.0 : std::nan(""), real_growth = radius, wave_growth = radius;
   for (const auto& l : lambda) {
     radius = std::max(radius, std::abs(l));
     if (std::abs(l.imag()) < 1e-12 * std::abs(l))
@@ -84,8 +101,7 @@ inline StudyRun surface_spectrum(const std::string& path, const std::vector<std:
     else
       wave_growth = std::max(wave_growth, std::log(std::abs(l)) / dt);
   }
-  RunSummary summary;
-  summary.steps = settle + 2 * lambda.size();
+  summary.steps = settle + 2 * 4 * static_cast<long>(rest.count(ParticleType::fluid));
   summary.time = settle * dt;
   summary.particles = rest.size();
   summary.wall_seconds =

@@ -11,7 +11,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -318,6 +321,65 @@ TEST(SceneErrors, FlumeKeys) {
   EXPECT_NE(error_of(replaced(kFlume, "spacing = 0.02", "spacing = 0.02\nporous = 3"))
                 .find("markers.porous = 3: no such porous region"),
             std::string::npos);
+}
+
+// The flume in 3D: a slab 8 dx across, periodic in y, its mound and caisson the prisms of the
+// 2D scene's polygons. Every y layer of the 3D lattice is the 2D scene: per particle type and
+// for the markers, 8 times the 2D counts, at the 2D positions.
+TEST(Flume, PolygonsIn3DArePrismsAcrossTheDomain) {
+  const std::string caisson = "[[solids]]\nlo = [0.44, 0.1]\nhi = [0.56, 0.3]";
+  const std::string prism = "[[solids]]\nshape = \"polygon\"\n"
+                            "vertices = [[0.44, 0.1], [0.56, 0.1], [0.56, 0.3], [0.44, 0.3]]";
+  const std::string flat = replaced(kFlume, caisson, prism);
+  std::string slab = replaced(flat, "dimension = 2", "dimension = 3");
+  slab = replaced(slab, "lo = [0.0, 0.0]\nhi = [1.0, 0.4]",
+                  "lo = [0.0, 0.0, 0.0]\nhi = [1.0, 0.16, 0.4]\nperiodic = [false, true, false]");
+  slab = replaced(slab, "lo = [0.0, 0.0]\nhi = [1.0, 0.2]",
+                  "lo = [0.0, 0.0, 0.0]\nhi = [1.0, 0.16, 0.2]");
+  slab = replaced(slab, "\"y-\"", "\"z-\"");
+  slab = replaced(slab, "lo = [0.0, 0.0]\nhi = [0.2, 0.4]",
+                  "lo = [0.0, 0.0, 0.0]\nhi = [0.2, 0.16, 0.4]");
+  slab = replaced(slab, "position = [0.5, 0.05]", "position = [0.5, 0.08, 0.05]");
+  const seep::Scene s2 = seep::parse_scene(flat, "flume.toml");
+  const seep::Scene s3 = seep::parse_scene(slab, "slab.toml");
+  const auto& mound = s3.porous[0].region;
+  EXPECT_EQ(mound.lo, (std::vector<double>{0.3, 0.0, 0.0}));
+  EXPECT_EQ(mound.hi, (std::vector<double>{0.7, 0.16, 0.1}));
+
+  const seep::Kernel<2> k2(seep::KernelType::cubic_spline, s2.h_over_dx * s2.dx);
+  const seep::Kernel<3> k3(seep::KernelType::cubic_spline, s3.h_over_dx * s3.dx);
+  const auto p2 = seep::build_particles<2>(s2, seep::lattice_number_density(k2, s2.dx));
+  const auto p3 = seep::build_particles<3>(s3, seep::lattice_number_density(k3, s3.dx));
+  for (const auto type : {ParticleType::fluid, ParticleType::wall, ParticleType::dummy})
+    EXPECT_EQ(p3.count(type), 8 * p2.count(type)) << static_cast<int>(type);
+  std::map<std::pair<long, long>, int> layers; // (x, z) lattice point -> particles across y
+  for (std::size_t i = 0; i < p3.size(); ++i)
+    ++layers[{std::lround(p3.position[i][0] / 0.01), std::lround(p3.position[i][2] / 0.01)}];
+  for (std::size_t i = 0; i < p2.size(); ++i)
+    EXPECT_EQ(
+        (layers[{std::lround(p2.position[i][0] / 0.01), std::lround(p2.position[i][1] / 0.01)}]),
+        8);
+  // The caisson as a polygon is built as the box was: 28 wall and 32 dummy points per layer.
+  const seep::Scene box = seep::parse_scene(kFlume, "flume.toml");
+  const auto pb = seep::build_particles<2>(box, seep::lattice_number_density(k2, box.dx));
+  EXPECT_EQ(p2.count(ParticleType::wall), pb.count(ParticleType::wall));
+  EXPECT_EQ(p2.count(ParticleType::dummy), pb.count(ParticleType::dummy));
+
+  const seep::PeriodicBox<2> b2 = seep::periodic_box<2>(s2);
+  const seep::PeriodicBox<3> b3 = seep::periodic_box<3>(s3);
+  const seep::MoundMarkers<2> m2(s2, k2, b2);
+  const seep::MoundMarkers<3> m3(s3, k3, b3);
+  EXPECT_EQ(m3.size() - 1, 8 * (m2.size() - 1)); // the gauge G1 once in each
+  // Estimated like the lattice: a prism's cells are its section's times the layers across y.
+  EXPECT_NEAR(seep::estimate_particles(s3).fluid, 8 * seep::estimate_particles(s2).fluid, 1e-9);
+
+  // A 3D vertex is (x, z): one outside the domain's z range is refused, naming it.
+  const std::string error =
+      error_of(replaced(slab, "[0.6, 0.1], [0.4, 0.1]", "[0.6, 0.1], [0.4, 0.5]"));
+  EXPECT_NE(error.find("porous[0].vertices = [[0.3, 0.0], [0.7, 0.0], [0.6, 0.1], [0.4, 0.5]]: "
+                       "vertex 3 must lie inside the domain"),
+            std::string::npos)
+      << error;
 }
 
 TEST(Flume, RunsWithChangingParticleCountAndWritesLevelsAndMarkers) {

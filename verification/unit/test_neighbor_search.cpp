@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <set>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -41,6 +44,51 @@ void compare_with_brute_force(std::size_t n, double radius, std::array<bool, Dim
     pairs += got.size();
   }
   EXPECT_GT(pairs, n); // the test means something: points do have neighbors
+
+  // Queries among the same points: every third point skipping itself (its list must equal its
+  // build() list), and new points skipping nothing, against brute force; lists sorted.
+  std::vector<seep::Vec<Dim>> queries;
+  std::vector<std::int64_t> skip;
+  for (std::size_t i = 0; i < n; i += 3)
+    queries.push_back(x[i]), skip.push_back(static_cast<std::int64_t>(i));
+  for (std::size_t k = 0; k < 200; ++k) {
+    seep::Vec<Dim> q;
+    for (int d = 0; d < Dim; ++d)
+      q[d] = box.lo[d] + u(rng) * (box.hi[d] - box.lo[d]);
+    queries.push_back(q), skip.push_back(-1);
+  }
+  const auto found = search.query(x, queries, skip);
+  ASSERT_EQ(found.size(), queries.size());
+  for (std::size_t k = 0; k < queries.size(); ++k) {
+    std::vector<std::int32_t> expected;
+    for (std::size_t j = 0; j < n; ++j)
+      if (static_cast<std::int64_t>(j) != skip[k] &&
+          box.separation(queries[k], x[j]).norm() < radius)
+        expected.push_back(static_cast<std::int32_t>(j));
+    const std::vector<std::int32_t> got(found.index.begin() + found.begin(k),
+                                        found.index.begin() + found.end(k));
+    ASSERT_EQ(got, expected) << "query " << k;
+  }
+}
+
+// The minimum image skips its rounding within half a length: the same bits as the rounded
+// formula, on both sides of the half length and at it.
+TEST(NeighborSearch, MinimumImageIsTheRoundedFormula) {
+  seep::PeriodicBox<1> box;
+  box.periodic = {true};
+  box.lo[0] = -0.3;
+  box.hi[0] = 0.7;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-0.3, 0.7);
+  const double len = 1.0;
+  std::vector<std::pair<double, double>> pairs = {{0.2, -0.3}, {-0.3, 0.2}, {0.7, 0.2}};
+  for (int k = 0; k < 10000; ++k)
+    pairs.emplace_back(u(rng), u(rng));
+  for (const auto& [a, b] : pairs) {
+    const double r = a - b;
+    const double expected = r - len * std::round(r / len);
+    EXPECT_EQ(box.separation(seep::Vec<1>(a), seep::Vec<1>(b))[0], expected) << a << " " << b;
+  }
 }
 
 TEST(NeighborSearch, MatchesBruteForce2D) {

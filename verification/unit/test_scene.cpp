@@ -673,11 +673,11 @@ TEST(SceneErrors, BadPolygon) {
   expect_error(replaced(kScene2D, "lo = [0.0, 0.0]\nhi = [0.5, 0.3]",
                         "shape = \"polygon\"\nvertices = [[0.0, 0.0], [0.25, 0.15], [0.5, 0.3]]"),
                {"fluid[0].vertices = [[0.0, 0.0], [0.25, 0.15], [0.5, 0.3]]", "non-zero area"});
+  // In 3D too (the prism of a zero-area section).
   std::string text3d =
       replaced(kScene3D, "shape = \"box\"\nlo = [0.0, 0.0, 0.0]\nhi = [0.5, 0.5, 0.4]",
-               "shape = \"polygon\"\nvertices = [[0.0, 0.0], [0.5, 0.0], [0.0, 0.3]]");
-  const std::string message = error_of_text(text3d);
-  expect_message(message, {"fluid[0].shape = \"polygon\"", "2D only"});
+               "shape = \"polygon\"\nvertices = [[0.0, 0.0], [0.25, 0.15], [0.5, 0.3]]");
+  expect_message(error_of_text(text3d), {"fluid[0].vertices", "non-zero area"});
 }
 
 TEST(SceneErrors, ProbeOutsideDomain) {
@@ -790,11 +790,18 @@ TEST(SceneErrors, OverlappingPorousRegions) {
                {"porous[1]: overlaps porous[0]", "porous[1].lo = [0.5, 0.0, 0.1]"});
 }
 
-TEST(SceneErrors, PorousPolygonIn3D) {
+// A 3D polygon is a prism across y: its (x, z) section against the box's decides overlap.
+TEST(SceneErrors, PorousPolygonIn3DOverlapsByItsSection) {
+  const std::string beside = "[[porous]]\nshape = \"polygon\"\n"
+                             "vertices = [[0.6, 0.0], [0.9, 0.0], [0.8, 0.1]]\n"
+                             "porosity = 0.5\nd50 = 0.01\n";
+  const seep::Scene s = seep::parse_scene(kScene3D + beside, "box3d.toml");
+  EXPECT_EQ(s.porous[1].region.lo, (std::vector<double>{0.6, 0.0, 0.0}));
+  EXPECT_EQ(s.porous[1].region.hi, (std::vector<double>{0.9, 0.5, 0.1}));
   expect_error(kScene3D + "[[porous]]\nshape = \"polygon\"\n"
-                          "vertices = [[0.6, 0.0], [0.9, 0.0], [0.8, 0.1]]\n"
+                          "vertices = [[0.5, 0.0], [0.9, 0.0], [0.8, 0.1]]\n"
                           "porosity = 0.5\nd50 = 0.01\n",
-               {"porous[1].shape = \"polygon\"", "2D only (scene.dimension = 3)"});
+               {"porous[1]: overlaps porous[0]", "porous[1].vertices"});
 }
 
 TEST(SceneErrors, PeriodicLengthUnderThreeSearchRadii) {

@@ -173,10 +173,18 @@ private:
 
   Fields interpolate(const ParticleStore<Dim>& p) {
     const std::size_t n = p.size(), m = size();
-    // One search over particles and markers: markers query the particles around them.
-    std::vector<Vec<Dim>> points(p.position);
-    points.insert(points.end(), positions_.begin(), positions_.end());
-    const NeighborList list = search_.build(points);
+    // The markers' neighbors, then those of the water particles among them: only those carry a
+    // gradient to a marker (the mound and a support around it, not the whole flume).
+    const NeighborList around = search_.query(p.position, positions_);
+    std::vector<char> reaches(n, 0);
+    for (std::int32_t j : around.index)
+      reaches[j] = p.type[j] == ParticleType::fluid;
+    std::vector<std::int64_t> water;
+    std::vector<Vec<Dim>> water_at;
+    for (std::size_t i = 0; i < n; ++i)
+      if (reaches[i])
+        water.push_back(static_cast<std::int64_t>(i)), water_at.push_back(p.position[i]);
+    const NeighborList list = search_.query(p.position, water_at, water);
     const PeriodicBox<Dim>& box = search_.box();
 
     // Head on every particle that carries pressure (water, and boundary particles, whose
@@ -188,16 +196,15 @@ private:
       rho[i] = fluid ? p.density[i] : rho_;
       volume[i] = p.mass[i] / rho[i];
     }
-    // Hydraulic gradient on the water particles.
+    // Hydraulic gradient on those water particles.
     std::vector<Vec<Dim>> grad(n, Vec<Dim>::Zero());
 #pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      if (p.type[i] != ParticleType::fluid) continue;
+    for (std::int64_t k = 0; k < static_cast<std::int64_t>(water.size()); ++k) {
+      const auto i = static_cast<std::size_t>(water[k]);
       Vec<Dim> sum = Vec<Dim>::Zero();
       Mat<Dim> moment = Mat<Dim>::Zero();
-      for (std::int64_t q = list.begin(i); q < list.end(i); ++q) {
+      for (std::int64_t q = list.begin(k); q < list.end(k); ++q) {
         const auto j = static_cast<std::size_t>(list.index[q]);
-        if (j >= n) continue;                                            // a marker
         const Vec<Dim> r = box.separation(p.position[i], p.position[j]); // x_i - x_j
         const double d = r.norm();
         if (d <= 0) continue;
@@ -229,13 +236,13 @@ private:
     }
 #pragma omp parallel for schedule(static)
     for (std::int64_t a = 0; a < static_cast<std::int64_t>(m); ++a) {
-      const std::size_t i = n + static_cast<std::size_t>(a);
       double wsum = 0.0, hsum = 0.0;
       Vec<Dim> gsum = Vec<Dim>::Zero(), vsum = Vec<Dim>::Zero();
-      for (std::int64_t q = list.begin(i); q < list.end(i); ++q) {
-        const auto j = static_cast<std::size_t>(list.index[q]);
-        if (j >= n || p.type[j] != ParticleType::fluid) continue;
-        const double w = kernel_.value(box.separation(points[i], p.position[j]).norm()) * volume[j];
+      for (std::int64_t q = around.begin(a); q < around.end(a); ++q) {
+        const auto j = static_cast<std::size_t>(around.index[q]);
+        if (p.type[j] != ParticleType::fluid) continue;
+        const double w =
+            kernel_.value(box.separation(positions_[a], p.position[j]).norm()) * volume[j];
         wsum += w;
         hsum += w * head[j];
         gsum += w * grad[j];

@@ -25,7 +25,9 @@ template <int Dim> struct PeriodicBox {
     for (int d = 0; d < Dim; ++d)
       if (periodic[d]) {
         const double len = hi[d] - lo[d];
-        r[d] -= len * std::round(r[d] / len);
+        // Within half a length the image is the pair itself: skip the division and rounding
+        // (the neighbor search's inner loop; the result is the same to the bit).
+        if (std::abs(r[d]) >= 0.5 * len) r[d] -= len * std::round(r[d] / len);
       }
     return r;
   }
@@ -77,35 +79,47 @@ public:
   /// Builds the neighbor lists of all points (every point is also a query point).
   NeighborList build(const std::vector<Vec<Dim>>& x) {
     bin(x);
-    const std::size_t n = x.size();
+    return lists(x, x, {}, true);
+  }
+
+  /// Neighbor lists of other points among x: for query k, every j with |q_k - x_j| < radius,
+  /// except j = skip[k] where skip is given (a query that is itself one of x).
+  NeighborList query(const std::vector<Vec<Dim>>& x, const std::vector<Vec<Dim>>& queries,
+                     const std::vector<std::int64_t>& skip = {}) {
+    bin(x);
+    return lists(x, queries, skip, false);
+  }
+
+  double radius() const { return radius_; }
+  const PeriodicBox<Dim>& box() const { return box_; }
+
+private:
+  using CellIndex = std::array<std::int64_t, Dim>;
+
+  /// The lists of the queries over the binned points x, each skipping skip[k] (none when skip
+  /// is empty), or itself (self: the queries are x). Two passes: count, then fill.
+  NeighborList lists(const std::vector<Vec<Dim>>& x, const std::vector<Vec<Dim>>& queries,
+                     const std::vector<std::int64_t>& skip, bool self) const {
+    const std::size_t n = queries.size();
+    auto skipped = [&](std::int64_t k) { return self ? k : skip.empty() ? -1 : skip[k]; };
     NeighborList list;
     list.offset.assign(n + 1, 0);
     std::vector<std::int32_t> counts(n, 0);
 #pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
-      counts[i] = for_each_candidate(x, i, [](std::int32_t) {});
-    for (std::size_t i = 0; i < n; ++i)
-      list.offset[i + 1] = list.offset[i] + counts[i];
+    for (std::int64_t k = 0; k < static_cast<std::int64_t>(n); ++k)
+      counts[k] = for_each_candidate(x, queries[k], skipped(k), [](std::int32_t) {});
+    for (std::size_t k = 0; k < n; ++k)
+      list.offset[k + 1] = list.offset[k] + counts[k];
     list.index.resize(static_cast<std::size_t>(list.offset[n]));
 #pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      std::int64_t k = list.offset[i];
-      for_each_candidate(x, i, [&](std::int32_t j) { list.index[k++] = j; });
+    for (std::int64_t k = 0; k < static_cast<std::int64_t>(n); ++k) {
+      std::int64_t end = list.offset[k];
+      for_each_candidate(x, queries[k], skipped(k), [&](std::int32_t j) { list.index[end++] = j; });
       // Sorted neighbors give a deterministic order for sums (repeatable results).
-      std::sort(list.index.begin() + list.offset[i], list.index.begin() + k);
+      std::sort(list.index.begin() + list.offset[k], list.index.begin() + end);
     }
     return list;
   }
-
-  double radius() const {
-    return radius_;
-  }
-  const PeriodicBox<Dim>& box() const {
-    return box_;
-  }
-
-private:
-  using CellIndex = std::array<std::int64_t, Dim>;
 
   void bin(const std::vector<Vec<Dim>>& x) {
     const std::size_t n = x.size();
@@ -161,10 +175,11 @@ private:
     return l;
   }
 
-  /// Calls f(j) for every neighbor j of i; returns the count.
+  /// Calls f(j) for every point j of x within the radius of xi, but skip; returns the count.
   template <class F>
-  std::int32_t for_each_candidate(const std::vector<Vec<Dim>>& x, std::int64_t i, F&& f) const {
-    const CellIndex ci = cell_coords(x[i]);
+  std::int32_t for_each_candidate(const std::vector<Vec<Dim>>& x, const Vec<Dim>& xi,
+                                  std::int64_t skip, F&& f) const {
+    const CellIndex ci = cell_coords(xi);
     const double r2 = radius_ * radius_;
     std::int32_t count = 0;
     std::array<int, Dim> off;
@@ -184,8 +199,8 @@ private:
         const std::int64_t c = linear(cj);
         for (std::int64_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
           const std::int32_t j = sorted_[s];
-          if (j == i) continue;
-          if (box_.separation(x[i], x[j]).squaredNorm() < r2) {
+          if (j == skip) continue;
+          if (box_.separation(xi, x[j]).squaredNorm() < r2) {
             f(j);
             ++count;
           }

@@ -16,11 +16,13 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-/// A region of space: an axis-aligned box (any dimension) or a polygon (2D only).
+/// A region of space: an axis-aligned box (any dimension) or a polygon. A polygon's vertices
+/// are (x, vertical) pairs: in 2D the region itself, in 3D the prism of that section across the
+/// whole domain in y (a flume's section, extruded across the flume).
 struct Region {
   enum class Shape { box, polygon };
   Shape shape = Shape::box;
-  std::vector<double> lo, hi;                  // box corners, size dim
+  std::vector<double> lo, hi; // box corners; a polygon's bounding box (set by the scene reader)
   std::vector<std::array<double, 2>> vertices; // polygon, counter-clockwise or not
 };
 

@@ -14,24 +14,27 @@
 
 namespace seep {
 
-/// Whether point x lies in region r (boxes: closed; polygons: crossing-number test, 2D).
+/// Whether point x lies in region r (boxes: closed; polygons: crossing-number test in the
+/// (x, vertical) section, within the bounding box where the scene reader has set it).
 template <int Dim> bool region_contains(const Region& r, const Vec<Dim>& x) {
-  if (r.shape == Region::Shape::box) {
+  if (r.shape == Region::Shape::box || r.lo.size() == Dim) {
     for (int d = 0; d < Dim; ++d)
       if (x[d] < r.lo[d] || x[d] > r.hi[d]) return false;
-    return true;
+    if (r.shape == Region::Shape::box) return true;
   }
+  constexpr int up = Dim - 1;
   bool inside = false;
   const auto& v = r.vertices;
   for (std::size_t a = 0, b = v.size() - 1; a < v.size(); b = a++) {
-    if ((v[a][1] > x[1]) != (v[b][1] > x[1]) &&
-        x[0] < (v[b][0] - v[a][0]) * (x[1] - v[a][1]) / (v[b][1] - v[a][1]) + v[a][0])
+    if ((v[a][1] > x[up]) != (v[b][1] > x[up]) &&
+        x[0] < (v[b][0] - v[a][0]) * (x[up] - v[a][1]) / (v[b][1] - v[a][1]) + v[a][0])
       inside = !inside;
   }
   return inside;
 }
 
-/// Distance from x, a point inside region r, to r's boundary.
+/// Distance from x, a point inside region r, to r's boundary (a prism's: to its sides; its
+/// ends are the domain's faces across y).
 template <int Dim> double depth_inside(const Region& r, const Vec<Dim>& x) {
   double depth = 1e300;
   if (r.shape == Region::Shape::box) {
@@ -39,8 +42,8 @@ template <int Dim> double depth_inside(const Region& r, const Vec<Dim>& x) {
       depth = std::min({depth, x[d] - r.lo[d], r.hi[d] - x[d]});
     return depth;
   }
-  const auto& v = r.vertices; // polygons are 2D
-  const Eigen::Vector2d q(x[0], x[1]);
+  const auto& v = r.vertices;
+  const Eigen::Vector2d q(x[0], x[Dim - 1]);
   for (std::size_t a = 0, b = v.size() - 1; a < v.size(); b = a++) {
     const Eigen::Vector2d p0(v[b][0], v[b][1]), e = Eigen::Vector2d(v[a][0], v[a][1]) - p0;
     const double t = std::clamp((q - p0).dot(e) / e.squaredNorm(), 0.0, 1.0);
@@ -123,10 +126,11 @@ template <int Dim> struct PoreLattice {
   }
 };
 
-/// The bounding box (lo, hi) of a region.
+/// The bounding box (lo, hi) of a region: a box's corners, a polygon's box as the scene
+/// reader set it (or, in 2D, from its vertices).
 template <int Dim> std::pair<Vec<Dim>, Vec<Dim>> region_bounds(const Region& r) {
   Vec<Dim> lo, hi;
-  if (r.shape == Region::Shape::box) {
+  if (r.lo.size() == Dim) {
     for (int d = 0; d < Dim; ++d)
       lo[d] = r.lo[d], hi[d] = r.hi[d];
     return {lo, hi};
@@ -134,8 +138,10 @@ template <int Dim> std::pair<Vec<Dim>, Vec<Dim>> region_bounds(const Region& r) 
   lo.setConstant(1e300);
   hi.setConstant(-1e300);
   for (const auto& v : r.vertices)
-    for (int d = 0; d < Dim; ++d)
-      lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
+    for (int k = 0; k < 2; ++k) {
+      const int d = k == 0 ? 0 : Dim - 1;
+      lo[d] = std::min(lo[d], v[k]), hi[d] = std::max(hi[d], v[k]);
+    }
   return {lo, hi};
 }
 

@@ -18,7 +18,7 @@ enum class SchemaType {
   real_vector, // float[dim]
   bool_vector, // bool[dim]
   string_list, // array of strings, any length
-  point_list,  // [[x, y], ...], at least 3 points (2D polygons)
+  point_list,  // [[x, y], ...], at least 3 points (polygons: x and the vertical)
 };
 
 enum class Presence {
