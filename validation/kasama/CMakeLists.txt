@@ -16,6 +16,13 @@ add_test(NAME validation.kasama
                  --window 3 --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR})
 set_tests_properties(validation.kasama PROPERTIES LABELS "validation;nightly" TIMEOUT 3600
                      PROCESSORS 2)
+# The quick tier's: dh = 80 mm at dx = 2 cm, where both levels hold within their 2 mm (-0.6 and
+# -1.2 mm); the gauge heads are recorded (judged at dx <= 1 cm). 1-2 min.
+add_test(NAME validation.kasama.quick
+         COMMAND kasama_case ${kasama_scenes}/kasama_dh080_2d.toml --dx 0.02 --window 3
+                 --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR})
+set_tests_properties(validation.kasama.quick PROPERTIES LABELS "validation;quick" TIMEOUT 900
+                     PROCESSORS 2)
 # dh = 145 mm at dx = 1 cm, where the gauge heads are judged (RMS <= 2%, largest <= 5% of dh):
 # 15 min on this 2-core machine.
 add_test(NAME validation.kasama.fine

@@ -315,7 +315,8 @@ int main(int argc, char** argv) {
         // area and the earliest onset, beside the reference's at the same markers.
         const auto& f = shepard ? m.shepard : m.eq14;
         double area = 0, ref_area = 0, onset = kNaN, total = 0;
-        std::string first;
+        double peak = 0, peak_ref = kNaN; // the largest |i|max / i_c, and the reference's there
+        std::string first, peak_at;
         const std::size_t last = m.times.empty() ? 0 : m.times.size() - 1;
         for (std::size_t j = 0; j < nm; ++j) {
           if (m.is_gauge[j]) continue;
@@ -335,6 +336,9 @@ int main(int argc, char** argv) {
             i_max = std::max(i_max, std::sqrt(s2));
           }
           const std::string where = "x=" + number_text(x) + ",z=" + number_text(z);
+          if (i_max / m.critical_gradient[j] > peak)
+            peak = i_max / m.critical_gradient[j], peak_at = m.names[j] + " " + where,
+            peak_ref = i_ref / m.critical_gradient[j];
           MetricRecord r = base_record;
           r.metric = "piping_onset:" + m.names[j];
           r.value =
@@ -355,6 +359,12 @@ int main(int argc, char** argv) {
                                  number_text(ref_area) + " m2 (fraction " +
                                  number_text(ref_area / total) + "), reference grid fraction " +
                                  number_text(reference.critical_area_fraction);
+        // How near the SPH comes to piping, and where: the reference's zone is at the caisson
+        // edges, where its gradient is unbounded (reference/README.md).
+        records.add_metric(base_record, "piping_peak_gradient_over_ic", ok ? peak : kNaN,
+                           std::nullopt);
+        records.last().message = "largest averaged |i| / i_c at " + peak_at +
+                                 "; the reference's there " + number_text(peak_ref);
         records.add_metric(base_record, "piping_onset_s", onset, std::nullopt);
         records.last().message =
             first.empty() ? "no marker became movable" : "first movable: " + first;
