@@ -331,17 +331,9 @@ Intervals intersect(const Intervals& a, const Intervals& b) {
   return out;
 }
 
-// Bounding box [lo, hi] of a region; polygons are 2D.
+// Bounding box [lo, hi] of a region: a box's corners, a polygon's box as region_of set it.
 std::pair<std::vector<double>, std::vector<double>> bounds(const Region& region) {
-  if (region.shape == Region::Shape::box) return {region.lo, region.hi};
-  std::vector<double> lo = {region.vertices[0][0], region.vertices[0][1]};
-  std::vector<double> hi = lo;
-  for (const auto& v : region.vertices)
-    for (int d = 0; d < 2; ++d) {
-      lo[d] = std::min(lo[d], v[d]);
-      hi[d] = std::max(hi[d], v[d]);
-    }
-  return {lo, hi};
+  return {region.lo, region.hi};
 }
 
 // Lattice rows (as [first, last] indices) where the 2D regions a and b might both lie.
@@ -908,14 +900,10 @@ private:
         if (!inside_domain(s, point, eps))
           fail(path, &node_at(path), "vertex " + std::to_string(k) + " " + inside);
       }
-      std::array<double, 2> lo = region.vertices[0], hi = region.vertices[0];
-      for (const auto& v : region.vertices)
-        for (int d = 0; d < 2; ++d) {
-          lo[d] = std::min(lo[d], v[d]);
-          hi[d] = std::max(hi[d], v[d]);
-        }
-      // Relative to the bounding box, so collinear points read as zero area at any scale.
-      const double box_area = (hi[0] - lo[0]) * (hi[1] - lo[1]);
+      // Relative to the bounding box (region_of's), so collinear points read as zero area at
+      // any scale.
+      const double box_area =
+          (region.hi.front() - region.lo.front()) * (region.hi.back() - region.lo.back());
       if (!(box_area > 0) || !(polygon_area(region.vertices) > 1e-12 * box_area))
         fail(path, &node_at(path), "polygon must enclose a non-zero area");
       if (!polygon_has_lattice_point(region.vertices, section_of(s.domain_lo), s.dx))
