@@ -179,6 +179,7 @@ int main(int argc, char** argv) {
   std::map<double, Reference> references;   // per dh, solved once
   // Window-mean gauge heads per (dh, dx) and dimension, for the slab against the section.
   std::map<std::pair<double, double>, std::map<int, std::map<std::string, double>>> heads_of;
+  std::map<std::pair<double, double>, MetricRecord> slab_run_of; // the slab's run fields
   try {
     for (const std::string& path : scenes) {
       const seep::Scene base = seep::load_scene(path, overrides);
@@ -224,6 +225,7 @@ int main(int argc, char** argv) {
         const std::size_t nm = m.size();
         const int D = m.dim; // positions and gradients: D per marker, the last one vertical
         std::map<std::string, double>& heads = heads_of[{dh, dx}][scene.dim];
+        if (scene.dim == 3) slab_run_of[{dh, dx}] = base_record;
         std::vector<std::size_t> in_window;
         for (std::size_t k = 0; k < m.times.size(); ++k)
           if (m.times[k] >= run.time - window - 1e-9 && m.times[k] > 0) in_window.push_back(k);
@@ -377,9 +379,7 @@ int main(int argc, char** argv) {
               const double diff = std::abs(it->second - h2) / dh;
               if (diff >= worst_diff) worst_diff = diff, where = name;
             }
-          MetricRecord r = base_record;
-          r.variant = "model=slab_3d,dh=" + number_text(dh) + ",dx=" + number_text(dx);
-          r.dim = 3;
+          MetricRecord r = slab_run_of.at({dh, dx}); // whichever of the two ran last
           const bool complete = by_dim.at(2).size() == by_dim.at(3).size() && !where.empty();
           records.add_metric(r, "slab_head_max_diff_over_dh", complete ? worst_diff : kNaN, 0.01);
           records.last().message = "largest at " + where + "; against model=isph_2d";
