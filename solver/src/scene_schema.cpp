@@ -296,7 +296,8 @@ std::vector<SchemaKey> make_keys() {
       key("solver.shifting", string, "-")
           .defaults("\"none\"")
           .choices({"none", "fickian"})
-          .describe("Particle shifting (Lind et al. 2012)."),
+          .describe("Particle shifting (Lind et al. 2012). In 3D use h_over_dx = 1.3: at 1.2 the "
+                    "shift itself disorders a cubic lattice (docs/method.md, section 5)."),
       key("solver.shifting_coefficient", real, "-")
           .defaults("0.5")
           .range(closed(0, 10))

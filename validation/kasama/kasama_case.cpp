@@ -238,7 +238,14 @@ int main(int argc, char** argv) {
         double sq = 0, worst = 0, sq_other = 0, worst_other = 0;
         int gauges = 0;
         const bool shepard = m.interpolation == "shepard";
-        double settled = 0.0; // the last time any gauge was off its window mean by > 1% of dh
+        // Steady: every gauge's head, averaged over the last 2 s, within 2% of dh (the accuracy
+        // asked of it) of its window mean. A 2-s mean, because the heads keep a stationary swing
+        // (sloshing, pressure noise: 1-s means +-1.7% of dh at dh = 145 mm to t = 16 s), so a
+        // narrower band or a shorter mean is never met. settled: the last time one was not.
+        const double settle_mean_s = 2.0, settle_band = 0.02;
+        double settled = 0.0;
+        double swing = 0.0; // the largest |head - window mean| of any gauge in the window
+        std::string swing_at;
         for (std::size_t j = 0; j < nm; ++j) {
           if (!m.is_gauge[j]) continue;
           const std::string& name = m.names[j];
@@ -254,9 +261,19 @@ int main(int argc, char** argv) {
           worst_other = std::max(worst_other, std::abs(e_other));
           ++gauges;
           const auto& f = shepard ? m.shepard : m.eq14;
-          for (std::size_t k = 0; k < m.times.size(); ++k)
-            if (m.times[k] > 0 && std::abs(f.head[k * nm + j] - h) > 0.01 * dh)
+          for (std::size_t k = 0, first = 0; k < m.times.size(); ++k) {
+            while (m.times[first] <= m.times[k] - settle_mean_s)
+              ++first;
+            if (m.times[k] < settle_mean_s) continue;
+            double sum = 0.0;
+            for (std::size_t q = first; q <= k; ++q)
+              sum += f.head[q * nm + j];
+            if (std::abs(sum / static_cast<double>(k - first + 1) - h) > settle_band * dh)
               settled = std::max(settled, m.times[k]);
+          }
+          for (std::size_t k : in_window)
+            if (const double d = std::abs(f.head[k * nm + j] - h); d > swing)
+              swing = d, swing_at = name;
           const std::string where = "x=" + number_text(m.positions[D * j]) +
                                     ",z=" + number_text(m.positions[D * j + D - 1]) + " unit=m";
           records.add_metric(base_record, "gauge_head:" + name, h, std::nullopt);
@@ -286,6 +303,12 @@ int main(int argc, char** argv) {
         records.add_metric(base_record, "head_max_error_over_dh_" + other, worst_other,
                            std::nullopt);
         records.add_metric(base_record, "steady_after_s", settled, std::nullopt);
+        records.last().message =
+            std::string(settled >= run.time - window ? "not steady before the window: " : "") +
+            "2-s means of every gauge within 2% of dh of their window means after it";
+        // How steady the window itself is: the largest excursion of an averaged head.
+        records.add_metric(base_record, "head_window_swing_over_dh", swing / dh, std::nullopt);
+        records.last().message = "largest at " + swing_at;
         if (ok) rms_errors.push_back(rms);
 
         // Levels held: window means and extremes at the level gauges against the targets.

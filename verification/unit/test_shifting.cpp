@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 namespace {
 
@@ -40,6 +42,68 @@ TEST(Shifting, NearSurfaceParticleIsShiftedAlongTheSurfaceOnly) {
       EXPECT_LT(std::abs(after[i][1] - before[i][1]), 1e-3 * s.dx) << i;
     }
   }
+}
+
+// Growth per step of a small random disturbance of a lattice filling a periodic box (8 dx a
+// side, no gravity, no density term: the pressure is nil, and the particles move by the shift
+// alone), after `steps` steps; the box's common drift taken out.
+template <int Dim> double lattice_disturbance_growth(double h_over_dx, int steps) {
+  seep::Scene s;
+  s.name = "shift_lattice";
+  s.dim = Dim;
+  s.dx = 0.02;
+  s.h_over_dx = h_over_dx;
+  s.domain_lo.assign(Dim, 0.0);
+  s.domain_hi.assign(Dim, 8 * s.dx);
+  s.periodic.assign(Dim, true);
+  seep::Region water;
+  water.lo = s.domain_lo;
+  water.hi = s.domain_hi;
+  s.fluid = {water};
+  s.gravity.assign(Dim, 0.0);
+  s.alpha = 0.0;
+  s.shifting = "fickian";
+  seep::Simulation<Dim> sim(s);
+  auto& p = sim.mutable_particles();
+  const auto lattice = p.position;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-1e-4 * s.dx, 1e-4 * s.dx);
+  for (auto& x : p.position)
+    for (int d = 0; d < Dim; ++d)
+      x[d] += jitter(rng);
+  const double length = 8 * s.dx;
+  auto rms_disturbance = [&] {
+    const auto& x = sim.particles().position;
+    std::vector<seep::Vec<Dim>> off(x.size());
+    seep::Vec<Dim> mean = seep::Vec<Dim>::Zero();
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      off[i] = x[i] - lattice[i];
+      for (int d = 0; d < Dim; ++d)
+        off[i][d] -= length * std::round(off[i][d] / length);
+      mean += off[i] / static_cast<double>(x.size());
+    }
+    double sum = 0.0;
+    for (const auto& o : off)
+      sum += (o - mean).squaredNorm();
+    return std::sqrt(sum / static_cast<double>(x.size()));
+  };
+  const double before = rms_disturbance();
+  for (int k = 0; k < steps; ++k)
+    sim.advance(1e-3);
+  return std::pow(rms_disturbance() / before, 1.0 / steps);
+}
+
+// The Fickian shift moves particles down grad C, which a regular lattice zeroes; whether the
+// lattice is a stable rest state depends on the kernel's reach. The linearised shift map
+// (coefficient 0.5, docs/method.md section 5) has its largest eigenvalue 1.056 on the simple
+// cubic lattice at h = 1.2 dx, and below 1 at 1.3 dx and on the square lattice at 1.2 dx. So a
+// 3D scene with shifting needs h = 1.3 dx, or its still water disorders (measured here over 40
+// steps: 0.975, 1.029 and 0.971 per step).
+TEST(Shifting, CubicLatticeIsUnstableAtH12AndStableAtH13) {
+  const int steps = 40;
+  EXPECT_LT(lattice_disturbance_growth<2>(1.2, steps), 1.0);
+  EXPECT_GT(lattice_disturbance_growth<3>(1.2, steps), 1.01);
+  EXPECT_LT(lattice_disturbance_growth<3>(1.3, steps), 1.0);
 }
 
 } // namespace
