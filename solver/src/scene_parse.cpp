@@ -331,17 +331,11 @@ Intervals intersect(const Intervals& a, const Intervals& b) {
   return out;
 }
 
-// Bounding box [lo, hi] of a region: a box's corners, a polygon's box as region_of set it.
-std::pair<std::vector<double>, std::vector<double>> bounds(const Region& region) {
-  return {region.lo, region.hi};
-}
-
-// Lattice rows (as [first, last] indices) where the 2D regions a and b might both lie.
+// Lattice rows (as [first, last] indices) where the 2D regions a and b might both lie, from
+// their bounding boxes (a polygon's as region_of set it).
 std::pair<double, double> common_rows(const Region& a, const Region& b,
                                       const std::vector<double>& origin, double dx) {
-  const auto [a_lo, a_hi] = bounds(a);
-  const auto [b_lo, b_hi] = bounds(b);
-  return lattice_span(std::max(a_lo[1], b_lo[1]), std::min(a_hi[1], b_hi[1]), origin[1], dx);
+  return lattice_span(std::max(a.lo[1], b.lo[1]), std::min(a.hi[1], b.hi[1]), origin[1], dx);
 }
 
 bool polygon_has_lattice_point(const std::vector<std::array<double, 2>>& vertices,

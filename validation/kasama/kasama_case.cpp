@@ -402,7 +402,7 @@ int main(int argc, char** argv) {
               const double diff = std::abs(it->second - h2) / dh;
               if (diff >= worst_diff) worst_diff = diff, where = name;
             }
-          MetricRecord r = slab_run_of.at({dh, dx}); // whichever of the two ran last
+          MetricRecord r = slab_run_of.at({dh, dx}); // the slab's run fields
           const bool complete = by_dim.at(2).size() == by_dim.at(3).size() && !where.empty();
           records.add_metric(r, "slab_head_max_diff_over_dh", complete ? worst_diff : kNaN, 0.01);
           records.last().message = "largest at " + where + "; against model=isph_2d";

@@ -1,5 +1,6 @@
 // Fickian shifting next to the free surface: tangential only (Lind et al. 2012), so a particle
 // of the row below the surface displaced along it is moved back, and none leaves the surface.
+#include "seep/neighbor_search.hpp"
 #include "seep/simulation.hpp"
 #include "small_tank_scene.hpp"
 
@@ -71,15 +72,15 @@ template <int Dim> double lattice_disturbance_growth(double h_over_dx, int steps
   for (auto& x : p.position)
     for (int d = 0; d < Dim; ++d)
       x[d] += jitter(rng);
-  const double length = 8 * s.dx;
+  seep::PeriodicBox<Dim> box;
+  box.periodic.fill(true);
+  box.hi.setConstant(8 * s.dx);
   auto rms_disturbance = [&] {
     const auto& x = sim.particles().position;
     std::vector<seep::Vec<Dim>> off(x.size());
     seep::Vec<Dim> mean = seep::Vec<Dim>::Zero();
     for (std::size_t i = 0; i < x.size(); ++i) {
-      off[i] = x[i] - lattice[i];
-      for (int d = 0; d < Dim; ++d)
-        off[i][d] -= length * std::round(off[i][d] / length);
+      off[i] = box.separation(x[i], lattice[i]);
       mean += off[i] / static_cast<double>(x.size());
     }
     double sum = 0.0;
