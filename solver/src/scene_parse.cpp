@@ -798,7 +798,8 @@ private:
                                  real_of(value(zone, "level_zones[].level")),
                                  real_of(value(zone, "level_zones[].ramp_time")),
                                  real_of(value(zone, "level_zones[].damping_time")),
-                                 value(zone, "level_zones[].measure").as_string()->get()});
+                                 value(zone, "level_zones[].measure").as_string()->get(),
+                                 real_of(value(zone, "level_zones[].filter_time"))});
       }
     }
     if (const toml::node* gauges = root_.get("level_gauges")) {

@@ -322,11 +322,13 @@ std::vector<SchemaKey> make_keys() {
                     "docs/method.md, section 10)."),
       key("solver.alpha_near_surface", string, "-")
           .defaults("\"off\"")
-          .choices({"off", "on"})
+          .choices({"off", "compression", "on"})
           .describe("Whether the alpha density term acts on water with a free-surface particle in "
                     "its kernel support, whose summation density is low from the cut-off support "
                     "(\"on\": the paper's literal form; a still tank grows a surface wave and "
-                    "blows up near t = 23 s at H/25; docs/method.md, section 3)."),
+                    "blows up near t = 23 s at H/25; \"compression\": only where the density "
+                    "exceeds its target, which the cut-off cannot cause; docs/method.md, section "
+                    "3)."),
       key("solver.projection_positions", string, "-")
           .defaults("\"current\"")
           .choices({"current", "predicted"})
@@ -494,6 +496,16 @@ std::vector<SchemaKey> make_keys() {
           .defaults("\"volume\"")
           .choices({"volume", "surface", "hydraulic"})
           .describe(level_measure),
+      key("level_zones[].filter_time", real, "s")
+          .defaults("1.0")
+          .range(at_least(0))
+          .describe("\"surface\" and \"hydraulic\": the zone steers by its volume level plus "
+                    "the offset of its reading from it, filtered over this time, offset += (1 - "
+                    "exp(-dt / filter_time)) (sample - offset). The volume level answers an "
+                    "added or removed particle at once; the offset (the column's compression) "
+                    "drifts slowly, while the reading itself jitters from step to step by more "
+                    "than one particle's share, which an unfiltered zone chases (0: the raw "
+                    "reading)."),
 
       key("level_gauges[].name", string, "-")
           .required()

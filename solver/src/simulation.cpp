@@ -102,7 +102,10 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.shifting_coefficient = scene.shifting_coefficient;
   s.implicit_drag = scene.drag_treatment == "implicit";
   s.alpha_at_jumps = scene.alpha_at_porosity_jumps == "on";
-  s.alpha_near_surface = scene.alpha_near_surface == "on";
+  using NearSurface = typename IsphSettings<Dim>::NearSurface;
+  s.alpha_near_surface = scene.alpha_near_surface == "on"            ? NearSurface::on
+                         : scene.alpha_near_surface == "compression" ? NearSurface::compression
+                                                                     : NearSurface::off;
   s.project_at_predicted = scene.projection_positions == "predicted";
   s.corrected_divergence = scene.velocity_divergence == "corrected";
   s.surface_half_spacing = scene.surface_pressure == "half_spacing";

@@ -34,6 +34,18 @@ seep_stability_sweep(stability_alpha_dam_break quick 600 ${alpha_dam_break}
 seep_stability_sweep(stability_alpha_dam_break.full nightly 1800 ${alpha_dam_break}
                      --sweep solver.alpha=0,0.001,0.01,0.1,1 --sweep solver.shifting=none,fickian
                      --set discretisation.dx=0.00584)
+# The density term where a free-surface particle is in the support: masked (the default) or
+# only where the water is denser than its target ("compression"; docs/method.md, section 3).
+# Without it the front along the floor compresses (n/n_0 1.2-1.25 by t = 0.08 s at L/20) and
+# passes into the floor. At alpha = 0.1 "compression" runs to t_end at L/20 and L/25
+# (degraded by the wall pressure's noise); the paper's alpha = 0.01 diverges either way.
+set(surface_density_dam_break ${dam_break} --study dam_break --sweep solver.alpha=0.01,0.1,1
+    --sweep solver.alpha_near_surface=off,compression
+    --expect alpha=0.01,alpha_near_surface=off:unstable
+    --expect alpha=0.1,alpha_near_surface=compression:degraded)
+seep_stability_sweep(stability_surface_density_dam_break quick 600 ${surface_density_dam_break})
+seep_stability_sweep(stability_surface_density_dam_break.full nightly 1800
+                     ${surface_density_dam_break} --set discretisation.dx=0.00584)
 
 # 2. The time step: cfl for each PPE form (alpha = 0 divergence-free, 0.01 the paper's, 1 the
 # density-invariant form; docs/method.md section 14), over the range the scene validator allows,

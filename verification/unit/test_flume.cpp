@@ -135,6 +135,33 @@ TEST(LevelControl, HydraulicLevelReadsTheHeadAndTheZoneFiltersItsOffset) {
   EXPECT_THROW(restarted.restore_offsets({}), seep::SceneError);
 }
 
+// A surface zone steers by its volume level plus the filtered offset of its surface reading
+// from it (filter_time), or by the raw reading (filter_time = 0).
+TEST(LevelControl, SurfaceZoneFiltersItsReadingsOffsetFromTheVolume) {
+  for (const double tau : {0.0, 0.5}) {
+    const seep::Scene s = seep::parse_scene(
+        replaced(kFlume, "level = 0.24",
+                 "level = 0.2\nmeasure = \"surface\"\nfilter_time = " + std::to_string(tau)),
+        "flume.toml");
+    const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
+    const double n0 = seep::lattice_number_density(kernel, s.dx);
+    auto p = seep::build_particles<2>(s, n0);
+    seep::LevelController<2> zones(s);
+    zones.start(p);
+    EXPECT_NEAR(zones.level(p, 0), 0.2, 1e-12);
+    // 1% compressed: the surface reads 1.9 mm below the volume level (under one particle's
+    // share, dx^2 / 0.2 m = 2 mm, so the zone adds nothing).
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.type[i] == ParticleType::fluid) p.position[i][1] *= 0.99;
+    const double surface = 0.99 * (0.2 - 0.5 * s.dx) + 0.5 * s.dx;
+    const double dt = 0.1;
+    const auto action = zones.apply(p, 0.0, dt, s.rho / n0);
+    EXPECT_EQ(action[0].added + action[0].removed, 0);
+    const double expected = tau > 0 ? 0.2 + (surface - 0.2) * (1.0 - std::exp(-dt / tau)) : surface;
+    EXPECT_NEAR(zones.level(p, 0), expected, 1e-12) << "filter_time " << tau;
+  }
+}
+
 TEST(LevelControl, ZoneAddsBelowTargetAndRemovesAbove) {
   const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
   const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);

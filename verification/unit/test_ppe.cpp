@@ -99,6 +99,43 @@ TEST(Ppe, DensityTermIsMaskedNextToTheSurface) {
   const double literal = still_tank_speed("on", 100);
   EXPECT_LT(masked, 1.4e-4);
   EXPECT_GT(literal, 10.0 * masked) << "the literal form no longer stirs the band";
+  // Only where the water is denser than its target: a cut-off support never reads that.
+  EXPECT_LT(still_tank_speed("compression", 100), 1.4e-4);
+}
+
+// Mean first-step pressure of the water 1.5-2.5 dx below the top row (the band with a surface
+// particle in its support) after the column is squeezed to 96% of its height.
+double squeezed_band_pressure(const std::string& alpha_near_surface) {
+  auto scene = small_tank("cholmod");
+  scene.alpha_near_surface = alpha_near_surface;
+  seep::Simulation<2> sim(scene);
+  auto& p = sim.mutable_particles();
+  double top = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == seep::ParticleType::fluid) {
+      p.position[i][1] *= 0.96;
+      top = std::max(top, p.position[i][1]);
+    }
+  sim.advance(sim.stable_dt());
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == seep::ParticleType::fluid && top - p.position[i][1] > 0.5 * scene.dx &&
+        top - p.position[i][1] < 2.5 * scene.dx) {
+      sum += p.pressure[i];
+      ++n;
+    }
+  return sum / n;
+}
+
+TEST(Ppe, CompressionNextToTheSurfaceGetsTheDensityTerm) {
+  // Squeezed water is denser than rho_0 also where the support is cut off: "compression" lets
+  // the density term push it apart there, "off" leaves it to the divergence source (zero at
+  // rest), so only the hydrostatic pressure is left.
+  const double off = squeezed_band_pressure("off");
+  const double compression = squeezed_band_pressure("compression");
+  const double rho_g_dx = 1000.0 * 9.81 * 0.02;
+  EXPECT_GT(compression - off, 0.1 * rho_g_dx) << "off " << off << " compression " << compression;
 }
 
 TEST(Ppe, MissedToleranceIsAnError) {

@@ -38,8 +38,8 @@ struct Checkpoint {
   std::vector<double> coefficients;     // porous (eps, Cr, a, b) per particle at the last
                                         // geometry update: the explicit-drag dt limit reads them
 
-  // Level zones: the levels at t = 0, from which their targets ramp, and the hydraulic zones'
-  // filtered offsets (0 for the others).
+  // Level zones: the levels at t = 0, from which their targets ramp, and the surface and hydraulic
+  // zones' filtered offsets (0 for the others).
   std::vector<double> zone_start_levels, zone_level_offsets;
 
   // The recorded series (their time-dependent parts; names and positions come from the scene).

@@ -177,7 +177,7 @@ double hydraulic_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c, d
 enum class LevelMeasure { volume, surface, hydraulic };
 
 /// A window and how its level is read: "volume" (column_level), "surface" (surface_level) or
-/// "hydraulic" (hydraulic_level; a level zone filters it in time, LevelController).
+/// "hydraulic" (hydraulic_level). A level zone filters the last two in time (LevelController).
 template <int Dim> struct LevelMeter {
   WaterColumn<Dim> window;
   ColumnGrid<Dim> grid;
@@ -216,7 +216,8 @@ struct LevelAction {
 };
 
 /// Holds the level of each [[level_zones]] entry. After each step: the deficit in particles,
-/// (target - level) area / dx^dim, is rounded toward zero; that many particles (at most one per
+/// (target - level) area / dx^dim, is rounded toward zero (level: the volume count plus the
+/// reading's filtered offset from it, `filter_time`); that many particles (at most one per
 /// lattice column of the zone per step) are added on top of the lowest columns, one lattice
 /// spacing above the column's highest particle, at rest, or the highest particles
 /// are removed. So the level dithers within one particle's share of the target.
@@ -261,15 +262,16 @@ public:
     restore_per_zone(levels, &Zone::start_level, "start levels");
   }
 
-  /// The zone's level. Hydraulic: the volume level plus the filtered offset of the hydraulic
-  /// level from it (the pressure is too noisy step to step to steer by, the count too blind).
+  /// The zone's level. Surface or hydraulic with a filter: the volume level plus the filtered
+  /// offset of the reading from it (the reading jitters step to step by more than one
+  /// particle's share, the count is blind to the column's compression).
   double level(const ParticleStore<Dim>& p, std::size_t k) const {
     const Zone& z = zones_[k];
-    if (z.meter.measure != LevelMeasure::hydraulic) return z.meter.level(p);
+    if (!filtered(z)) return z.meter.level(p);
     return column_level(p, z.meter.window, dx_) + z.offset;
   }
 
-  /// The hydraulic zones' offsets, for a checkpoint; restore_offsets puts them back.
+  /// The filtered zones' offsets, for a checkpoint; restore_offsets puts them back.
   std::vector<double> offsets() const { return per_zone(&Zone::offset); }
   void restore_offsets(const std::vector<double>& offsets) {
     restore_per_zone(offsets, &Zone::offset, "offsets");
@@ -290,12 +292,14 @@ public:
       Zone& z = zones_[k];
       // The level before the damping, which moves no particle: one volume count per step.
       double now;
-      if (z.meter.measure == LevelMeasure::hydraulic) {
+      if (filtered(z)) {
         const double volume = column_level(p, z.meter.window, dx_);
-        const double sample =
-            hydraulic_level(p, z.meter.window, volume, dx_, z.meter.rho_g) - volume;
+        const double sample = (z.meter.measure == LevelMeasure::hydraulic
+                                   ? hydraulic_level(p, z.meter.window, volume, dx_, z.meter.rho_g)
+                                   : surface_level(p, z.meter.window, z.meter.grid)) -
+                              volume;
         if (std::isfinite(sample))
-          z.offset += (1.0 - std::exp(-dt / kHydraulicFilterTime)) * (sample - z.offset);
+          z.offset += (1.0 - std::exp(-dt / z.spec.filter_time)) * (sample - z.offset);
         now = volume + z.offset;
       } else {
         now = z.meter.level(p);
@@ -326,10 +330,16 @@ private:
   struct Zone {
     LevelZone spec;
     LevelMeter<Dim> meter;
-    double offset = 0.0; // hydraulic: filtered hydraulic minus volume level
+    double offset = 0.0; // filtered: the reading minus the volume level, filtered in time
     std::vector<Vec<Dim - 1>> columns;
     double start_level = 0.0;
   };
+
+  // Whether the zone steers by its volume level plus a filtered offset (a start on the lattice
+  // has offset 0: there the three readings agree).
+  static bool filtered(const Zone& z) {
+    return z.meter.measure != LevelMeasure::volume && z.spec.filter_time > 0.0;
+  }
 
   // One value of every zone, for a checkpoint, and back; a count that is not the scene's is a
   // foreign checkpoint.
@@ -423,10 +433,6 @@ private:
     return static_cast<int>(count);
   }
 
-  // Time constant of the hydraulic offset's filter: the pressure of moving water oscillates by
-  // about 1 kPa from step to step (docs/method.md, section 13); over 1 s and a zone's
-  // particles that is under 1 mm, and the offset (the column's compression) drifts slower.
-  static constexpr double kHydraulicFilterTime = 1.0;
   double dx_;
   std::vector<double> domain_lo_, domain_hi_;
   std::vector<Zone> zones_;

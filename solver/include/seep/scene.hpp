@@ -52,6 +52,8 @@ struct LevelZone {
   double ramp_time = 0.0;         // s: the target goes from the level at t = 0 to `level` over it
   double damping_time = 0.0;      // s: velocities in the zone relax to 0 on this time (0: none)
   std::string measure = "volume"; // volume | surface | hydraulic: how it is read (LevelMeter)
+  double filter_time = 1.0;       // s: surface | hydraulic: the reading's offset from the
+                                  // volume level is filtered over it (0: raw reading)
 };
 
 /// A water-level gauge: the level of the water column over x in [x - width/2, x + width/2]
@@ -131,15 +133,15 @@ struct Scene {
   std::string porosity_profile = "smoothed_resistance"; // sharp | smoothed | smoothed_resistance
   std::string drag_treatment = "implicit";              // implicit | explicit
   std::string alpha_at_porosity_jumps = "off";          // off | on (the paper's literal form)
-  std::string alpha_near_surface = "off";               // off | on (the paper's literal form)
-  std::string projection_positions = "current";         // current | predicted (x + dt v*)
-  std::string velocity_divergence = "plain";            // plain | corrected (PPE source)
-  std::string surface_pressure = "zero";                // zero | half_spacing (rho g.n dx/2)
-  std::string laplacian_normalisation = "none";         // none | lattice (Morris weights / m2)
-  std::string mound_advection = "darcy";                // darcy (v_D) | pore (v_D / eps)
-  std::string time_scheme = "euler"; // euler (the paper's) | midpoint (2nd order)
-  std::string remeshing = "none";    // none | lattice (flows filling a periodic box)
-  int remesh_interval = 5;           // steps between remeshes
+  std::string alpha_near_surface = "off";       // off | compression | on (the paper's literal form)
+  std::string projection_positions = "current"; // current | predicted (x + dt v*)
+  std::string velocity_divergence = "plain";    // plain | corrected (PPE source)
+  std::string surface_pressure = "zero";        // zero | half_spacing (rho g.n dx/2)
+  std::string laplacian_normalisation = "none"; // none | lattice (Morris weights / m2)
+  std::string mound_advection = "darcy";        // darcy (v_D) | pore (v_D / eps)
+  std::string time_scheme = "euler";            // euler (the paper's) | midpoint (2nd order)
+  std::string remeshing = "none";               // none | lattice (flows filling a periodic box)
+  int remesh_interval = 5;                      // steps between remeshes
 
   // [ppe]
   std::string ppe_backend = "amg_cg"; // cholmod | cg_jacobi | cg_ichol | amg_cg (fastest 2D)

@@ -37,7 +37,11 @@ template <int Dim> struct IsphSettings {
   double shifting_coefficient = 0.5; // D = coefficient * h^2
   bool implicit_drag = true;         // drag at the new velocity (stable for any a dt)
   bool alpha_at_jumps = false;       // density term also where the support crosses an eps jump
-  bool alpha_near_surface = false;   // density term also on water with a free-surface neighbor
+  // Density term on water with a free-surface particle in its support: none, only where the
+  // water is denser than its target (a cut-off support reads low, so an excess is real), or
+  // both ways (the paper's literal form).
+  enum class NearSurface { off, compression, on };
+  NearSurface alpha_near_surface = NearSurface::off;
   bool project_at_predicted = false; // PPE and corrector at x* = x + dt v*/eps, not at x
   bool corrected_divergence = false; // PPE source div v* with the kernel-gradient correction
   double laplacian_scale = 1.0;      // on the Morris weights: 1 / m2 removes the lattice floor
@@ -538,13 +542,18 @@ private:
         // Next to the free surface the support is cut off, so n_i < n_0 there without any
         // expansion: the alpha term pulled that band up every step and stirred still water
         // (docs/method.md, section 3). There, too, only the divergence condition holds.
+        // A compressed particle there is compressed at least as much as it reads.
+        using NearSurface = typename IsphSettings<Dim>::NearSurface;
         bool near_surface = false;
-        if (!s_.alpha_near_surface)
+        if (s_.alpha_near_surface != NearSurface::on)
           for (std::int64_t k = list_.begin(i); k < list_.end(i) && !near_surface; ++k)
             near_surface = surface_[list_.index[k]] != 0;
+        double deficit = target_[i] * s_.rho0 - p.density[i];
+        if (near_surface && s_.alpha_near_surface == NearSurface::compression)
+          deficit = std::min(deficit, 0.0), near_surface = false;
         const bool masked = (at_jump_[i] && !s_.alpha_at_jumps) || near_surface;
         const double alpha = masked ? 0.0 : s_.alpha;
-        rhs = -(s_.rho0 / dt * div + alpha * (target_[i] * s_.rho0 - p.density[i]) / (dt * dt));
+        rhs = -(s_.rho0 / dt * div + alpha * deficit / (dt * dt));
       }
       row.emplace_back(u, u, diag);
       b_[u] = rhs + known;
