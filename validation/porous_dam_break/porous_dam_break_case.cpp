@@ -261,8 +261,13 @@ int main(int argc, char** argv) {
         }
     }
     for (const auto& law : drag_laws) {
+      // "custom" is the scene's own constants, when it gives them.
+      const bool scenes_own = law == "custom" && base.porous[0].drag_law == "custom";
       const auto* named = seep::find_drag_law(law);
-      if (!named) throw seep::SceneError("--drag-law " + law + ": not a named drag law");
+      if (!named && !scenes_own)
+        throw seep::SceneError("--drag-law " + law +
+                               ": not a named drag law (\"custom\": the scene's alpha_c, beta_c, "
+                               "when its block has drag_law = \"custom\")");
       // Per resolution: the profiles, for the orders and the self-convergence.
       std::vector<RunResult> results_of;
       for (double dx : dxs) {
@@ -270,10 +275,12 @@ int main(int argc, char** argv) {
         set.push_back("discretisation.dx=" + number_text(dx, 17));
         seep::Scene scene = seep::load_scene(scene_path, set);
         // [[porous]] entries take no overrides: the drag law is set on the loaded scene.
-        auto& block = scene.porous[0];
-        block.drag_law = std::string(named->name);
-        block.alpha_c = named->alpha_c;
-        block.beta_c = named->beta_c;
+        if (named) {
+          auto& block = scene.porous[0];
+          block.drag_law = std::string(named->name);
+          block.alpha_c = named->alpha_c;
+          block.beta_c = named->beta_c;
+        }
         RunResult res = run_case(scene, measured);
 
         MetricRecord r;
