@@ -5,8 +5,9 @@ target_link_libraries(porous_dam_break_case PRIVATE seep seep_warnings CLI11::CL
 # published with the olaFlow tutorial CR35_dambreak; data/README.md). dx = 1 cm and 5 mm (the
 # issue's resolution, judged), the paper's Irmay drag; .fine: three resolutions (observed
 # orders, self-convergence) and the Ergun drag as the alternative. Both nightly while they fail
-# (the 5 mm run diverges before t = 1.15 s; validation/README.md): a failing quick tier would
-# stop every change from landing. The first moves to the quick tier once it passes.
+# (the RMS misses 1.5 cm from t = 0.75 s on with either law; validation/README.md): a failing
+# quick tier would stop every change from landing. The first moves to the quick tier once it
+# passes.
 set(LIU1999_PROFILES ${CMAKE_CURRENT_SOURCE_DIR}/data/liu1999_free_surface_profiles.csv)
 add_test(NAME validation.porous_dam_break_2d
          COMMAND porous_dam_break_case ${PROJECT_SOURCE_DIR}/scenes/porous_dam_break_2d.toml

@@ -133,15 +133,15 @@ struct Scene {
   std::string porosity_profile = "smoothed_resistance"; // sharp | smoothed | smoothed_resistance
   std::string drag_treatment = "implicit";              // implicit | explicit
   std::string alpha_at_porosity_jumps = "off";          // off | on (the paper's literal form)
-  std::string alpha_near_surface = "off";       // off | compression | on (the paper's literal form)
-  std::string projection_positions = "current"; // current | predicted (x + dt v*)
-  std::string velocity_divergence = "plain";    // plain | corrected (PPE source)
-  std::string surface_pressure = "zero";        // zero | half_spacing (rho g.n dx/2)
-  std::string laplacian_normalisation = "none"; // none | lattice (Morris weights / m2)
-  std::string mound_advection = "darcy";        // darcy (v_D) | pore (v_D / eps)
-  std::string time_scheme = "euler";            // euler (the paper's) | midpoint (2nd order)
-  std::string remeshing = "none";               // none | lattice (flows filling a periodic box)
-  int remesh_interval = 5;                      // steps between remeshes
+  std::string alpha_near_surface = "off";               // off | compression | on (the paper's)
+  std::string projection_positions = "current";         // current | predicted (x + dt v*)
+  std::string velocity_divergence = "plain";            // plain | corrected (PPE source)
+  std::string surface_pressure = "zero";                // zero | half_spacing (rho g.n dx/2)
+  std::string laplacian_normalisation = "none";         // none | lattice (Morris weights / m2)
+  std::string mound_advection = "darcy";                // darcy (v_D) | pore (v_D / eps)
+  std::string time_scheme = "euler"; // euler (the paper's) | midpoint (2nd order)
+  std::string remeshing = "none";    // none | lattice (flows filling a periodic box)
+  int remesh_interval = 5;           // steps between remeshes
 
   // [ppe]
   std::string ppe_backend = "amg_cg"; // cholmod | cg_jacobi | cg_ichol | amg_cg (fastest 2D)

@@ -549,8 +549,10 @@ private:
           for (std::int64_t k = list_.begin(i); k < list_.end(i) && !near_surface; ++k)
             near_surface = surface_[list_.index[k]] != 0;
         double deficit = target_[i] * s_.rho0 - p.density[i];
-        if (near_surface && s_.alpha_near_surface == NearSurface::compression)
-          deficit = std::min(deficit, 0.0), near_surface = false;
+        if (near_surface && s_.alpha_near_surface == NearSurface::compression) {
+          deficit = std::min(deficit, 0.0);
+          near_surface = false;
+        }
         const bool masked = (at_jump_[i] && !s_.alpha_at_jumps) || near_surface;
         const double alpha = masked ? 0.0 : s_.alpha;
         rhs = -(s_.rho0 / dt * div + alpha * deficit / (dt * dt));
