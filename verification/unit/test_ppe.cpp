@@ -103,8 +103,8 @@ TEST(Ppe, DensityTermIsMaskedNextToTheSurface) {
   EXPECT_LT(still_tank_speed("compression", 100), 1.4e-4);
 }
 
-// Mean first-step pressure of the water 1.5-2.5 dx below the top row (the band with a surface
-// particle in its support) after the column is squeezed to 96% of its height.
+// Mean first-step pressure of the two rows below the top row (the band with a surface particle
+// in its support) after the column is squeezed to 96% of its height.
 double squeezed_band_pressure(const std::string& alpha_near_surface) {
   auto scene = small_tank("cholmod");
   scene.alpha_near_surface = alpha_near_surface;

@@ -198,15 +198,19 @@ template <int Dim> struct LevelMeter {
     rho_g = g2 > 0 ? s.rho * std::sqrt(g2) : 1.0;
   }
   double level(const ParticleStore<Dim>& p) const {
+    return reading(p, column_level(p, window, dx));
+  }
+  /// The level, given the window's volume level (column_level) already counted.
+  double reading(const ParticleStore<Dim>& p, double volume) const {
     switch (measure) {
     case LevelMeasure::surface:
       return surface_level(p, window, grid);
     case LevelMeasure::hydraulic:
-      return hydraulic_level(p, window, column_level(p, window, dx), dx, rho_g);
+      return hydraulic_level(p, window, volume, dx, rho_g);
     case LevelMeasure::volume:
       break;
     }
-    return column_level(p, window, dx);
+    return volume;
   }
 };
 
@@ -294,10 +298,7 @@ public:
       double now;
       if (filtered(z)) {
         const double volume = column_level(p, z.meter.window, dx_);
-        const double sample = (z.meter.measure == LevelMeasure::hydraulic
-                                   ? hydraulic_level(p, z.meter.window, volume, dx_, z.meter.rho_g)
-                                   : surface_level(p, z.meter.window, z.meter.grid)) -
-                              volume;
+        const double sample = z.meter.reading(p, volume) - volume;
         if (std::isfinite(sample))
           z.offset += (1.0 - std::exp(-dt / z.spec.filter_time)) * (sample - z.offset);
         now = volume + z.offset;
