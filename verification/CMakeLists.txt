@@ -7,6 +7,7 @@ add_executable(seep_unit_tests
   unit/test_corrected_operators.cpp
   unit/test_ppe.cpp
   unit/test_scene.cpp
+  unit/test_porous_media.cpp
   unit/test_run_file.cpp
   unit/test_thread_determinism.cpp
   unit/test_artificial_viscosity.cpp

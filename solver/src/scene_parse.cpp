@@ -719,6 +719,7 @@ private:
           p.alpha_c = real_of(*table->get("alpha_c"));
           p.beta_c = real_of(*table->get("beta_c"));
         }
+        p.drag_form = value(table, "porous[].drag_form").as_string()->get();
         s.porous.push_back(std::move(p));
       }
     }

@@ -237,6 +237,14 @@ std::vector<SchemaKey> make_keys() {
           .required_when("drag_law = \"custom\"")
           .range(at_least(0))
           .describe("Nonlinear (Forchheimer) drag constant beta_c of a custom drag law."),
+      key("porous[].drag_form", string, "-")
+          .defaults("\"paper\"")
+          .choices({"paper", "head_loss"})
+          .describe("How a and b enter the momentum equation. \"paper\": as in the paper's eq. 3, "
+                    "so the steady head loss is -grad h = (eps/g)(a v + b |v| v), a factor eps "
+                    "below the laws' own form. \"head_loss\": the constants as Ergun, Irmay and "
+                    "Van Gent publish them, -grad h = (a v + b |v| v)/g (as in Liu et al. 1999 and "
+                    "olaFlow): a/eps and b/eps in eq. 3. Same transient inertia Cr."),
 
       key("walls.faces", string_list, "-")
           .defaults("[]")

@@ -188,6 +188,12 @@ int main(int argc, char** argv) {
       if (!sea || !harbour || base.gauges.empty())
         throw seep::SceneError(path + ": the Kasama case needs a scene with level zones "
                                       "\"sea\" and \"harbour\" and [[gauges]]");
+      // The reference solver models the paper's form of the drag (-grad h = (eps/g)(a v + ...)).
+      for (std::size_t r = 0; r < base.porous.size(); ++r)
+        if (base.porous[r].drag_form != "paper")
+          throw seep::SceneError(path + ": porous[" + std::to_string(r) + "].drag_form = \"" +
+                                 base.porous[r].drag_form +
+                                 "\": the reference solver takes the paper's form only");
       const double dh = sea->level - base.head_datum;
       if (!references.contains(dh)) {
         references.emplace(dh, solve_reference(reference_path, dh, marker_ref_spacing));

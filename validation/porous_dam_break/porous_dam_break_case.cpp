@@ -17,8 +17,9 @@
 // own volume; and it needs no bins whose particle count jumps by one as particles cross them.
 // It assumes no air below the surface, which holds except in the plunging front at the block.
 //
-// Records per variant (drag law, dx) and measured time: rms_eta_t<t> (RMS of eta - measured over
-// the measured x; tolerance 0.015 m at dx = 5 mm, the issue's target; recorded at other dx),
+// Records per variant (drag law and form, dx) and measured time: rms_eta_t<t> (RMS of eta -
+// measured over the measured x; tolerance 0.015 m at dx = 5 mm for the scene's own law and form,
+// the issue's target for the stated choice; recorded for other laws and dx),
 // gauge_eta_t<t>:P<k> and reference_eta_t<t>:P<k> (the profiles, x in the message, for the
 // report's gauge section), and the change of the water volume since t = 0 (relative). Per drag
 // law and time, over the runs that reached that time: the self-convergence of the profiles, the
@@ -231,7 +232,9 @@ int main(int argc, char** argv) {
   app.add_option("scene", scene_path, "Scene file")->required();
   app.add_option("--reference", reference_path, "Measured profiles (t_s,x_m,eta_m)")->required();
   app.add_option("--dx", dxs, "Particle spacings (>= 3 for observed orders)");
-  app.add_option("--drag-law", drag_laws, "Drag laws of the block (default: the scene's)");
+  app.add_option("--drag-law", drag_laws,
+                 "Drag laws of the block, each law or law:form (form paper or head_loss; "
+                 "default: the scene's law and form)");
   app.add_option("--results", results, "Folder for metrics.jsonl");
   app.add_option("--case", label, "Case name in the records");
   app.add_option("--set", overrides, "Scene overrides key.path=value");
@@ -244,7 +247,8 @@ int main(int argc, char** argv) {
     if (base.dim != 2 || base.porous.size() != 1)
       throw seep::SceneError(scene_path + ": the dam break case needs a 2D scene with one block");
     if (dxs.empty()) dxs.push_back(base.dx);
-    if (drag_laws.empty()) drag_laws.push_back(base.porous[0].drag_law);
+    const seep::PorousRegion& own = base.porous[0];
+    if (drag_laws.empty()) drag_laws.push_back(own.drag_law + ":" + own.drag_form);
     // The reference profiles, once (the report takes the newest per point).
     {
       MetricRecord r;
@@ -260,14 +264,25 @@ int main(int argc, char** argv) {
           records.add(r);
         }
     }
-    for (const auto& law : drag_laws) {
-      // "custom" is the scene's own constants, when it gives them.
-      const bool scenes_own = law == "custom" && base.porous[0].drag_law == "custom";
+    for (const auto& entry : drag_laws) {
+      // law or law:form; a bare law takes the scene's form. "custom" is the scene's own
+      // constants, when it gives them.
+      const auto colon = entry.find(':');
+      const std::string law = entry.substr(0, colon);
+      const std::string form = colon == std::string::npos ? own.drag_form : entry.substr(colon + 1);
+      if (form != "paper" && form != "head_loss")
+        throw seep::SceneError("--drag-law " + entry + ": form \"" + form +
+                               "\" is not \"paper\" or \"head_loss\"");
+      const bool scenes_own = law == "custom" && own.drag_law == "custom";
       const auto* named = seep::find_drag_law(law);
       if (!named && !scenes_own)
-        throw seep::SceneError("--drag-law " + law +
+        throw seep::SceneError("--drag-law " + entry +
                                ": not a named drag law (\"custom\": the scene's alpha_c, beta_c, "
                                "when its block has drag_law = \"custom\")");
+      // The target is the scene's stated choice of law; other laws are run beside it.
+      const bool chosen = law == own.drag_law && form == own.drag_form;
+      const std::string tag =
+          "drag=" + law + ",form=" + form + ",advection=" + base.mound_advection;
       // Per resolution: the profiles, for the orders and the self-convergence.
       std::vector<RunResult> results_of;
       for (double dx : dxs) {
@@ -275,8 +290,9 @@ int main(int argc, char** argv) {
         set.push_back("discretisation.dx=" + number_text(dx, 17));
         seep::Scene scene = seep::load_scene(scene_path, set);
         // [[porous]] entries take no overrides: the drag law is set on the loaded scene.
+        auto& block = scene.porous[0];
+        block.drag_form = form;
         if (named) {
-          auto& block = scene.porous[0];
           block.drag_law = std::string(named->name);
           block.alpha_c = named->alpha_c;
           block.beta_c = named->beta_c;
@@ -286,12 +302,11 @@ int main(int argc, char** argv) {
         MetricRecord r;
         r.suite = "validation";
         r.case_name = label;
-        r.variant =
-            "drag=" + law + ",advection=" + scene.mound_advection + ",dx=" + number_text(dx);
+        r.variant = tag + ",dx=" + number_text(dx);
         r.dim = 2;
         r.dx = dx;
         seep::verification::fill_run_fields(r, res.run);
-        const bool judged = std::abs(dx - target_dx) < 1e-9;
+        const bool judged = chosen && std::abs(dx - target_dx) < 1e-9;
         std::vector<double> rms_t;
         for (std::size_t k = 0; k < measured.size(); ++k) {
           const auto& prof = measured[k];
@@ -320,7 +335,7 @@ int main(int argc, char** argv) {
                                : 0.0,
                            std::nullopt);
         std::printf(
-            "drag %s dx %g: %s, %ld steps to t = %.4g s, %.1f s wall; rms eta [cm]:", law.c_str(),
+            "drag %s dx %g: %s, %ld steps to t = %.4g s, %.1f s wall; rms eta [cm]:", entry.c_str(),
             dx, r.status.c_str(), res.run.steps, res.run.time, res.run.wall_seconds);
         for (double e : rms_t)
           std::printf(" %.2f", 100 * e);
@@ -336,7 +351,7 @@ int main(int argc, char** argv) {
       MetricRecord r;
       r.suite = "validation";
       r.case_name = label;
-      r.variant = "drag=" + law + ",advection=" + base.mound_advection + ",order";
+      r.variant = tag + ",order";
       for (std::size_t k = 0; k < measured.size(); ++k) {
         std::vector<double> reached_dx, errors;
         for (std::size_t j = 0; j < results_of.size(); ++j)
@@ -358,8 +373,7 @@ int main(int argc, char** argv) {
           pair_dx.push_back(dxs[j]);
           diffs.push_back(rms(*a, *b));
           MetricRecord d = r;
-          d.variant =
-              "drag=" + law + ",advection=" + base.mound_advection + ",dx=" + number_text(dxs[j]);
+          d.variant = tag + ",dx=" + number_text(dxs[j]);
           d.dx = dxs[j];
           d.metric = "self_difference_eta_" + time_tag(measured[k].t);
           d.value = diffs.back();

@@ -95,9 +95,8 @@ int main(int argc, char** argv) {
     const auto& layer = base.porous[0];
     const double L = base.domain_hi[0] - base.domain_lo[0];
     const double x0 = layer.region.lo[0], x1 = layer.region.hi[0], Lm = x1 - x0;
-    const auto coef =
-        seep::porous_coefficients(layer.porosity, layer.d50, {layer.alpha_c, layer.beta_c}, base.nu,
-                                  base.added_mass_coefficient);
+    const auto coef = seep::porous_coefficients(layer.porosity, layer.d50, seep::drag_law_of(layer),
+                                                base.nu, base.added_mass_coefficient);
     const double eps = coef.eps, a = coef.a, b = coef.b;
 
     // Errors per resolution, for the observed orders.

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
       throw seep::SceneError(scene_path + ": the Riccati case needs one porous region");
     if (dts.empty()) dts.push_back(base.dt.value_or(1e-3));
     const auto& pr = base.porous[0];
-    const auto c = seep::porous_coefficients(pr.porosity, pr.d50, {pr.alpha_c, pr.beta_c}, base.nu,
+    const auto c = seep::porous_coefficients(pr.porosity, pr.d50, seep::drag_law_of(pr), base.nu,
                                              base.added_mass_coefficient);
     const seep::verification::RiccatiStartup startup(base.gravity[0], c);
     auto exact = [&](double t) { return startup.velocity(t); };

@@ -39,7 +39,7 @@ inline StudyRun drag_stiffness(const std::string& path, const std::vector<std::s
   const double eps = region.porosity, a = a_dt->second / dt;
   region.beta_c = 0.0;
   region.d50 = std::sqrt(region.alpha_c * scene.nu * (1 - eps) * (1 - eps) / (eps * eps * eps * a));
-  const auto c = porous_coefficients(eps, region.d50, {region.alpha_c, region.beta_c}, scene.nu,
+  const auto c = porous_coefficients(eps, region.d50, drag_law_of(region), scene.nu,
                                      scene.added_mass_coefficient);
   const RiccatiStartup exact(scene.gravity.at(0), c);
   const double v_terminal = exact.terminal_velocity();

@@ -138,6 +138,7 @@ vertices = [[0.3, 0.0], [0.6, 0.0], [0.5, 0.1], [0.4, 0.1]]
 porosity = 0.45
 d50 = 0.01
 drag_law = "ergun"
+drag_form = "head_loss"
 
 [[porous]]
 shape = "box"
@@ -249,6 +250,7 @@ void expect_same_scene(const seep::Scene& a, const seep::Scene& b) {
     EXPECT_EQ(a.porous[i].drag_law, b.porous[i].drag_law);
     EXPECT_EQ(a.porous[i].alpha_c, b.porous[i].alpha_c);
     EXPECT_EQ(a.porous[i].beta_c, b.porous[i].beta_c);
+    EXPECT_EQ(a.porous[i].drag_form, b.porous[i].drag_form);
   }
   EXPECT_EQ(a.wall_faces, b.wall_faces);
   EXPECT_EQ(a.wall_layers, b.wall_layers);
@@ -457,6 +459,8 @@ TEST(SceneParse, PorousRegions) {
   EXPECT_EQ(box.beta_c, 1.1);
   EXPECT_EQ(box.alpha_c, d.alpha_c);
   EXPECT_EQ(box.beta_c, d.beta_c);
+  EXPECT_EQ(box.drag_form, "paper");
+  EXPECT_EQ(box.drag_form, d.drag_form);
 
   const seep::PorousRegion& mound = s.porous[1];
   EXPECT_EQ(mound.region.shape, seep::Region::Shape::polygon);
@@ -467,6 +471,7 @@ TEST(SceneParse, PorousRegions) {
   EXPECT_EQ(mound.drag_law, "ergun");
   EXPECT_EQ(mound.alpha_c, 150.0);
   EXPECT_EQ(mound.beta_c, 1.75);
+  EXPECT_EQ(mound.drag_form, "head_loss");
 
   const seep::PorousRegion& custom = s.porous[2];
   EXPECT_EQ(custom.porosity, 1.0); // 1 is allowed: open water
@@ -754,13 +759,15 @@ TEST(SceneErrors, DragLaw) {
                {"porous[0].alpha_c = 120: only allowed when drag_law = \"custom\""});
   expect_error(kScene2D + kPorousBox + "beta_c = 2.5\n",
                {"porous[0].beta_c = 2.5: only allowed when drag_law = \"custom\""});
+  expect_error(kScene2D + kPorousBox + "drag_form = \"darcy\"\n",
+               {"porous[0].drag_form = \"darcy\": must be \"paper\" or \"head_loss\""});
 }
 
 TEST(SceneErrors, UnknownKeyInPorous) {
   expect_error(
       kScene2D + kPorousBox + "d_50 = 0.01\n",
       {"porous[0].d_50 = 0.01: unknown key (allowed in [[porous]]: shape, lo, hi, vertices, "
-       "porosity, d50, drag_law, alpha_c, beta_c)"});
+       "porosity, d50, drag_law, alpha_c, beta_c, drag_form)"});
 }
 
 TEST(SceneErrors, OverlappingPorousRegions) {

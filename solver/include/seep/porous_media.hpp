@@ -18,10 +18,18 @@ namespace seep {
 
 /// Drag-law constants of a = alpha_c nu (1-eps)^2/(eps^3 D50^2), b = beta_c (1-eps)/(eps^3 D50);
 /// the named laws' values live with the scene schema (find_drag_law).
+/// `head_loss`: the constants are those of the law's own form, -grad h = (a v + b|v|v)/g, in
+/// which Ergun, Irmay and Van Gent publish them; the paper's eq. 3 as written gives
+/// -grad h = (eps/g)(a v + b|v|v), so a and b are divided by eps (docs/method.md, section 10).
 struct DragLaw {
   double alpha_c = 100.0;
   double beta_c = 1.1;
+  bool head_loss = false;
 };
+
+inline DragLaw drag_law_of(const PorousRegion& region) {
+  return {region.alpha_c, region.beta_c, region.drag_form == "head_loss"};
+}
 
 /// Local coefficients of the unified equation at porosity eps.
 struct PorousCoefficients {
@@ -40,6 +48,10 @@ inline PorousCoefficients porous_coefficients(double eps, double d50, const Drag
   c.cr = 1.0 + added_mass * (1.0 - eps) / eps;
   c.a = law.alpha_c * nu * (1.0 - eps) * (1.0 - eps) / (e3 * d50 * d50);
   c.b = law.beta_c * (1.0 - eps) / (e3 * d50);
+  if (law.head_loss) {
+    c.a /= eps;
+    c.b /= eps;
+  }
   return c;
 }
 
@@ -76,8 +88,7 @@ public:
     // the "smoothed_resistance" profile keeps the integrals of.
     std::vector<PorousCoefficients> sharp;
     for (const auto& r : regions_)
-      sharp.push_back(
-          porous_coefficients(r.porosity, r.d50, {r.alpha_c, r.beta_c}, nu_, added_mass_));
+      sharp.push_back(porous_coefficients(r.porosity, r.d50, drag_law_of(r), nu_, added_mass_));
 
     // Quadrature lattice over the support: spacing dx/4 (2D) or dx/2 (3D), weights W dV.
     const double q = scene.dx / (Dim == 2 ? 4.0 : 2.0);
@@ -268,7 +279,7 @@ public:
     }
     if (reg < 0 || eps >= 1.0) return {};
     const auto& pr = regions_[reg];
-    return porous_coefficients(eps, pr.d50, {pr.alpha_c, pr.beta_c}, nu_, added_mass_);
+    return porous_coefficients(eps, pr.d50, drag_law_of(pr), nu_, added_mass_);
   }
 
 private:

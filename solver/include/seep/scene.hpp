@@ -29,12 +29,13 @@ struct Region {
 /// A porous region (rubble mound, porous layer): porosity, grain size and drag law.
 struct PorousRegion {
   Region region;
-  double porosity = 0.45;         // eps in (0, 1]
-  double d50 = 0.01;              // m, > 0
-  std::string drag_law = "irmay"; // irmay (100, 1.1) | ergun (150, 1.75) | van_gent (1000, 1.1)
-                                  // | custom
-  double alpha_c = 100.0;         // linear drag constant (from the named law, or given for custom)
-  double beta_c = 1.1;            // nonlinear drag constant (same)
+  double porosity = 0.45;          // eps in (0, 1]
+  double d50 = 0.01;               // m, > 0
+  std::string drag_law = "irmay";  // irmay (100, 1.1) | ergun (150, 1.75) | van_gent (1000, 1.1)
+                                   // | custom
+  double alpha_c = 100.0;          // linear drag constant (from the named law, or given for custom)
+  double beta_c = 1.1;             // nonlinear drag constant (same)
+  std::string drag_form = "paper"; // paper (eq. 3 as written) | head_loss (the laws' own form)
 };
 
 /// A point that records pressure, velocity and piezometric head over time.
