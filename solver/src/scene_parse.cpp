@@ -751,6 +751,7 @@ private:
     s.drag_treatment = value(solver, "solver.drag_treatment").as_string()->get();
     s.alpha_at_porosity_jumps = value(solver, "solver.alpha_at_porosity_jumps").as_string()->get();
     s.alpha_near_surface = value(solver, "solver.alpha_near_surface").as_string()->get();
+    s.wall_flux = value(solver, "solver.wall_flux").as_string()->get();
     s.projection_positions = value(solver, "solver.projection_positions").as_string()->get();
     s.velocity_divergence = value(solver, "solver.velocity_divergence").as_string()->get();
     s.surface_pressure = value(solver, "solver.surface_pressure").as_string()->get();

@@ -337,6 +337,16 @@ std::vector<SchemaKey> make_keys() {
                     "blows up near t = 23 s at H/25; \"compression\": only where the density "
                     "exceeds its target, which the cut-off cannot cause; docs/method.md, section "
                     "3)."),
+      key("solver.wall_flux", string, "-")
+          .defaults("\"radial\"")
+          .choices({"radial", "normal"})
+          .describe("Flux term of a wall particle's pressure row: rho/dt sum_j V_j w_ij "
+                    "(v*_j - v_w).r_ij over its water neighbors (\"radial\"), or with r_ij "
+                    "projected on the wall's normal (\"normal\": the flux condition dP/dn of a "
+                    "slip wall; where the water is on one side only, as at a front's tip or at the "
+                    "water line, \"radial\" reads the velocity along the wall as flux into it). "
+                    "The normal is the domain face's; corner and solid-body particles keep "
+                    "r_ij (docs/method.md, section 4)."),
       key("solver.projection_positions", string, "-")
           .defaults("\"current\"")
           .choices({"current", "predicted"})

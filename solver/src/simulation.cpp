@@ -106,6 +106,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.alpha_near_surface = scene.alpha_near_surface == "on"            ? NearSurface::on
                          : scene.alpha_near_surface == "compression" ? NearSurface::compression
                                                                      : NearSurface::off;
+  s.normal_wall_flux = scene.wall_flux == "normal";
   s.project_at_predicted = scene.projection_positions == "predicted";
   s.corrected_divergence = scene.velocity_divergence == "corrected";
   s.surface_half_spacing = scene.surface_pressure == "half_spacing";

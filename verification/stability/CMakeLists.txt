@@ -47,6 +47,15 @@ seep_stability_sweep(stability_surface_density_dam_break quick 600 ${surface_den
 seep_stability_sweep(stability_surface_density_dam_break.full nightly 1800
                      ${surface_density_dam_break} --set discretisation.dx=0.00584)
 
+# The wall rows' flux along the face normal (docs/method.md, section 4): at the paper's settings
+# the dam break then runs to t_end at L/20 (degraded: drift 9.8%) where the full r_ij diverges,
+# and still diverges at L/25 (t = 0.32 s).
+set(wall_flux_dam_break ${dam_break} --study dam_break --sweep solver.alpha=0.01
+    --sweep solver.wall_flux=radial,normal --expect wall_flux=radial:unstable)
+seep_stability_sweep(stability_wall_flux_dam_break quick 600 ${wall_flux_dam_break}
+                     --expect wall_flux=normal:degraded)
+seep_stability_sweep(stability_wall_flux_dam_break.full nightly 1800 ${wall_flux_dam_break}
+                     --expect wall_flux=normal:unstable --set discretisation.dx=0.00584)
 # 2. The time step: cfl for each PPE form (alpha = 0 divergence-free, 0.01 the paper's, 1 the
 # density-invariant form; docs/method.md section 14), over the range the scene validator allows,
 # cfl in (0, 1]; the force limit (0.25 sqrt(h/g)) does not bind there in either scene.

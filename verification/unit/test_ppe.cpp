@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -157,3 +159,42 @@ TEST(Ppe, DivergedRunIsReportedNotThrown) {
 }
 
 } // namespace
+
+// First-step pressures of a water block on the floor of an x-periodic box, sliding along the
+// floor at speed u (no viscosity, so the slide is a uniform translation).
+std::vector<double> sliding_block_pressure(const std::string& wall_flux, double u, double dt) {
+  auto scene = small_tank("cholmod");
+  scene.periodic = {true, false};
+  scene.wall_faces = {"y-"};
+  scene.fluid[0].lo = {0.1, 0.0};
+  scene.fluid[0].hi = {0.3, 0.1};
+  scene.nu = 0.0;
+  scene.wall_flux = wall_flux;
+  seep::Simulation<2> sim(scene);
+  auto& p = sim.mutable_particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == seep::ParticleType::fluid) p.velocity[i] = seep::Vec<2>(u, 0.0);
+  sim.advance(dt);
+  std::vector<double> out;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == seep::ParticleType::fluid) out.push_back(p.pressure[i]);
+  return out;
+}
+
+TEST(Ppe, NormalWallFluxLetsWaterSlideAlongTheFloor) {
+  // A uniform slide along the floor puts no water into it, so its pressure is that of the block
+  // at rest. At the block's ends the floor particles have water on one side only: "radial"
+  // reads the slide as flux into the floor there, "normal" (the flux along the face's normal)
+  // does not.
+  const double dt = 1e-3, u = 0.5, rho_g_dx = 1000.0 * 9.81 * 0.02;
+  auto largest_change = [&](const std::string& wall_flux) {
+    const auto rest = sliding_block_pressure(wall_flux, 0.0, dt);
+    const auto slide = sliding_block_pressure(wall_flux, u, dt);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < rest.size(); ++i)
+      worst = std::max(worst, std::abs(slide[i] - rest[i]));
+    return worst;
+  };
+  EXPECT_LT(largest_change("normal"), 1e-9 * rho_g_dx);
+  EXPECT_GT(largest_change("radial"), rho_g_dx);
+}

@@ -270,6 +270,7 @@ void expect_same_scene(const seep::Scene& a, const seep::Scene& b) {
   EXPECT_EQ(a.drag_treatment, b.drag_treatment);
   EXPECT_EQ(a.alpha_at_porosity_jumps, b.alpha_at_porosity_jumps);
   EXPECT_EQ(a.alpha_near_surface, b.alpha_near_surface);
+  EXPECT_EQ(a.wall_flux, b.wall_flux);
   EXPECT_EQ(a.projection_positions, b.projection_positions);
   EXPECT_EQ(a.mound_advection, b.mound_advection);
   EXPECT_EQ(a.time_scheme, b.time_scheme);
@@ -346,6 +347,7 @@ TEST(SceneParse, Valid2DSceneGetsValuesAndDefaults) {
   EXPECT_EQ(s.drag_treatment, d.drag_treatment);
   EXPECT_EQ(s.alpha_at_porosity_jumps, d.alpha_at_porosity_jumps);
   EXPECT_EQ(s.alpha_near_surface, d.alpha_near_surface);
+  EXPECT_EQ(s.wall_flux, d.wall_flux);
   EXPECT_EQ(s.projection_positions, d.projection_positions);
   EXPECT_EQ(s.mound_advection, d.mound_advection);
   EXPECT_EQ(s.time_scheme, d.time_scheme);

@@ -135,6 +135,7 @@ struct Scene {
   std::string drag_treatment = "implicit";              // implicit | explicit
   std::string alpha_at_porosity_jumps = "off";          // off | on (the paper's literal form)
   std::string alpha_near_surface = "off";               // off | compression | on (the paper's)
+  std::string wall_flux = "radial";                     // radial | normal (wall rows' flux)
   std::string projection_positions = "current";         // current | predicted (x + dt v*)
   std::string velocity_divergence = "plain";            // plain | corrected (PPE source)
   std::string surface_pressure = "zero";                // zero | half_spacing (rho g.n dx/2)

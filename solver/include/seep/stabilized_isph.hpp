@@ -42,6 +42,8 @@ template <int Dim> struct IsphSettings {
   // both ways (the paper's literal form).
   enum class NearSurface { off, compression, on };
   NearSurface alpha_near_surface = NearSurface::off;
+  // Wall rows' flux along the domain face's normal only (solid bodies, corners: r_ij).
+  bool normal_wall_flux = false;
   bool project_at_predicted = false; // PPE and corrector at x* = x + dt v*/eps, not at x
   bool corrected_divergence = false; // PPE source div v* with the kernel-gradient correction
   double laplacian_scale = 1.0;      // on the Morris weights: 1 / m2 removes the lattice floor
@@ -514,7 +516,8 @@ private:
         const double morris = s_.laplacian_scale * laplacian_weight(pairs_, k, eta2_);
         const double w = pair_weight(i, j, morris, volume);
         if (!fluid_row)
-          rhs += s_.rho0 / dt * volume * morris * (vstar[j] - p.velocity[i]).dot(pairs_.r[k]);
+          rhs += s_.rho0 / dt * volume * morris *
+                 (vstar[j] - p.velocity[i]).dot(flux_arm(p.position[i], pairs_.r[k]));
         diag += w;
         if (unknown_of_[j] >= 0)
           row.emplace_back(u, unknown_of_[j], -w);
@@ -606,6 +609,25 @@ private:
         values[at++] = t.value();
       }
     }
+  }
+
+  // The arm r_ij of a wall row's flux term. With normal_wall_flux, at a particle outside the
+  // domain across exactly one face, its projection on that face's inward normal: over water on
+  // one side only (a front's tip, the water line) the full r_ij reads the velocity along the
+  // wall as flux into it, and its pressure held the water against the wall.
+  Vec<Dim> flux_arm(const Vec<Dim>& x, const Vec<Dim>& r) const {
+    if (!s_.normal_wall_flux) return r;
+    const auto& box = search_.box();
+    int outside = 0, face = 0;
+    for (int d = 0; d < Dim; ++d)
+      if (x[d] < box.lo[d] || x[d] > box.hi[d]) {
+        ++outside;
+        face = d;
+      }
+    if (outside != 1) return r; // a corner or a solid body inside the domain
+    Vec<Dim> arm = Vec<Dim>::Zero();
+    arm[face] = r[face];
+    return arm;
   }
 
   // P_s = rho max(0, -g.n) s/2 at each surface particle (surface_half_spacing), n = -grad C /
