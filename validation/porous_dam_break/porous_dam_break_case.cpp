@@ -36,6 +36,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -270,7 +271,8 @@ int main(int argc, char** argv) {
       const auto colon = entry.find(':');
       const std::string law = entry.substr(0, colon);
       const std::string form = colon == std::string::npos ? own.drag_form : entry.substr(colon + 1);
-      if (form != "paper" && form != "head_loss")
+      const auto& forms = seep::find_schema_key("porous", "drag_form")->choices;
+      if (std::find(forms.begin(), forms.end(), form) == forms.end())
         throw seep::SceneError("--drag-law " + entry + ": form \"" + form +
                                "\" is not \"paper\" or \"head_loss\"");
       const bool scenes_own = law == "custom" && own.drag_law == "custom";

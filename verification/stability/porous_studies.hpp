@@ -38,7 +38,10 @@ inline StudyRun drag_stiffness(const std::string& path, const std::vector<std::s
   auto& region = scene.porous[0];
   const double eps = region.porosity, a = a_dt->second / dt;
   region.beta_c = 0.0;
-  region.d50 = std::sqrt(region.alpha_c * scene.nu * (1 - eps) * (1 - eps) / (eps * eps * eps * a));
+  // a ~ 1/D50^2 in every drag form: D50 from the coefficient at D50 = 1 m.
+  region.d50 = std::sqrt(
+      porous_coefficients(eps, 1.0, drag_law_of(region), scene.nu, scene.added_mass_coefficient).a /
+      a);
   const auto c = porous_coefficients(eps, region.d50, drag_law_of(region), scene.nu,
                                      scene.added_mass_coefficient);
   const RiccatiStartup exact(scene.gravity.at(0), c);

@@ -508,6 +508,7 @@ private:
       const std::int64_t i = unknown_particle_[u];
       const bool fluid_row = is_fluid(i);
       double diag = 0.0, rhs = 0.0, known = 0.0;
+      const int face = fluid_row ? -1 : flux_face(p.position[i]);
       auto& row = local[u];
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
@@ -517,7 +518,7 @@ private:
         const double w = pair_weight(i, j, morris, volume);
         if (!fluid_row)
           rhs += s_.rho0 / dt * volume * morris *
-                 (vstar[j] - p.velocity[i]).dot(flux_arm(p.position[i], pairs_.r[k]));
+                 (vstar[j] - p.velocity[i]).dot(flux_arm(face, pairs_.r[k]));
         diag += w;
         if (unknown_of_[j] >= 0)
           row.emplace_back(u, unknown_of_[j], -w);
@@ -611,20 +612,25 @@ private:
     }
   }
 
-  // The arm r_ij of a wall row's flux term. With normal_wall_flux, at a particle outside the
-  // domain across exactly one face, its projection on that face's inward normal: over water on
-  // one side only (a front's tip, the water line) the full r_ij reads the velocity along the
-  // wall as flux into it, and its pressure held the water against the wall.
-  Vec<Dim> flux_arm(const Vec<Dim>& x, const Vec<Dim>& r) const {
-    if (!s_.normal_wall_flux) return r;
+  // The direction whose domain face a wall particle at x lies across, with normal_wall_flux;
+  // -1 without it, or for a corner or a solid body inside the domain (they keep r_ij).
+  int flux_face(const Vec<Dim>& x) const {
+    if (!s_.normal_wall_flux) return -1;
     const auto& box = search_.box();
-    int outside = 0, face = 0;
+    int outside = 0, face = -1;
     for (int d = 0; d < Dim; ++d)
       if (x[d] < box.lo[d] || x[d] > box.hi[d]) {
         ++outside;
         face = d;
       }
-    if (outside != 1) return r; // a corner or a solid body inside the domain
+    return outside == 1 ? face : -1;
+  }
+  // The arm r_ij of a wall row's flux term: across a face (flux_face), its projection on the
+  // face's normal. Over water on one side only (a front's tip, the water line) the full r_ij
+  // reads the velocity along the wall as flux into it, and its pressure held the water against
+  // the wall.
+  static Vec<Dim> flux_arm(int face, const Vec<Dim>& r) {
+    if (face < 0) return r;
     Vec<Dim> arm = Vec<Dim>::Zero();
     arm[face] = r[face];
     return arm;
