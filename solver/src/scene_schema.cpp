@@ -30,17 +30,21 @@ constexpr SchemaRange left_open(double lo, double hi) {
 }
 
 constexpr std::string_view name_pattern = "[A-Za-z0-9_-]+";
-// Level zones and level gauges read a level the same two ways (LevelMeter).
+// Level zones and level gauges read a level the same ways (LevelMeter).
 constexpr std::string_view level_measure =
     "How the level is read: \"volume\", the water volume seen through the window over its "
     "area (N dx^dim / area: what the level would be at rho_0); \"surface\", the "
     "window-weighted mean over the lattice columns of the highest water particle within dx/2 of "
     "the column's axis, plus dx/2 (the water's edge, where the pressure beneath it puts the "
     "hydraulic surface). They differ by how much the solver has compressed the column (open "
-    "water only: the half spacing is dx). \"hydraulic\": the mean piezometric level P/(rho g) + "
-    "z of the window's open water deeper than 3 dx below its volume level; a zone steers by its "
-    "volume level plus that level's offset from it, filtered over 1 s (the pressure of moving "
-    "water is noisy from step to step).";
+    "water only: the half spacing is dx). \"fraction\": the window-weighted mean over the "
+    "columns of the highest height on the axis where the kernel's water fraction sum_j W / S "
+    "is 1/2 (S: the sum half a spacing above a lattice row, so the lattice's edge reads exact); "
+    "unlike \"surface\" it does not depend on which column a surface particle's centre falls "
+    "in, which reads a disordered surface low by a share of dx. \"hydraulic\": the mean "
+    "piezometric level P/(rho g) + z of the window's open water deeper than 3 dx below its "
+    "volume level; a zone steers by its volume level plus that level's offset from it, filtered "
+    "over 1 s (the pressure of moving water is noisy from step to step).";
 
 std::vector<SchemaSection> make_sections() {
   return {
@@ -512,18 +516,18 @@ std::vector<SchemaKey> make_keys() {
                     "0: none)."),
       key("level_zones[].measure", string, "-")
           .defaults("\"volume\"")
-          .choices({"volume", "surface", "hydraulic"})
+          .choices({"volume", "surface", "fraction", "hydraulic"})
           .describe(level_measure),
       key("level_zones[].filter_time", real, "s")
           .defaults("1.0")
           .range(at_least(0))
-          .describe("\"surface\" and \"hydraulic\": the zone steers by its volume level plus "
-                    "the offset of its reading from it, filtered over this time, offset += (1 - "
-                    "exp(-dt / filter_time)) (sample - offset). The volume level answers an "
-                    "added or removed particle at once; the offset (the column's compression) "
-                    "drifts slowly, while the reading itself jitters from step to step by more "
-                    "than one particle's share, which an unfiltered zone chases (0: the raw "
-                    "reading)."),
+          .describe("\"surface\", \"fraction\" and \"hydraulic\": the zone steers by its volume "
+                    "level plus the offset of its reading from it, filtered over this time, "
+                    "offset += (1 - exp(-dt / filter_time)) (sample - offset). The volume level "
+                    "answers an added or removed particle at once; the offset (the column's "
+                    "compression) drifts slowly, while the reading itself jitters from step to "
+                    "step by more than one particle's share, which an unfiltered zone chases (0: "
+                    "the raw reading)."),
 
       key("level_gauges[].name", string, "-")
           .required()
@@ -538,7 +542,7 @@ std::vector<SchemaKey> make_keys() {
           .describe("Base of the gauge's triangular window along x; 0: 4 dx."),
       key("level_gauges[].measure", string, "-")
           .defaults("\"volume\"")
-          .choices({"volume", "surface", "hydraulic"})
+          .choices({"volume", "surface", "fraction", "hydraulic"})
           .describe(level_measure),
 
       key("markers.spacing", real, "m")

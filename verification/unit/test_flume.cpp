@@ -104,6 +104,62 @@ TEST(LevelControl, SurfaceLevelReadsTheEdgeAndSeesCompression) {
   EXPECT_NEAR(surface.level(p), 0.0, 1e-12);
 }
 
+// The fraction measure reads the water's edge where the kernel's water fraction is 1/2: exact
+// on the lattice, and unlike the surface measure it does not read a disordered top row low where
+// a column's surface particle has moved into its neighbour column.
+TEST(LevelControl, FractionLevelReadsTheEdgeWhereverTheSurfaceParticlesSit) {
+  const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
+  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
+  auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+  const auto column = seep::gauge_column<2>(s, s.level_gauges[0]);
+  const seep::LevelMeter<2> fraction(s, column, "fraction");
+  const seep::LevelMeter<2> surface(s, column, "surface");
+  EXPECT_NEAR(fraction.level(p), 0.2, 1e-9);
+  for (double shift : {0.25, 0.5, 0.75}) {
+    auto q = p;
+    for (std::size_t i = 0; i < q.size(); ++i)
+      if (q.type[i] == ParticleType::fluid) q.position[i][0] += shift * s.dx;
+    // The kernel sum midway between two particle columns differs from that above one (h =
+    // 1.2 dx): 1.4% of dx at half a spacing.
+    EXPECT_NEAR(fraction.level(q), 0.2, 0.02 * s.dx) << "shift " << shift;
+  }
+  // Every other particle of the top row 0.55 dx to the right: half the columns hold two top-row
+  // centres and half none, so the surface measure reads those a row low (dx/2 on the mean); the
+  // water's edge has not moved.
+  auto q = p;
+  const double top = 0.2 - 0.5 * s.dx;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    const Vec2& x = q.position[i];
+    if (q.type[i] != ParticleType::fluid || std::abs(x[1] - top) > 1e-9) continue;
+    if (std::lround(x[0] / s.dx - 0.5) % 2 == 0) q.position[i][0] += 0.55 * s.dx;
+  }
+  EXPECT_NEAR(surface.level(q), 0.2 - 0.5 * s.dx, 0.1 * s.dx);
+  EXPECT_NEAR(fraction.level(q), 0.2, 0.02 * s.dx);
+  // 1% compressed toward the floor: the edge half a compressed spacing above the top row
+  // (within the lattice effect above; measured 0.008 dx).
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == ParticleType::fluid) p.position[i][1] *= 0.99;
+  EXPECT_NEAR(fraction.level(p), 0.99 * 0.2, 0.02 * s.dx);
+  // A dry window reads its floor.
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == ParticleType::fluid) p.position[i][0] = 0.9;
+  EXPECT_NEAR(fraction.level(p), 0.0, 1e-12);
+}
+
+// Next to a side wall the water beyond it is the mirror image of the water before it: a zone
+// against the wall reads its flat lattice as anywhere else (without the image the column next to
+// the wall reads 0.23 dx low, the zone's mean 0.02 dx).
+TEST(LevelControl, FractionLevelMirrorsTheWaterAtASideWall) {
+  const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
+  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
+  const auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+  seep::WaterColumn<2> zone; // the flume's sea zone, 0 <= x <= 0.2, against the x- wall
+  zone.lo = Vec2(0.0, 0.0);
+  zone.hi = Vec2(0.2, 0.4);
+  zone.ramp_hi[0] = s.dx;
+  EXPECT_NEAR(seep::LevelMeter<2>(s, zone, "fraction").level(p), 0.2, 1e-9);
+}
+
 // The hydraulic measure reads the head of the water beneath the surface band: exact in a
 // hydrostatic column, and a zone steers by the volume level plus that reading's offset from it,
 // filtered over 1 s, which a checkpoint carries.

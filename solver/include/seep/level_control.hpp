@@ -4,6 +4,7 @@
 // docs/method.md, section 13).
 #pragma once
 
+#include "seep/kernels.hpp"
 #include "seep/particles.hpp"
 #include "seep/scene.hpp"
 
@@ -154,6 +155,160 @@ double surface_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c,
   return weights > 0 ? sum / weights : c.lo[up];
 }
 
+/// The water fraction of the kernel, c(x) = sum_j W(x - x_j) / S over the water particles,
+/// S the same sum at a point half a spacing above a row of an unbounded lattice: so c = 1/2
+/// exactly at the water's edge of a flat lattice (the half-space's sum is half the whole one by
+/// symmetry), and c varies smoothly as particles move. The water beyond a side wall is the
+/// mirror image of the water before it (a flat surface reads flat up to the wall), beyond a
+/// periodic side its periodic image.
+template <int Dim> struct WaterFraction {
+  enum class Side { open, wall, periodic };
+  Kernel<Dim> kernel{KernelType::cubic_spline, 1.0};
+  double half_row_sum = 1.0;
+  std::array<double, Dim> lo{}, hi{};
+  std::array<Side, Dim> side_lo{}, side_hi{};
+
+  WaterFraction() = default;
+  explicit WaterFraction(const Scene& s)
+      : kernel(kernel_type_from_name(s.kernel), s.h_over_dx * s.dx) {
+    const double dx = s.dx;
+    const int reach = static_cast<int>(std::ceil(kernel.support() / dx)) + 1;
+    std::array<int, Dim> k{};
+    k.fill(-reach);
+    double sum = 0.0;
+    for (;;) {
+      double r2 = 0.0;
+      for (int d = 0; d < Dim; ++d) {
+        const double off = (d == Dim - 1 ? k[d] + 0.5 : k[d]) * dx;
+        r2 += off * off;
+      }
+      sum += kernel.value(std::sqrt(r2));
+      int d = 0;
+      while (d < Dim && ++k[d] > reach)
+        k[d++] = -reach;
+      if (d == Dim) break;
+    }
+    half_row_sum = sum;
+    const char* axes = "xyz";
+    for (int d = 0; d < Dim; ++d) {
+      lo[d] = s.domain_lo[d];
+      hi[d] = s.domain_hi[d];
+      const auto has = [&](char sign) {
+        const std::string face{axes[d], sign};
+        return std::find(s.wall_faces.begin(), s.wall_faces.end(), face) != s.wall_faces.end();
+      };
+      const bool periodic = d < static_cast<int>(s.periodic.size()) && s.periodic[d];
+      side_lo[d] = periodic ? Side::periodic : has('-') ? Side::wall : Side::open;
+      side_hi[d] = periodic ? Side::periodic : has('+') ? Side::wall : Side::open;
+    }
+  }
+
+  /// x and its images across the horizontal sides within the support of x.
+  std::vector<Vec<Dim>> images(const Vec<Dim>& x) const {
+    std::vector<Vec<Dim>> out{x};
+    const double r = kernel.support();
+    for (int d = 0; d + 1 < Dim; ++d) {
+      const std::size_t n = out.size();
+      for (std::size_t q = 0; q < n; ++q) {
+        Vec<Dim> y = out[q];
+        if (y[d] - lo[d] < r && side_lo[d] != Side::open)
+          y[d] = side_lo[d] == Side::wall ? 2 * lo[d] - y[d] : y[d] + (hi[d] - lo[d]);
+        else if (hi[d] - y[d] < r && side_hi[d] != Side::open)
+          y[d] = side_hi[d] == Side::wall ? 2 * hi[d] - y[d] : y[d] - (hi[d] - lo[d]);
+        else
+          continue;
+        out.push_back(y);
+      }
+    }
+    return out;
+  }
+};
+
+/// Level of the water's edge in a window: over the lattice columns, weighted by the window at
+/// their axes, the highest height on the axis where the water fraction (WaterFraction) is 1/2
+/// (a column whose fraction stays below 1/2 reads the window's floor). Equal to surface_level
+/// on the lattice; unlike it, it does not depend on which column a surface particle's centre
+/// falls in, which reads a disordered surface low by a share of dx (the highest particle of a
+/// column whose surface particle sits just outside it is a row lower) and makes the reading
+/// jump as particles cross the columns' borders. Its noise is the surface's own motion. The
+/// criterion is that of DualSPHysics' water-level gauges (kernel-interpolated mass at half its
+/// reference). Open water only.
+template <int Dim>
+double fraction_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c,
+                      const ColumnGrid<Dim>& grid, const WaterFraction<Dim>& fraction) {
+  const int up = Dim - 1;
+  const double support = fraction.kernel.support();
+  const double dx = grid.dx;
+  // Each column's water particles within the support of its axis, by height.
+  std::vector<std::vector<Vec<Dim>>> near(grid.size());
+  const int reach = static_cast<int>(std::ceil(support / dx));
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.type[i] != ParticleType::fluid) continue;
+    if (p.position[i][up] < c.lo[up] - support || p.position[i][up] > c.hi[up] + support) continue;
+    for (const Vec<Dim>& x : fraction.images(p.position[i])) {
+      // The columns whose axes are within the support horizontally: a box of column offsets.
+      std::array<int, Dim - 1> k{};
+      k.fill(-reach);
+      for (;;) {
+        Vec<Dim> shifted = x;
+        for (int d = 0; d < up; ++d)
+          shifted[d] += k[d] * dx;
+        if (const long slot = grid.slot(shifted); slot >= 0) {
+          const Vec<Dim - 1> a = grid.axis(static_cast<std::size_t>(slot));
+          double r2 = 0.0;
+          for (int d = 0; d < up; ++d)
+            r2 += (x[d] - a[d]) * (x[d] - a[d]);
+          if (r2 < support * support) near[static_cast<std::size_t>(slot)].push_back(x);
+        }
+        int d = 0;
+        while (d < up && ++k[d] > reach)
+          k[d++] = -reach;
+        if (d == up) break;
+      }
+    }
+  }
+  double sum = 0.0, weights = 0.0;
+  for (std::size_t slot = 0; slot < near.size(); ++slot) {
+    auto& column = near[slot];
+    std::sort(column.begin(), column.end(),
+              [up](const Vec<Dim>& a, const Vec<Dim>& b) { return a[up] < b[up]; });
+    Vec<Dim> at;
+    const Vec<Dim - 1> a = grid.axis(slot);
+    for (int d = 0; d < up; ++d)
+      at[d] = a[d];
+    auto fraction_at = [&](double z) {
+      at[up] = z;
+      auto first = std::lower_bound(column.begin(), column.end(), z - support,
+                                    [up](const Vec<Dim>& x, double v) { return x[up] < v; });
+      double w = 0.0;
+      for (auto it = first; it != column.end() && (*it)[up] < z + support; ++it)
+        w += fraction.kernel.value((*it - at).norm());
+      return w / fraction.half_row_sum;
+    };
+    double level = c.lo[up];
+    if (!column.empty()) {
+      // Down from above the highest particle in quarter spacings to the first height with
+      // fraction >= 1/2, then bisect the last interval.
+      double z = column.back()[up] + support;
+      while (z > c.lo[up] && fraction_at(z) < 0.5)
+        z -= 0.25 * dx;
+      if (z > c.lo[up]) {
+        double lo = z, hi = z + 0.25 * dx;
+        for (int it = 0; it < 40 && hi - lo > 1e-9 * dx; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (fraction_at(mid) >= 0.5 ? lo : hi) = mid;
+        }
+        level = 0.5 * (lo + hi);
+      }
+    }
+    at[up] = c.lo[up];
+    const double w = c.weight(at);
+    sum += w * level;
+    weights += w;
+  }
+  return weights > 0 ? sum / weights : c.lo[up];
+}
+
 /// Hydraulic level under a window: the window-weighted mean of P/(rho g) + z over its open-water
 /// particles deeper than 3 dx below its volume level `volume` (column_level; the surface band's
 /// pressure is the half-spacing value, not a reading of the head). NaN where there are none.
@@ -174,14 +329,16 @@ double hydraulic_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c, d
   return weights > 0 ? sum / weights : std::numeric_limits<double>::quiet_NaN();
 }
 
-enum class LevelMeasure { volume, surface, hydraulic };
+enum class LevelMeasure { volume, surface, fraction, hydraulic };
 
-/// A window and how its level is read: "volume" (column_level), "surface" (surface_level) or
-/// "hydraulic" (hydraulic_level). A level zone filters the last two in time (LevelController).
+/// A window and how its level is read: "volume" (column_level), "surface" (surface_level),
+/// "fraction" (fraction_level) or "hydraulic" (hydraulic_level). A level zone filters all but
+/// the first in time (LevelController).
 template <int Dim> struct LevelMeter {
   WaterColumn<Dim> window;
   ColumnGrid<Dim> grid;
   LevelMeasure measure = LevelMeasure::volume;
+  WaterFraction<Dim> fraction;
   double dx = 0.0, rho_g = 1.0;
 
   LevelMeter() = default;
@@ -189,9 +346,10 @@ template <int Dim> struct LevelMeter {
   LevelMeter(const Scene& s, const WaterColumn<Dim>& c, const std::string& how)
       : window(c), grid(s, c.lo - c.ramp_lo, c.hi + c.ramp_hi),
         measure(how == "surface"     ? LevelMeasure::surface
+                : how == "fraction"  ? LevelMeasure::fraction
                 : how == "hydraulic" ? LevelMeasure::hydraulic
                                      : LevelMeasure::volume),
-        dx(s.dx) {
+        fraction(s), dx(s.dx) {
     double g2 = 0.0;
     for (double g : s.gravity)
       g2 += g * g;
@@ -205,6 +363,8 @@ template <int Dim> struct LevelMeter {
     switch (measure) {
     case LevelMeasure::surface:
       return surface_level(p, window, grid);
+    case LevelMeasure::fraction:
+      return fraction_level(p, window, grid, fraction);
     case LevelMeasure::hydraulic:
       return hydraulic_level(p, window, volume, dx, rho_g);
     case LevelMeasure::volume:
