@@ -6,20 +6,18 @@ target_link_libraries(kasama_case PRIVATE seep seep_reference seep_warnings CLI1
 
 set(kasama_reference ${PROJECT_SOURCE_DIR}/scenes/reference/kasama_reference.toml)
 set(kasama_scenes ${PROJECT_SOURCE_DIR}/scenes)
-# Every dh at dx = 2 cm (window 5-8 s). Nightly, not quick, while it fails: the sea level (a
-# 4 dx gauge at x = 0.6 m) misses its 2 mm at dh = 120 and 145 mm (validation/README.md), and a
-# failing quick tier would stop every change from landing. It moves to the quick tier once it
-# passes.
+# Every dh at dx = 2 cm (window 5-8 s): both levels within their 2 mm at every dh since the
+# gauges read the water fraction (validation/README.md). Nightly: 4 runs, 3-4 min.
 add_test(NAME validation.kasama
          COMMAND kasama_case ${kasama_scenes}/kasama_dh040_2d.toml ${kasama_scenes}/kasama_dh080_2d.toml
                  ${kasama_scenes}/kasama_dh120_2d.toml ${kasama_scenes}/kasama_dh145_2d.toml --dx 0.02
                  --window 3 --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR})
 set_tests_properties(validation.kasama PROPERTIES LABELS "validation;nightly" TIMEOUT 3600
                      PROCESSORS 2)
-# The quick tier's: dh = 80 mm at dx = 2 cm, where both levels hold within their 2 mm (-0.6 and
-# -1.2 mm); the gauge heads are recorded (judged at dx <= 1 cm). 1-2 min.
+# The quick tier's: dh = 145 mm at dx = 2 cm, its levels judged (-0.5 and +0.7 mm), the gauge
+# heads and the piping map recorded (judged at dx <= 1 cm). 1 min.
 add_test(NAME validation.kasama.quick
-         COMMAND kasama_case ${kasama_scenes}/kasama_dh080_2d.toml --dx 0.02 --window 3
+         COMMAND kasama_case ${kasama_scenes}/kasama_dh145_2d.toml --dx 0.02 --window 3
                  --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR})
 set_tests_properties(validation.kasama.quick PROPERTIES LABELS "validation;quick" TIMEOUT 900
                      PROCESSORS 2)
