@@ -271,7 +271,7 @@ double fraction_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c,
   for (std::size_t slot = 0; slot < near.size(); ++slot) {
     auto& column = near[slot];
     std::sort(column.begin(), column.end(),
-              [up](const Vec<Dim>& a, const Vec<Dim>& b) { return a[up] < b[up]; });
+              [](const Vec<Dim>& a, const Vec<Dim>& b) { return a[Dim - 1] < b[Dim - 1]; });
     Vec<Dim> at;
     const Vec<Dim - 1> a = grid.axis(slot);
     for (int d = 0; d < up; ++d)
@@ -279,7 +279,7 @@ double fraction_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c,
     auto fraction_at = [&](double z) {
       at[up] = z;
       auto first = std::lower_bound(column.begin(), column.end(), z - support,
-                                    [up](const Vec<Dim>& x, double v) { return x[up] < v; });
+                                    [](const Vec<Dim>& x, double v) { return x[Dim - 1] < v; });
       double w = 0.0;
       for (auto it = first; it != column.end() && (*it)[up] < z + support; ++it)
         w += fraction.kernel.value((*it - at).norm());
