@@ -7,6 +7,7 @@
 #include "seep/kernels.hpp"
 #include "seep/particles.hpp"
 #include "seep/scene.hpp"
+#include "seep/scene_builder.hpp"
 
 #include <algorithm>
 #include <array>
@@ -171,45 +172,31 @@ template <int Dim> struct WaterFraction {
   WaterFraction() = default;
   explicit WaterFraction(const Scene& s)
       : kernel(kernel_type_from_name(s.kernel), s.h_over_dx * s.dx) {
-    const double dx = s.dx;
-    const int reach = static_cast<int>(std::ceil(kernel.support() / dx)) + 1;
-    std::array<int, Dim> k{};
-    k.fill(-reach);
-    double sum = 0.0;
-    for (;;) {
-      double r2 = 0.0;
-      for (int d = 0; d < Dim; ++d) {
-        const double off = (d == Dim - 1 ? k[d] + 0.5 : k[d]) * dx;
-        r2 += off * off;
-      }
-      sum += kernel.value(std::sqrt(r2));
-      int d = 0;
-      while (d < Dim && ++k[d] > reach)
-        k[d++] = -reach;
-      if (d == Dim) break;
-    }
-    half_row_sum = sum;
-    const char* axes = "xyz";
+    Vec<Dim> half_row = Vec<Dim>::Zero();
+    half_row[Dim - 1] = 0.5 * s.dx;
+    half_row_sum = 0.0;
+    for_each_lattice_offset(kernel, s.dx, [&](const Vec<Dim>& r) {
+      half_row_sum += kernel.value((r + half_row).norm());
+    });
     for (int d = 0; d < Dim; ++d) {
       lo[d] = s.domain_lo[d];
       hi[d] = s.domain_hi[d];
-      const auto has = [&](char sign) {
-        const std::string face{axes[d], sign};
-        return std::find(s.wall_faces.begin(), s.wall_faces.end(), face) != s.wall_faces.end();
-      };
       const bool periodic = d < static_cast<int>(s.periodic.size()) && s.periodic[d];
-      side_lo[d] = periodic ? Side::periodic : has('-') ? Side::wall : Side::open;
-      side_hi[d] = periodic ? Side::periodic : has('+') ? Side::wall : Side::open;
+      side_lo[d] = periodic ? Side::periodic : has_wall_face(s, d, false) ? Side::wall : Side::open;
+      side_hi[d] = periodic ? Side::periodic : has_wall_face(s, d, true) ? Side::wall : Side::open;
     }
   }
 
-  /// x and its images across the horizontal sides within the support of x.
-  std::vector<Vec<Dim>> images(const Vec<Dim>& x) const {
-    std::vector<Vec<Dim>> out{x};
+  /// Calls f for x and for each of its images across the horizontal sides within the support
+  /// of x (at most 2^(Dim-1) points; no allocation, as it runs for every particle).
+  template <class F> void for_each_image(const Vec<Dim>& x, F&& f) const {
+    std::array<Vec<Dim>, 1 << (Dim - 1)> out;
+    std::size_t n = 0;
+    out[n++] = x;
     const double r = kernel.support();
     for (int d = 0; d + 1 < Dim; ++d) {
-      const std::size_t n = out.size();
-      for (std::size_t q = 0; q < n; ++q) {
+      const std::size_t m = n;
+      for (std::size_t q = 0; q < m; ++q) {
         Vec<Dim> y = out[q];
         if (y[d] - lo[d] < r && side_lo[d] != Side::open)
           y[d] = side_lo[d] == Side::wall ? 2 * lo[d] - y[d] : y[d] + (hi[d] - lo[d]);
@@ -217,10 +204,11 @@ template <int Dim> struct WaterFraction {
           y[d] = side_hi[d] == Side::wall ? 2 * hi[d] - y[d] : y[d] - (hi[d] - lo[d]);
         else
           continue;
-        out.push_back(y);
+        out[n++] = y;
       }
     }
-    return out;
+    for (std::size_t q = 0; q < n; ++q)
+      f(out[q]);
   }
 };
 
@@ -245,7 +233,7 @@ double fraction_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c,
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.type[i] != ParticleType::fluid) continue;
     if (p.position[i][up] < c.lo[up] - support || p.position[i][up] > c.hi[up] + support) continue;
-    for (const Vec<Dim>& x : fraction.images(p.position[i])) {
+    fraction.for_each_image(p.position[i], [&](const Vec<Dim>& x) {
       // The columns whose axes are within the support horizontally: a box of column offsets.
       std::array<int, Dim - 1> k{};
       k.fill(-reach);
@@ -265,7 +253,7 @@ double fraction_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c,
           k[d++] = -reach;
         if (d == up) break;
       }
-    }
+    });
   }
   double sum = 0.0, weights = 0.0;
   for (std::size_t slot = 0; slot < near.size(); ++slot) {

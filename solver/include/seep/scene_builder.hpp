@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -94,6 +95,13 @@ template <int Dim> double lattice_laplacian_moment(const Kernel<Dim>& kernel, do
   return s2 / lattice_number_density(kernel, dx);
 }
 
+/// Whether the domain face of direction d (upper or lower) is a solid wall.
+inline bool has_wall_face(const Scene& s, int d, bool upper) {
+  const char* axes = "xyz";
+  const std::string face = std::string(1, axes[d]) + (upper ? "+" : "-");
+  return std::find(s.wall_faces.begin(), s.wall_faces.end(), face) != s.wall_faces.end();
+}
+
 /// Number of boundary layers that completes the kernel support of fluid at the wall.
 inline int wall_layer_count(const Scene& s) {
   return s.wall_layers > 0 ? s.wall_layers : static_cast<int>(std::ceil(2.0 * s.h_over_dx));
@@ -163,25 +171,18 @@ template <int Dim> ParticleStore<Dim> build_particles(const Scene& s, double n0)
   const double dx = s.dx;
   const int layers = wall_layer_count(s);
   const double mass = s.rho / n0;
-  auto has_face = [&](int d, bool upper) {
-    const char* axes = "xyz";
-    const std::string face = std::string(1, axes[d]) + (upper ? "+" : "-");
-    for (const auto& f : s.wall_faces)
-      if (f == face) return true;
-    return false;
-  };
 
   // Per direction: lattice coordinates with their layer depth (-1 inside the domain).
   std::array<std::vector<std::pair<double, int>>, Dim> coords;
   for (int d = 0; d < Dim; ++d) {
     const double lo = s.domain_lo[d], hi = s.domain_hi[d];
-    if (has_face(d, false))
+    if (has_wall_face(s, d, false))
       for (int k = layers - 1; k >= 0; --k)
         coords[d].push_back({lo - (k + 0.5) * dx, k});
     const auto cells = static_cast<long>(std::floor((hi - lo) / dx + 1e-9));
     for (long i = 0; i < cells; ++i)
       coords[d].push_back({lo + (i + 0.5) * dx, -1});
-    if (has_face(d, true))
+    if (has_wall_face(s, d, true))
       for (int k = 0; k < layers; ++k)
         coords[d].push_back({hi + (k + 0.5) * dx, k});
   }
