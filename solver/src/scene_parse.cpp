@@ -801,7 +801,8 @@ private:
                                  real_of(value(zone, "level_zones[].ramp_time")),
                                  real_of(value(zone, "level_zones[].damping_time")),
                                  value(zone, "level_zones[].measure").as_string()->get(),
-                                 real_of(value(zone, "level_zones[].filter_time"))});
+                                 real_of(value(zone, "level_zones[].filter_time")),
+                                 value(zone, "level_zones[].role").as_string()->get()});
       }
     }
     if (const toml::node* gauges = root_.get("level_gauges")) {

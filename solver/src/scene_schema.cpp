@@ -528,6 +528,14 @@ std::vector<SchemaKey> make_keys() {
                     "compression) drifts slowly, while the reading itself jitters from step to "
                     "step by more than one particle's share, which an unfiltered zone chases (0: "
                     "the raw reading)."),
+      key("level_zones[].role", string, "-")
+          .defaults("\"both\"")
+          .choices({"inflow", "outflow", "both"})
+          .describe("Which way the zone may move water: \"inflow\" only adds (below its "
+                    "target), \"outflow\" only removes (above it), \"both\" either. A zone "
+                    "that feeds a steady through-flow needs one way only; one that may do both "
+                    "chases its reading's step-to-step noise, adding a row at rest on one step "
+                    "and taking the highest particles on the next (docs/method.md, section 13)."),
 
       key("level_gauges[].name", string, "-")
           .required()

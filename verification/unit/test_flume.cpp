@@ -259,6 +259,38 @@ TEST(LevelControl, ZoneAddsBelowTargetAndRemovesAbove) {
     }
 }
 
+TEST(LevelControl, InflowZoneOnlyAddsAndOutflowZoneOnlyRemoves) {
+  const seep::Scene base = seep::parse_scene(kFlume, "flume.toml");
+  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, base.h_over_dx * base.dx);
+  const double n0 = seep::lattice_number_density(kernel, base.dx);
+  const double mass = base.rho / n0;
+  // The zone's water stands at 0.2 m; targets 4 cm above it and 2 cm below it.
+  auto moved = [&](const std::string& level, const std::string& role) {
+    const seep::Scene s = seep::parse_scene(
+        replaced(kFlume, "level = 0.24", level + "\nrole = \"" + role + "\""), "flume.toml");
+    auto p = seep::build_particles<2>(s, n0);
+    seep::LevelController<2> zones(s);
+    zones.start(p);
+    int added = 0, removed = 0;
+    for (int k = 0; k < 5; ++k) {
+      const auto a = zones.apply(p, 0.0, 1e-3, mass);
+      added += a[0].added;
+      removed += a[0].removed;
+    }
+    return std::pair{added, removed};
+  };
+  EXPECT_EQ(moved("level = 0.24", "inflow"), std::pair(20, 0));
+  EXPECT_EQ(moved("level = 0.24", "outflow"), std::pair(0, 0));
+  EXPECT_EQ(moved("level = 0.18", "inflow"), std::pair(0, 0));
+  EXPECT_EQ(moved("level = 0.18", "outflow"), std::pair(0, 10));
+  EXPECT_EQ(moved("level = 0.18", "both"), std::pair(0, 10));
+  const std::string error =
+      error_of(replaced(kFlume, "level = 0.24", "level = 0.24\nrole = \"drain\""));
+  EXPECT_NE(error.find("level_zones[0].role = \"drain\": must be one of \"inflow\""),
+            std::string::npos)
+      << error;
+}
+
 TEST(LevelControl, RampAndDamping) {
   const std::string text =
       replaced(replaced(kFlume, "level = 0.24", "level = 0.24\nramp_time = 2.0"), "name = \"sea\"",

@@ -372,7 +372,8 @@ struct LevelAction {
 /// reading's filtered offset from it, `filter_time`); that many particles (at most one per
 /// lattice column of the zone per step) are added on top of the lowest columns, one lattice
 /// spacing above the column's highest particle, at rest, or the highest particles
-/// are removed. So the level dithers within one particle's share of the target.
+/// are removed. So the level dithers within one particle's share of the target. A zone whose
+/// role is "inflow" only adds, one whose role is "outflow" only removes.
 template <int Dim> class LevelController {
 public:
   LevelController(const Scene& s) : dx_(s.dx), domain_lo_(s.domain_lo), domain_hi_(s.domain_hi) {
@@ -465,7 +466,9 @@ public:
       const double deficit = (target(k, t) - now) / per_particle;
       const auto count = static_cast<long>(
           std::min<double>(std::abs(std::trunc(deficit)), static_cast<double>(z.columns.size())));
-      if (count == 0) continue;
+      // An inflow zone only adds, an outflow zone only removes.
+      if (count == 0 || (deficit > 0 ? z.spec.role == "outflow" : z.spec.role == "inflow"))
+        continue;
       if (deficit > 0)
         actions[k].added = add(p, z, count, mass);
       else

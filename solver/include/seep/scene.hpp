@@ -55,6 +55,7 @@ struct LevelZone {
   std::string measure = "volume"; // volume | surface | hydraulic: how it is read (LevelMeter)
   double filter_time = 1.0;       // s: surface | hydraulic: the reading's offset from the
                                   // volume level is filtered over it (0: raw reading)
+  std::string role = "both";      // inflow (only adds) | outflow (only removes) | both
 };
 
 /// A water-level gauge: the level of the water column over x in [x - width/2, x + width/2]
