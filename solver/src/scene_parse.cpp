@@ -741,6 +741,7 @@ private:
     const toml::table* solver = section("solver");
     s.alpha = real_of(value(solver, "solver.alpha"));
     s.beta = real_of(value(solver, "solver.beta"));
+    s.surface_neighbor_fraction = real_of(value(solver, "solver.surface_neighbor_fraction"));
     s.pressure_gradient = value(solver, "solver.pressure_gradient").as_string()->get();
     s.eddy_viscosity = value(solver, "solver.eddy_viscosity").as_string()->get();
     s.smagorinsky_cs = real_of(value(solver, "solver.smagorinsky_cs"));

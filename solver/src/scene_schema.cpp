@@ -285,6 +285,14 @@ std::vector<SchemaKey> make_keys() {
           .defaults("0.95")
           .range(open(0, 1))
           .describe("Free-surface threshold on the number density ratio n_i / n_0."),
+      key("solver.surface_neighbor_fraction", real, "-")
+          .defaults("0")
+          .range(closed(0, 1))
+          .describe("A water particle is also a free-surface particle when it has fewer "
+                    "neighbors in its support than this share of a full lattice's (20 in 2D at "
+                    "h = 1.2 dx). 0: the paper's test on n_i / n_0 alone. A clump of two or "
+                    "three particles reads n_i / n_0 ~ 1 from their own W(0) and passes that "
+                    "test; 0.5 flags it (docs/method.md, section 3)."),
       key("solver.pressure_gradient", string, "-")
           .defaults("\"corrected\"")
           .choices({"corrected", "symmetric"})

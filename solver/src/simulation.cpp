@@ -93,6 +93,8 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.gravity = to_vec<Dim>(scene.gravity);
   s.alpha = scene.alpha;
   s.beta = scene.beta;
+  s.surface_min_neighbors =
+      scene.surface_neighbor_fraction * seep::lattice_neighbor_count(kernel, scene.dx);
   s.dx = scene.dx;
   s.n0 = n0_;
   s.corrected_gradient = scene.pressure_gradient == "corrected";

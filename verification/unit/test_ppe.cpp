@@ -1,6 +1,7 @@
 // The PPE of a still-water tank: symmetric matrix, positive definite, and the three backends
 // agree; a solve that cannot reach its tolerance is an error; the surface pressure sets where
-// the hydraulic surface is; the density term is masked next to the surface.
+// the hydraulic surface is; the density term is masked next to the surface; a clump of particles
+// is a surface by its neighbor count.
 #include "seep/simulation.hpp"
 #include "small_tank_scene.hpp"
 
@@ -9,7 +10,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -197,4 +200,42 @@ TEST(Ppe, NormalWallFluxLetsWaterSlideAlongTheFloor) {
   };
   EXPECT_LT(largest_change("normal"), 1e-9 * rho_g_dx);
   EXPECT_GT(largest_change("radial"), rho_g_dx);
+}
+
+// Free-surface flags of the still tank with a clump of four particles (a square of side
+// 0.3 dx) held 1.6 dx above its top row: the clump sees three particles of the top row and no
+// more water.
+std::vector<std::uint8_t> surface_with_clump(double neighbor_fraction) {
+  auto scene = small_tank("cholmod");
+  scene.surface_neighbor_fraction = neighbor_fraction;
+  seep::Simulation<2> sim(scene);
+  auto& p = sim.mutable_particles();
+  double mass = 0.0, top = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == seep::ParticleType::fluid) {
+      mass = p.mass[i];
+      top = std::max(top, p.position[i][1]);
+    }
+  const double dx = scene.dx, side = 0.3 * dx;
+  for (const auto& [x, z] : {std::pair{0.0, 0.0}, {side, 0.0}, {0.0, side}, {side, side}})
+    p.add({0.2 + x, top + 1.6 * dx + z}, seep::ParticleType::fluid, mass);
+  sim.advance(sim.stable_dt());
+  return sim.stepper().free_surface();
+}
+
+TEST(Ppe, NeighborCountFlagsAClumpAsSurface) {
+  // Each clump particle has n_i / n_0 above beta from the others' W(0) alone, so the density
+  // test takes the clump for water; it has 6 neighbors, fewer than half a lattice's 20. The
+  // tank's top row away from the walls has 12, the rows below more (walls counted): no flag of
+  // the tank's changes.
+  const auto paper = surface_with_clump(0.0);
+  const auto counted = surface_with_clump(0.5);
+  ASSERT_EQ(paper.size(), counted.size());
+  const std::size_t clump = paper.size() - 4;
+  for (std::size_t i = clump; i < paper.size(); ++i) {
+    EXPECT_FALSE(paper[i]) << "particle " << i - clump << " of the clump";
+    EXPECT_TRUE(counted[i]) << "particle " << i - clump << " of the clump";
+  }
+  for (std::size_t i = 0; i < clump; ++i)
+    EXPECT_EQ(paper[i], counted[i]) << "tank particle " << i;
 }

@@ -124,8 +124,9 @@ struct Scene {
   double added_mass_coefficient = 0.34; // Cr = 1 + c (1 - eps)/eps (Van Gent 1995)
 
   // [solver]
-  double alpha = 0.01; // density-invariance relaxation (Asai 2012), in [0, 1]
-  double beta = 0.95;  // free-surface threshold on n_i/n_0, in (0, 1)
+  double alpha = 0.01;                    // density-invariance relaxation (Asai 2012), in [0, 1]
+  double beta = 0.95;                     // free-surface threshold on n_i/n_0, in (0, 1)
+  double surface_neighbor_fraction = 0.0; // also surface below this share of a lattice's neighbors
   std::string pressure_gradient = "corrected"; // corrected | symmetric
   std::string eddy_viscosity = "none";         // none | smagorinsky
   double smagorinsky_cs = 0.12;

@@ -81,6 +81,17 @@ template <int Dim> double lattice_number_density(const Kernel<Dim>& kernel, doub
   return n;
 }
 
+/// Neighbors of a particle of a full, regular lattice of spacing dx: the lattice points other
+/// than itself inside the kernel's support (20 for the cubic spline at h = 1.2 dx in 2D).
+template <int Dim> int lattice_neighbor_count(const Kernel<Dim>& kernel, double dx) {
+  int count = 0;
+  for_each_lattice_offset(kernel, dx, [&](const Vec<Dim>& r) {
+    const double d = r.norm();
+    count += d > 0 && kernel.value(d) > 0;
+  });
+  return count;
+}
+
 /// Second moment m2 = (1/n_0) sum_j w_ij x_j^2 / 2 of the Morris Laplacian weights
 /// (laplacian_weight, eta = 0.1 h) on the full regular lattice: the factor by which that
 /// Laplacian of a quadratic is off at fixed h/dx (0.981 for the cubic spline at h = 1.2 dx in

@@ -26,8 +26,9 @@ template <int Dim> struct IsphSettings {
   double rho0 = 1000.0;
   double nu = 1e-6;
   Vec<Dim> gravity = Vec<Dim>::Zero();
-  double alpha = 0.01; // density-invariance relaxation
-  double beta = 0.95;  // free surface: n_i / n_0 < beta
+  double alpha = 0.01;                // density-invariance relaxation
+  double beta = 0.95;                 // free surface: n_i / n_0 < beta
+  double surface_min_neighbors = 0.0; // ... or fewer neighbors in the support than this
   double dx = 0.01;
   double n0 = 1.0;                // lattice number density
   bool corrected_gradient = true; // kernel-gradient-corrected difference form for grad P
@@ -130,17 +131,25 @@ public:
     // n_i = W(0) + sum over water of W_ij + eps_W,i * sum over boundary of W(r_ij, h_i): the
     // wall lattice (density n_0) stands in for missing water at the pore-water density eps_W n_0.
     n_.resize(n);
+    neighbors_.resize(n);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       const double hi = h_.empty() ? kernel_.h() : h_[i];
       double water = kernel_.value(0.0, hi), wall = 0.0;
+      int count = 0;
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
-        if (p.type[list_.index[k]] == ParticleType::fluid) water += pairs_.w[k];
-        // The wall stands in for water at i's own resolution: kernel at h_i, not h_ij.
-        else
-          wall += kernel_.value(pairs_.distance[k], hi);
+        if (p.type[list_.index[k]] == ParticleType::fluid) {
+          water += pairs_.w[k];
+          count += pairs_.w[k] > 0;
+        } else {
+          // The wall stands in for water at i's own resolution: kernel at h_i, not h_ij.
+          const double w = kernel_.value(pairs_.distance[k], hi);
+          wall += w;
+          count += w > 0;
+        }
       }
       n_[i] = water + target_[i] * wall;
+      neighbors_[i] = count;
     }
     // A particle is at a porosity jump when the kernel-averaged porosities of its water
     // neighbors differ: there two particle lattices meet and n_i is no measure of compression.
@@ -168,7 +177,10 @@ public:
       const bool fluid = p.type[i] == ParticleType::fluid;
       // Boundary particles keep their lattice volume: their own support is cut off outside.
       volume_[i] = fluid ? p.mass[i] / p.density[i] : 1.0 / s_.n0;
-      surface_[i] = fluid && (n_[i] / (target_[i] * s_.n0) < s_.beta);
+      // A clump of two or three particles has n_i / n_0 ~ 1 from their own W(0): the neighbor
+      // count tells it from water (docs/method.md, section 3).
+      surface_[i] = fluid && (n_[i] / (target_[i] * s_.n0) < s_.beta ||
+                              neighbors_[i] < s_.surface_min_neighbors);
     }
     // grad C_i = sum_j V_j grad W_ij (walls counted as filled) on water: the surface normal of
     // the half-spacing surface pressure and the shifting's direction, both at this geometry.
@@ -724,6 +736,7 @@ private:
   std::vector<double> n_, volume_, k_, eps_w_, target_, lattice_, h_, move_eps_;
   std::vector<PorousCoefficients> coef_;
   std::vector<std::uint8_t> surface_, at_jump_;
+  std::vector<int> neighbors_;
   std::vector<Vec<Dim>> vstar_, vdyn_, grad_c_;
   std::vector<double> hydro_, increment_, surface_pressure_;
   std::vector<Vec<Dim>> velocity_old_, force_, grad_p_old_, visc_now_, visc_prev_;
