@@ -6,9 +6,10 @@ target_link_libraries(porous_dam_break_case PRIVATE seep seep_warnings CLI11::CL
 # constants in their own head-loss form (drag_form = "head_loss"), is the stated choice and is
 # judged (RMS <= 1.5 cm at dx = 5 mm); the paper's Irmay law in the paper's form runs beside it,
 # recorded. dx = 1 cm and 5 mm; .fine: three resolutions (observed orders, self-convergence).
-# Both nightly while the choice misses the target at t = 0.35 s (validation/README.md; the
-# scene's run at 2.5 mm diverged at t = 1.58 s, so .fine fails too): a failing quick tier would
-# stop every change from landing. The first moves to the quick tier once it passes.
+# Both nightly while the choice misses the target at t = 0.35 s (1.59 cm at 5 mm;
+# validation/README.md): a failing quick tier would stop every change from landing. The first
+# moves to the quick tier once it passes. With the scene's neighbor-count surface test every
+# resolution of .fine reaches t = 1.95 s (Ergun); it fails on the same 0.35 s record.
 set(LIU1999_PROFILES ${CMAKE_CURRENT_SOURCE_DIR}/data/liu1999_free_surface_profiles.csv)
 set(LIU1999_LAWS --drag-law ergun:head_loss irmay:paper)
 add_test(NAME validation.porous_dam_break_2d
