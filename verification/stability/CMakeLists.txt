@@ -47,6 +47,19 @@ seep_stability_sweep(stability_surface_density_dam_break quick 600 ${surface_den
 seep_stability_sweep(stability_surface_density_dam_break.full nightly 1800
                      ${surface_density_dam_break} --set discretisation.dx=0.00584)
 
+# The neighbor-count surface test (docs/method.md, section 3): clumps of a few particles are
+# surface particles whatever their n_i. At alpha = 0.01 with the density term at compressed
+# surface water it carries the dam break to t_end at L/16, L/20, L/25 with either wall flux
+# (degraded: drift 4-6%), where without it four of those six runs diverge; with the term masked
+# (the paper's) it only moves the divergence later.
+set(neighbor_count_dam_break ${dam_break} --study dam_break --sweep solver.alpha=0.01
+    --sweep solver.surface_neighbor_fraction=0,0.5 --sweep solver.alpha_near_surface=off,compression
+    --expect surface_neighbor_fraction=0,alpha_near_surface=off:unstable
+    --expect surface_neighbor_fraction=0.5,alpha_near_surface=compression:degraded)
+seep_stability_sweep(stability_neighbor_count_dam_break quick 600 ${neighbor_count_dam_break})
+seep_stability_sweep(stability_neighbor_count_dam_break.full nightly 1800
+                     ${neighbor_count_dam_break} --set discretisation.dx=0.00584)
+
 # The wall rows' flux along the face normal (docs/method.md, section 4): at the paper's settings
 # the dam break then runs to t_end at L/20 (degraded: drift 9.8%) where the full r_ij diverges,
 # and still diverges at L/25 (t = 0.32 s).
