@@ -52,7 +52,7 @@ struct LevelZone {
   double level = 0.0;             // target level along the last axis (m)
   double ramp_time = 0.0;         // s: the target goes from the level at t = 0 to `level` over it
   double damping_time = 0.0;      // s: velocities in the zone relax to 0 on this time (0: none)
-  std::string measure = "volume"; // volume | surface | hydraulic: how it is read (LevelMeter)
+  std::string measure = "volume"; // volume | surface | fraction | hydraulic (LevelMeter)
   double filter_time = 1.0;       // s: surface | hydraulic: the reading's offset from the
                                   // volume level is filtered over it (0: raw reading)
   std::string role = "both";      // inflow (only adds) | outflow (only removes) | both
@@ -65,7 +65,7 @@ struct LevelGauge {
   std::string name;
   double x = 0.0;
   double width = 0.0;             // 0: 4 dx
-  std::string measure = "volume"; // volume | surface | hydraulic
+  std::string measure = "volume"; // volume | surface | fraction | hydraulic
 };
 
 /// Mound markers (paper section 4): fixed points in a porous region carrying piezometric head,
