@@ -203,8 +203,8 @@ TEST(Ppe, NormalWallFluxLetsWaterSlideAlongTheFloor) {
 }
 
 // Free-surface flags of the still tank with a clump of four particles (a square of side
-// 0.3 dx) held 1.6 dx above its top row: the clump sees three particles of the top row and no
-// more water.
+// 0.3 dx) held 1.6 dx above its top row: the clump sees the nearest few particles of the top
+// row and no more water.
 std::vector<std::uint8_t> surface_with_clump(double neighbor_fraction) {
   auto scene = small_tank("cholmod");
   scene.surface_neighbor_fraction = neighbor_fraction;
@@ -225,7 +225,7 @@ std::vector<std::uint8_t> surface_with_clump(double neighbor_fraction) {
 
 TEST(Ppe, NeighborCountFlagsAClumpAsSurface) {
   // Each clump particle has n_i / n_0 above beta from the others' W(0) alone, so the density
-  // test takes the clump for water; it has 6 neighbors, fewer than half a lattice's 20. The
+  // test takes the clump for water; it has fewer than half a lattice's 20 neighbors. The
   // tank's top row away from the walls has 12, the rows below more (walls counted): no flag of
   // the tank's changes.
   const auto paper = surface_with_clump(0.0);
