@@ -16,6 +16,7 @@ add_executable(seep_unit_tests
   unit/test_flume.cpp
   unit/test_shifting.cpp
   unit/test_checkpoint.cpp
+  unit/test_divergence_checks.cpp
   unit/test_scene_fuzz_regressions.cpp
 )
 target_link_libraries(seep_unit_tests PRIVATE seep seep_warnings HDF5::HDF5 GTest::gtest GTest::gtest_main)

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -191,9 +192,18 @@ template <int Dim> double Simulation<Dim>::stable_dt() const {
   return dt;
 }
 
-// Non-finite values or a speed beyond 10x the flow's scale: say which particle, where, when.
+// Non-finite values, a speed beyond 10x the flow's scale, or water beyond a wall's outer layer:
+// say which particle, where, when.
 template <int Dim> std::string Simulation<Dim>::check_state(long step, double t) const {
   const double limit = 10.0 * velocity_scale_;
+  // Water past a wall's outer layer has left the tank: the wall no longer acts on it and it
+  // falls freely, so without this check it is caught only once its speed passes the limit,
+  // seconds and metres later (at dx = 5 mm in the Kasama scene: 29 m below the floor).
+  const double wall_depth = wall_layer_count(scene_) * scene_.dx;
+  const char* axes = "xyz";
+  std::array<std::array<bool, 2>, Dim> walled{};
+  for (int d = 0; d < Dim; ++d)
+    walled[d] = {has_wall_face(scene_, d, false), has_wall_face(scene_, d, true)};
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     if (particles_.type[i] != ParticleType::fluid) continue;
     const auto& x = particles_.position[i];
@@ -204,6 +214,17 @@ template <int Dim> std::string Simulation<Dim>::check_state(long step, double t)
         << ", t = " << t;
       return s.str();
     }
+    for (int d = 0; d < Dim; ++d)
+      for (const bool upper : {false, true}) {
+        if (!walled[d][upper]) continue;
+        const double face =
+            upper ? scene_.domain_hi[d] + wall_depth : scene_.domain_lo[d] - wall_depth;
+        if (upper ? x[d] <= face : x[d] >= face) continue;
+        s << "water left the domain: particle " << i << " at " << where<Dim>(x) << " is beyond the "
+          << axes[d] << (upper ? '+' : '-') << " wall's outer layer (" << axes[d] << " = " << face
+          << ") at step " << step << ", t = " << t;
+        return s.str();
+      }
     const double speed = v.norm() / particles_.porosity[i];
     if (speed > limit) {
       s << "velocity blow-up: particle " << i << " at " << where<Dim>(x) << " has speed " << speed

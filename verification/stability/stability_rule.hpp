@@ -74,7 +74,7 @@ inline Classification classify(const StudyRun& r) {
   if (r.run.status == "diverged")
     return {StabilityClass::unstable,
             "unstable (divergence check): stopped by the solver (non-finite state, speed > 10 x "
-            "the velocity scale, or a failed pressure solve)"};
+            "the velocity scale, water beyond a wall, or a failed pressure solve)"};
   std::string beyond, within;
   for (const Figure& f : r.figures) {
     if (!std::isfinite(f.value))

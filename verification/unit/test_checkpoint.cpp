@@ -9,6 +9,7 @@
 #include "flume_scene.hpp"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <bit>
 #include <csignal>
@@ -147,6 +148,25 @@ TEST(Checkpoint, StopFlagEndsTheRunWithACheckpointToContinueFrom) {
   from.restart = &checkpoint;
   const seep::RunSummary sr = restarted.run(from);
   expect_same_run(continuous, sc, restarted, sr);
+}
+
+// No HDF5 object stays open after a run that wrote its run file and checkpoints, after reading
+// a checkpoint back, or after refusing a file (ci/lsan-open-mpi.supp: LeakSanitizer does not
+// see libhdf5's allocations).
+TEST(Checkpoint, LeavesNoHdfObjectOpen) {
+  auto open_objects = [] { return H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL); };
+  const fs::path dir = scratch("objects");
+  seep::Simulation<2> sim(flume_scene());
+  seep::RunOptions options;
+  options.run_file = dir / "restart_flume.h5";
+  options.checkpoint_file = dir / "restart_flume.checkpoint.h5";
+  options.checkpoint_every = 2;
+  ASSERT_EQ(sim.run(options).status, seep::RunStatus::ok);
+  EXPECT_EQ(open_objects(), 0) << "after the run";
+  const seep::Checkpoint checkpoint = seep::read_checkpoint(*options.checkpoint_file);
+  EXPECT_EQ(open_objects(), 0) << "after reading the checkpoint";
+  EXPECT_THROW(seep::read_checkpoint(*options.run_file), seep::SceneError);
+  EXPECT_EQ(open_objects(), 0) << "after refusing a run file as a checkpoint";
 }
 
 TEST(Checkpoint, FilesThatAreNoCheckpointAreBadInput) {

@@ -526,6 +526,29 @@ TEST(RunFile, HdfErrorNamesOperationAndPath) {
   }
 }
 
+// No HDF5 object (file, group, dataset, attribute, datatype) stays open after the writer has
+// finished, been destroyed unfinished, or failed to create its file. The asan preset's
+// LeakSanitizer cannot see this (ci/lsan-open-mpi.supp suppresses libhdf5's allocations).
+TEST(RunFile, LeavesNoHdfObjectOpen) {
+  const fs::path dir_ = fresh_dir();
+  auto open_objects = [] { return H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL); };
+  ASSERT_EQ(open_objects(), 0);
+  {
+    RunFile rf(dir_ / "done.h5", 2);
+    rf.write_snapshot(make_particles(2, 3, 0).view(0, 0.0));
+    EXPECT_GT(open_objects(), 0) << "the writer holds its file open while it runs";
+    rf.finish(make_probes(2, 2, 4), make_metadata());
+  }
+  EXPECT_EQ(open_objects(), 0) << "after finish";
+  {
+    RunFile rf(dir_ / "crashed.h5", 3);
+    rf.write_snapshot(make_particles(3, 3, 0).view(0, 0.0));
+  }
+  EXPECT_EQ(open_objects(), 0) << "after destruction without finish";
+  EXPECT_THROW(RunFile(dir_ / "missing_dir" / "run.h5", 2), std::runtime_error);
+  EXPECT_EQ(open_objects(), 0) << "after a failed create";
+}
+
 // Writes the sample read by check_run_file.py (ctest: unit.run_file_opens_in_h5py). Known values:
 //   dim 2; 3 snapshots s = 0, 1, 2 with time 0.25 s, step 10 s, 4 particles each, particle i:
 //     position (0.1 i + s, 0.2 i), velocity (s + 0.01 i, -0.5 i), pressure 1000 s + i,

@@ -81,8 +81,9 @@ public:
   double velocity_scale() const { return velocity_scale_; }
   /// Kinematic viscosity of the step: physics.nu plus the artificial C h U.
   double viscosity() const { return viscosity_; }
-  /// Empty while the state is sound; else why not (non-finite values, or a speed beyond
-  /// 10 x velocity_scale()), naming the particle, the step and the time. run() stops on it.
+  /// Empty while the state is sound; else why not (non-finite values, a speed beyond
+  /// 10 x velocity_scale(), or water beyond the outer layer of a wall face), naming the
+  /// particle, the step and the time. run() stops on it.
   std::string check_state(long step, double t) const;
 
   /// Series recorded by the last run(): probes, levels, markers.
