@@ -28,16 +28,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 
-find_package(Git QUIET)
-set(SEEP_GIT_COMMIT unknown)
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-                  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                  OUTPUT_VARIABLE SEEP_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT SEEP_GIT_COMMIT)
-    set(SEEP_GIT_COMMIT unknown)
-  endif()
-endif()
+include(GitCommit)
 
 add_library(seep_warnings INTERFACE)
 target_compile_options(seep_warnings INTERFACE -Wall -Wextra -Wpedantic

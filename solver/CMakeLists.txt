@@ -10,6 +10,7 @@ add_library(seep
   src/simulation.cpp
 )
 add_library(seep::seep ALIAS seep)
+seep_git_commit_source(seep seep)
 target_include_directories(seep PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(seep
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX

@@ -1,7 +1,7 @@
 # The independent reference solver for steady Forchheimer seepage (README.md here): the library
 # seep_reference, the CLI seep_seepage_reference, their tests and the Kasama-type mound case.
 # Builds inside the seepsph tree (validation/CMakeLists.txt adds it) or on its own, from a
-# wrapper project that puts seepsph's cmake/ on CMAKE_MODULE_PATH (for FindCHOLMOD).
+# wrapper project that puts seepsph's cmake/ on CMAKE_MODULE_PATH (for FindCHOLMOD, GitCommit).
 if(NOT TARGET Eigen3::Eigen)
   find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 endif()
@@ -33,18 +33,7 @@ endif()
 if(NOT DEFINED SEEP_RESULTS_DIR)
   set(SEEP_RESULTS_DIR ${CMAKE_BINARY_DIR}/results CACHE PATH "Where cases append metric records")
 endif()
-if(NOT DEFINED SEEP_GIT_COMMIT)
-  set(SEEP_GIT_COMMIT unknown)
-  find_package(Git QUIET)
-  if(GIT_FOUND)
-    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-                    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                    OUTPUT_VARIABLE SEEP_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-    if(NOT SEEP_GIT_COMMIT)
-      set(SEEP_GIT_COMMIT unknown)
-    endif()
-  endif()
-endif()
+include(GitCommit)
 get_filename_component(seep_reference_repo ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 
 add_library(seep_reference
@@ -61,7 +50,7 @@ target_include_directories(seep_reference PUBLIC include)
 target_link_libraries(seep_reference
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE ${reference_warnings} SuiteSparse::CHOLMOD tomlplusplus::tomlplusplus)
-target_compile_definitions(seep_reference PRIVATE SEEP_REFERENCE_GIT_COMMIT="${SEEP_GIT_COMMIT}")
+seep_git_commit_source(seep_reference seep::reference)
 
 add_executable(seep_seepage_reference app/seepage_reference.cpp)
 target_link_libraries(seep_seepage_reference PRIVATE seep_reference ${reference_warnings}

@@ -364,6 +364,19 @@ class Cli(unittest.TestCase):
         self.assertEqual(r.returncode, 0)
         self.assertIn("3 run diverged", r.stdout)
 
+    def test_version_names_the_commit_that_was_built(self):
+        """The commit is read at every build, not when CMake configured the tree: after a commit
+        and a rebuild, --version (and so every record and run file) names the new HEAD."""
+        try:
+            head = subprocess.run(["git", "-C", SCENES, "rev-parse", "--short=12", "HEAD"],
+                                  capture_output=True, text=True, check=True).stdout.strip()
+        except (OSError, subprocess.CalledProcessError):
+            self.skipTest("the source tree is not a git checkout")
+        r = run("--version")
+        self.assertEqual(r.returncode, 0)
+        self.assertRegex(r.stdout, r"\(" + head + r"(-dirty)?\)",
+                         "a stale build: rebuild after committing")
+
 
 if __name__ == "__main__":
     SEEPSPH, SCENES = sys.argv[1], sys.argv[2]

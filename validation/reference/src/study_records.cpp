@@ -8,11 +8,11 @@
 #include <fstream>
 #include <stdexcept>
 
-#ifndef SEEP_REFERENCE_GIT_COMMIT
-#define SEEP_REFERENCE_GIT_COMMIT "unknown"
-#endif
-
 namespace seep::reference {
+
+// The commit the library was built from (generated at every build: cmake/WriteGitCommit.cmake).
+extern const char* const git_commit;
+
 namespace {
 
 struct RecordRun {
@@ -190,7 +190,7 @@ void append_records(const std::filesystem::path& dir, const RecordSet& set) {
   const std::string time = iso_now();
   std::string lines;
   for (auto r : set.records) {
-    r["git"] = SEEP_REFERENCE_GIT_COMMIT;
+    r["git"] = git_commit;
     r["time"] = time;
     lines += r.dump() + "\n";
   }
