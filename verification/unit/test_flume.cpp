@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -257,6 +258,38 @@ TEST(LevelControl, ZoneAddsBelowTargetAndRemovesAbove) {
     if (p.type[i] == ParticleType::fluid && p.position[i][0] < 0.2) {
       EXPECT_LT(p.position[i][1], 0.18);
     }
+}
+
+TEST(LevelControl, WaterTopStopsAtTheFirstWideGap) {
+  std::vector<double> none;
+  EXPECT_EQ(seep::water_top(none, 0.04), -std::numeric_limits<double>::infinity());
+  std::vector<double> column{0.05, 0.01, 0.2, 0.03, 0.09};
+  EXPECT_EQ(seep::water_top(column, 0.04), 0.09); // 0.09 - 0.05 = 0.04 is no gap; 0.2 is spray
+  std::vector<double> spray_only{0.3};
+  EXPECT_EQ(seep::water_top(spray_only, 0.04), 0.3);
+}
+
+// Water added by a zone lands on the water, not on spray above it: a drop five spacings above
+// one column does not lift where that column's new particle goes (stacked on the drop, new
+// water fell from its height and fed a rain: validation/README.md, the Kasama zone at 5 mm).
+TEST(LevelControl, ZoneAddsOnTheWaterNotOnSprayAboveIt) {
+  const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
+  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
+  const double n0 = seep::lattice_number_density(kernel, s.dx);
+  auto p = seep::build_particles<2>(s, n0);
+  seep::LevelController<2> zones(s);
+  zones.start(p);
+  const double top_row = 0.2 - 0.5 * s.dx;
+  p.add(Vec2(0.07, top_row + 5 * s.dx), ParticleType::fluid, s.rho / n0); // a drop over x = 0.07
+  const std::size_t before = p.size();
+  const auto added = zones.apply(p, 0.0, 1e-3, s.rho / n0);
+  EXPECT_EQ(added[0].added, 10); // one per column, the drop's too
+  bool drop_column = false;
+  for (std::size_t i = before; i < p.size(); ++i) {
+    EXPECT_NEAR(p.position[i][1], top_row + s.dx, 1e-12) << "at x = " << p.position[i][0];
+    drop_column = drop_column || std::abs(p.position[i][0] - 0.07) < 1e-12;
+  }
+  EXPECT_TRUE(drop_column);
 }
 
 TEST(LevelControl, InflowZoneOnlyAddsAndOutflowZoneOnlyRemoves) {

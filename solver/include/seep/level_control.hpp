@@ -362,6 +362,19 @@ template <int Dim> struct LevelMeter {
   }
 };
 
+/// The top of the water in a column of particle heights: counted up from the lowest, the last
+/// height before a gap wider than max_gap (spray above the surface is not part of it). Sorts
+/// the heights; -inf for none.
+inline double water_top(std::vector<double>& heights, double max_gap) {
+  std::sort(heights.begin(), heights.end());
+  double top = -std::numeric_limits<double>::infinity();
+  for (double z : heights) {
+    if (std::isfinite(top) && z - top > max_gap) break;
+    top = z;
+  }
+  return top;
+}
+
 /// What a zone did in one step.
 struct LevelAction {
   int added = 0, removed = 0;
@@ -510,16 +523,19 @@ private:
       zones_[k].*field = values[k];
   }
 
-  // New water goes one spacing above the highest water particle within one spacing of the
-  // column's axis (so never into the water, where a particle closer than dx to its neighbors
-  // would be squeezed out by the density term), at rest: reservoir water. (With the velocity of
-  // the particle below, water added where the surface was drawn down, at the zone's open edge,
-  // kept its downward motion: a plunging jet there that stirred the Kasama sea basin to
-  // 0.5 m/s rms, against 0.15 m/s at rest; docs/method.md, section 13.)
+  // New water goes one spacing above the top of the water within one spacing of the column's
+  // axis (so never into the water, where a particle closer than dx to its neighbors would be
+  // squeezed out by the density term), at rest: reservoir water. (With the velocity of the
+  // particle below, water added where the surface was drawn down, at the zone's open edge, kept
+  // its downward motion: a plunging jet there that stirred the Kasama sea basin to 0.5 m/s rms,
+  // against 0.15 m/s at rest; docs/method.md, section 13.) The top of the water is the last
+  // height of the column's particles, counted up from its lowest, before a gap of more than two
+  // spacings (a band two spacings wide holds about two particles per spacing of height): spray
+  // above it is not water to stand on. Stacked on the highest particle instead, new water fell
+  // from the spray's height and fed it: at dx = 5 mm the Kasama sea zone rained, its surface
+  // reading held at the target by falling drops while the water beneath stood 7.5 cm lower.
   int add(ParticleStore<Dim>& p, const Zone& z, long count, double mass) {
     const int up = Dim - 1;
-    std::vector<double> top(z.columns.size(), -1e300);
-    std::vector<long> top_index(z.columns.size(), -1);
     std::vector<std::size_t> near; // every particle near the zone, water or boundary
     for (std::size_t i = 0; i < p.size(); ++i) {
       const Vec<Dim>& x = p.position[i];
@@ -529,17 +545,18 @@ private:
             close && x[d] > z.meter.window.lo[d] - 2 * dx_ && x[d] < z.meter.window.hi[d] + 2 * dx_;
       if (close) near.push_back(i);
     }
+    std::vector<std::vector<double>> heights(z.columns.size());
     for (std::size_t c = 0; c < z.columns.size(); ++c)
       for (std::size_t i : near) {
         if (p.type[i] != ParticleType::fluid) continue;
         bool in = true;
         for (int d = 0; d < up; ++d)
           in = in && std::abs(p.position[i][d] - z.columns[c][d]) < dx_;
-        if (in && p.position[i][up] > top[c]) {
-          top[c] = p.position[i][up];
-          top_index[c] = static_cast<long>(i);
-        }
+        if (in) heights[c].push_back(p.position[i][up]);
       }
+    std::vector<double> top(z.columns.size(), -1e300);
+    for (std::size_t c = 0; c < z.columns.size(); ++c)
+      top[c] = water_top(heights[c], 2.0 * dx_);
     std::vector<std::size_t> order(z.columns.size());
     for (std::size_t c = 0; c < order.size(); ++c)
       order[c] = c;
@@ -553,7 +570,7 @@ private:
         x[d] = z.columns[c][d];
       // A dry column starts at the zone's lowest lattice point.
       x[up] =
-          top_index[c] >= 0
+          !heights[c].empty()
               ? top[c] + dx_
               : domain_lo_[up] +
                     (std::ceil((z.meter.window.lo[up] - domain_lo_[up]) / dx_ - 0.5) + 0.5) * dx_;
