@@ -554,7 +554,7 @@ private:
           in = in && std::abs(p.position[i][d] - z.columns[c][d]) < dx_;
         if (in) heights[c].push_back(p.position[i][up]);
       }
-    std::vector<double> top(z.columns.size(), -1e300);
+    std::vector<double> top(z.columns.size());
     for (std::size_t c = 0; c < z.columns.size(); ++c)
       top[c] = water_top(heights[c], 2.0 * dx_);
     std::vector<std::size_t> order(z.columns.size());
