@@ -24,6 +24,19 @@ using Vec2 = seep::Vec<2>;
 
 using seep::test::kFlume;
 
+// What a test of a flume scene starts from: the scene's kernel, its lattice number density n0
+// (a particle's mass is rho / n0) and the particles at t = 0.
+template <int Dim> struct FlumeStart {
+  explicit FlumeStart(const seep::Scene& s)
+      : kernel(seep::kernel_type_from_name(s.kernel), s.h_over_dx * s.dx),
+        n0(seep::lattice_number_density(kernel, s.dx)), mass(s.rho / n0),
+        particles(seep::build_particles<Dim>(s, n0)) {}
+  seep::Kernel<Dim> kernel;
+  double n0;
+  double mass;
+  seep::ParticleStore<Dim> particles;
+};
+
 std::string error_of(const std::string& text) {
   try {
     seep::parse_scene(text, "flume.toml");
@@ -42,8 +55,8 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 
 TEST(Solids, AreBuiltAsBoundaryLayersWithNoWaterInside) {
   const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
-  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
-  const auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+  const FlumeStart<2> start(s);
+  const auto& p = start.particles;
   const int layers = seep::wall_layer_count(s); // 3 at h = 1.2 dx
   int wall = 0, dummy = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -63,8 +76,8 @@ TEST(Solids, AreBuiltAsBoundaryLayersWithNoWaterInside) {
 
 TEST(LevelControl, ColumnLevelIsExactOnTheLatticeAndSmoothAcrossEdges) {
   const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
-  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
-  auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+  FlumeStart<2> start(s);
+  auto& p = start.particles;
   const auto column = seep::gauge_column<2>(s, s.level_gauges[0]);
   EXPECT_NEAR(seep::column_level(p, column, s.dx), 0.2, 1e-12);
   // Shifting the water sideways by a fraction of dx changes a hard-edged count by whole columns
@@ -82,8 +95,8 @@ TEST(LevelControl, ColumnLevelIsExactOnTheLatticeAndSmoothAcrossEdges) {
 // volume measure cannot see.
 TEST(LevelControl, SurfaceLevelReadsTheEdgeAndSeesCompression) {
   const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
-  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
-  auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+  FlumeStart<2> start(s);
+  auto& p = start.particles;
   const seep::LevelMeter<2> surface(s, seep::gauge_column<2>(s, s.level_gauges[0]), "surface");
   const seep::LevelMeter<2> volume(s, seep::gauge_column<2>(s, s.level_gauges[0]), "volume");
   EXPECT_NEAR(surface.level(p), 0.2, 1e-12);
@@ -110,8 +123,8 @@ TEST(LevelControl, SurfaceLevelReadsTheEdgeAndSeesCompression) {
 // a column's surface particle has moved into its neighbour column.
 TEST(LevelControl, FractionLevelReadsTheEdgeWhereverTheSurfaceParticlesSit) {
   const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
-  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
-  auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+  FlumeStart<2> start(s);
+  auto& p = start.particles;
   const auto column = seep::gauge_column<2>(s, s.level_gauges[0]);
   const seep::LevelMeter<2> fraction(s, column, "fraction");
   const seep::LevelMeter<2> surface(s, column, "surface");
@@ -152,8 +165,8 @@ TEST(LevelControl, FractionLevelReadsTheEdgeWhereverTheSurfaceParticlesSit) {
 // the wall reads 0.23 dx low, the zone's mean 0.02 dx).
 TEST(LevelControl, FractionLevelMirrorsTheWaterAtASideWall) {
   const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
-  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
-  const auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+  const FlumeStart<2> start(s);
+  const auto& p = start.particles;
   seep::WaterColumn<2> zone; // the flume's sea zone, 0 <= x <= 0.2, against the x- wall
   zone.lo = Vec2(0.0, 0.0);
   zone.hi = Vec2(0.2, 0.4);
@@ -169,9 +182,8 @@ TEST(LevelControl, HydraulicLevelReadsTheHeadAndTheZoneFiltersItsOffset) {
       replaced(replaced(kFlume, "level = 0.24", "level = 0.2\nmeasure = \"hydraulic\""), "x = 0.25",
                "x = 0.25\nmeasure = \"hydraulic\""),
       "flume.toml");
-  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
-  const double n0 = seep::lattice_number_density(kernel, s.dx);
-  auto p = seep::build_particles<2>(s, n0);
+  FlumeStart<2> start(s);
+  auto& p = start.particles;
   const double rho_g = s.rho * 9.81;
   // Hydrostatic under a hydraulic level 5 mm above the water's volume level of 0.2 m.
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -182,7 +194,7 @@ TEST(LevelControl, HydraulicLevelReadsTheHeadAndTheZoneFiltersItsOffset) {
   zones.start(p);
   EXPECT_NEAR(zones.level(p, 0), 0.2, 1e-12); // no offset yet
   const double dt = 0.1;
-  zones.apply(p, 0.0, dt, s.rho / n0); // 5 mm * (1 - e^-0.1) = 0.48 mm: under one particle
+  zones.apply(p, 0.0, dt, start.mass); // 5 mm * (1 - e^-0.1) = 0.48 mm: under one particle
   const double offset = 0.005 * (1.0 - std::exp(-dt / 1.0));
   EXPECT_NEAR(zones.offsets()[0], offset, 1e-9);
   EXPECT_NEAR(zones.level(p, 0), 0.2 + offset, 1e-9);
@@ -200,9 +212,8 @@ TEST(LevelControl, SurfaceZoneFiltersItsReadingsOffsetFromTheVolume) {
         replaced(kFlume, "level = 0.24",
                  "level = 0.2\nmeasure = \"surface\"\nfilter_time = " + std::to_string(tau)),
         "flume.toml");
-    const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
-    const double n0 = seep::lattice_number_density(kernel, s.dx);
-    auto p = seep::build_particles<2>(s, n0);
+    FlumeStart<2> start(s);
+    auto& p = start.particles;
     seep::LevelController<2> zones(s);
     zones.start(p);
     EXPECT_NEAR(zones.level(p, 0), 0.2, 1e-12);
@@ -212,7 +223,7 @@ TEST(LevelControl, SurfaceZoneFiltersItsReadingsOffsetFromTheVolume) {
       if (p.type[i] == ParticleType::fluid) p.position[i][1] *= 0.99;
     const double surface = 0.99 * (0.2 - 0.5 * s.dx) + 0.5 * s.dx;
     const double dt = 0.1;
-    const auto action = zones.apply(p, 0.0, dt, s.rho / n0);
+    const auto action = zones.apply(p, 0.0, dt, start.mass);
     EXPECT_EQ(action[0].added + action[0].removed, 0);
     const double expected = tau > 0 ? 0.2 + (surface - 0.2) * (1.0 - std::exp(-dt / tau)) : surface;
     EXPECT_NEAR(zones.level(p, 0), expected, 1e-12) << "filter_time " << tau;
@@ -221,19 +232,18 @@ TEST(LevelControl, SurfaceZoneFiltersItsReadingsOffsetFromTheVolume) {
 
 TEST(LevelControl, ZoneAddsBelowTargetAndRemovesAbove) {
   const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
-  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
-  const double n0 = seep::lattice_number_density(kernel, s.dx);
-  auto p = seep::build_particles<2>(s, n0);
+  FlumeStart<2> start(s);
+  auto& p = start.particles;
   seep::LevelController<2> zones(s);
   zones.start(p);
   ASSERT_EQ(zones.size(), 1u);
   EXPECT_NEAR(zones.level(p, 0), 0.2, 1e-12);
   const std::size_t before = p.count(ParticleType::fluid);
   // 4 cm below the target over a 0.2 m zone of 10 columns: 20 particles, at most 10 per call.
-  const auto first = zones.apply(p, 0.0, 1e-3, s.rho / n0);
+  const auto first = zones.apply(p, 0.0, 1e-3, start.mass);
   EXPECT_EQ(first[0].added, 10);
   for (int k = 0; k < 5; ++k)
-    zones.apply(p, 0.0, 1e-3, s.rho / n0);
+    zones.apply(p, 0.0, 1e-3, start.mass);
   EXPECT_EQ(p.count(ParticleType::fluid), before + 20);
   EXPECT_NEAR(zones.level(p, 0), 0.24, s.dx * s.dx / 0.2); // within one particle's share
   // New water sits one spacing above the column, never closer than 0.9 dx to a particle.
@@ -251,7 +261,7 @@ TEST(LevelControl, ZoneAddsBelowTargetAndRemovesAbove) {
     if (p.type[i] == ParticleType::fluid && p.position[i][0] < 0.2)
       top_before = std::max(top_before, p.position[i][1]);
   for (int k = 0; k < 10; ++k)
-    drain.apply(p, 0.0, 1e-3, s.rho / n0);
+    drain.apply(p, 0.0, 1e-3, start.mass);
   EXPECT_NEAR(drain.level(p, 0), 0.18, s.dx * s.dx / 0.2);
   EXPECT_EQ(p.count(ParticleType::fluid), before - 10);
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -274,15 +284,14 @@ TEST(LevelControl, WaterTopStopsAtTheFirstWideGap) {
 // water fell from its height and fed a rain: validation/README.md, the Kasama zone at 5 mm).
 TEST(LevelControl, ZoneAddsOnTheWaterNotOnSprayAboveIt) {
   const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
-  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
-  const double n0 = seep::lattice_number_density(kernel, s.dx);
-  auto p = seep::build_particles<2>(s, n0);
+  FlumeStart<2> start(s);
+  auto& p = start.particles;
   seep::LevelController<2> zones(s);
   zones.start(p);
   const double top_row = 0.2 - 0.5 * s.dx;
-  p.add(Vec2(0.07, top_row + 5 * s.dx), ParticleType::fluid, s.rho / n0); // a drop over x = 0.07
+  p.add(Vec2(0.07, top_row + 5 * s.dx), ParticleType::fluid, start.mass); // a drop over x = 0.07
   const std::size_t before = p.size();
-  const auto added = zones.apply(p, 0.0, 1e-3, s.rho / n0);
+  const auto added = zones.apply(p, 0.0, 1e-3, start.mass);
   EXPECT_EQ(added[0].added, 10); // one per column, the drop's too
   bool drop_column = false;
   for (std::size_t i = before; i < p.size(); ++i) {
@@ -294,14 +303,12 @@ TEST(LevelControl, ZoneAddsOnTheWaterNotOnSprayAboveIt) {
 
 TEST(LevelControl, InflowZoneOnlyAddsAndOutflowZoneOnlyRemoves) {
   const seep::Scene base = seep::parse_scene(kFlume, "flume.toml");
-  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, base.h_over_dx * base.dx);
-  const double n0 = seep::lattice_number_density(kernel, base.dx);
-  const double mass = base.rho / n0;
+  const double mass = FlumeStart<2>(base).mass;
   // The zone's water stands at 0.2 m; targets 4 cm above it and 2 cm below it.
   auto moved = [&](const std::string& level, const std::string& role) {
     const seep::Scene s = seep::parse_scene(
         replaced(kFlume, "level = 0.24", level + "\nrole = \"" + role + "\""), "flume.toml");
-    auto p = seep::build_particles<2>(s, n0);
+    auto p = FlumeStart<2>(s).particles;
     seep::LevelController<2> zones(s);
     zones.start(p);
     int added = 0, removed = 0;
@@ -329,8 +336,8 @@ TEST(LevelControl, RampAndDamping) {
       replaced(replaced(kFlume, "level = 0.24", "level = 0.24\nramp_time = 2.0"), "name = \"sea\"",
                "name = \"sea\"\ndamping_time = 0.1");
   const seep::Scene s = seep::parse_scene(text, "flume.toml");
-  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
-  auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+  FlumeStart<2> start(s);
+  auto& p = start.particles;
   seep::LevelController<2> zones(s);
   zones.start(p);
   EXPECT_DOUBLE_EQ(zones.target(0, 0.0), 0.2);
@@ -366,12 +373,11 @@ TEST(MoundMarkers, ReadALinearHeadAndItsGradientAndFlagTheCriticalGradient) {
     const std::string text = replaced(kFlume, "specific_gravity = 2.03",
                                       "specific_gravity = 2.03\ngradient = \"" + gradient + "\"");
     const seep::Scene s = seep::parse_scene(text, "flume.toml");
-    const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
-    const double n0 = seep::lattice_number_density(kernel, s.dx);
-    auto p = seep::build_particles<2>(s, n0);
+    FlumeStart<2> start(s);
+    auto& p = start.particles;
     for (std::size_t i = 0; i < p.size(); ++i)
       p.density[i] = s.rho; // the lattice's summation density in a full support
-    seep::MoundMarkers<2> markers(s, kernel, seep::periodic_box<2>(s));
+    seep::MoundMarkers<2> markers(s, start.kernel, seep::periodic_box<2>(s));
     const auto& m = markers.series();
     ASSERT_GT(m.size(), 10u);
     EXPECT_EQ(m.names[0], "G1");
@@ -408,11 +414,11 @@ TEST(MoundMarkers, AveragingRemovesAStepToStepOscillationAndDecidesTheStateOnThe
                  "specific_gravity = 2.03\ngradient = \"corrected\"\naveraging_time = " +
                      std::to_string(tau)),
         "flume.toml");
-    const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, s.h_over_dx * s.dx);
-    auto p = seep::build_particles<2>(s, seep::lattice_number_density(kernel, s.dx));
+    FlumeStart<2> start(s);
+    auto& p = start.particles;
     for (std::size_t i = 0; i < p.size(); ++i)
       p.density[i] = s.rho;
-    seep::MoundMarkers<2> markers(s, kernel, seep::periodic_box<2>(s));
+    seep::MoundMarkers<2> markers(s, start.kernel, seep::periodic_box<2>(s));
     const double dt = 0.01;
     int movable = 0;
     for (int step = 1; step <= 400; ++step) {
@@ -494,10 +500,10 @@ TEST(Flume, PolygonsIn3DArePrismsAcrossTheDomain) {
   EXPECT_EQ(mound.lo, (std::vector<double>{0.3, 0.0, 0.0}));
   EXPECT_EQ(mound.hi, (std::vector<double>{0.7, 0.16, 0.1}));
 
-  const seep::Kernel<2> k2(seep::KernelType::cubic_spline, s2.h_over_dx * s2.dx);
-  const seep::Kernel<3> k3(seep::KernelType::cubic_spline, s3.h_over_dx * s3.dx);
-  const auto p2 = seep::build_particles<2>(s2, seep::lattice_number_density(k2, s2.dx));
-  const auto p3 = seep::build_particles<3>(s3, seep::lattice_number_density(k3, s3.dx));
+  const FlumeStart<2> start2(s2);
+  const FlumeStart<3> start3(s3);
+  const auto& p2 = start2.particles;
+  const auto& p3 = start3.particles;
   for (const auto type : {ParticleType::fluid, ParticleType::wall, ParticleType::dummy})
     EXPECT_EQ(p3.count(type), 8 * p2.count(type)) << static_cast<int>(type);
   std::map<std::pair<long, long>, int> layers; // (x, z) lattice point -> particles across y
@@ -509,14 +515,15 @@ TEST(Flume, PolygonsIn3DArePrismsAcrossTheDomain) {
         8);
   // The caisson as a polygon is built as the box was: 28 wall and 32 dummy points per layer.
   const seep::Scene box = seep::parse_scene(kFlume, "flume.toml");
-  const auto pb = seep::build_particles<2>(box, seep::lattice_number_density(k2, box.dx));
+  const FlumeStart<2> start_box(box);
+  const auto& pb = start_box.particles;
   EXPECT_EQ(p2.count(ParticleType::wall), pb.count(ParticleType::wall));
   EXPECT_EQ(p2.count(ParticleType::dummy), pb.count(ParticleType::dummy));
 
   const seep::PeriodicBox<2> b2 = seep::periodic_box<2>(s2);
   const seep::PeriodicBox<3> b3 = seep::periodic_box<3>(s3);
-  const seep::MoundMarkers<2> m2(s2, k2, b2);
-  const seep::MoundMarkers<3> m3(s3, k3, b3);
+  const seep::MoundMarkers<2> m2(s2, start2.kernel, b2);
+  const seep::MoundMarkers<3> m3(s3, start3.kernel, b3);
   EXPECT_EQ(m3.size() - 1, 8 * (m2.size() - 1)); // the gauge G1 once in each
   // Estimated like the lattice: a prism's cells are its section's times the layers across y.
   EXPECT_NEAR(seep::estimate_particles(s3).fluid, 8 * seep::estimate_particles(s2).fluid, 1e-9);
