@@ -28,11 +28,22 @@ add_test(NAME validation.kasama.fine
                  --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR})
 set_tests_properties(validation.kasama.fine PROPERTIES LABELS "validation;nightly" TIMEOUT 3600
                      PROCESSORS 2)
+# The observed order of the gauge heads' RMS error over dx = 2, 1, 0.5 cm, one test per dh (nightly,
+# recorded, not judged: observed_order_head_rms_error). The 0.5 cm run dominates: about 1 h on two
+# threads here at dh = 145 mm (16-17 thousand steps, 37-45 thousand particles).
+foreach(dh 040 080 120 145)
+  add_test(NAME validation.kasama.convergence.dh${dh}
+           COMMAND kasama_case ${kasama_scenes}/kasama_dh${dh}_2d.toml --dx 0.02 0.01 0.005 --window 3
+                   --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR})
+  set_tests_properties(validation.kasama.convergence.dh${dh} PROPERTIES LABELS "validation;nightly"
+                       TIMEOUT 10800 PROCESSORS 2)
+endforeach()
 # The thin 3D slab (periodic across the flume) beside the 2D section at dx = 2 cm, dh = 145 mm:
-# its gauge heads within 1% of dh of the section's, and both models' wall time.
+# its gauge heads within 1% of dh of the section's, and both models' wall time. Over 6-11 s:
+# 3-s means of one model differ from each other by up to 1.8% of dh (the basins' sloshing).
 add_test(NAME validation.kasama.slab
          COMMAND kasama_case ${kasama_scenes}/kasama_dh145_2d.toml ${kasama_scenes}/kasama_dh145_3d.toml
-                 --dx 0.02 --window 3 --reference ${kasama_reference} --case kasama
-                 --results ${SEEP_RESULTS_DIR})
-set_tests_properties(validation.kasama.slab PROPERTIES LABELS "validation;nightly" TIMEOUT 5400
+                 --dx 0.02 --window 5 --set time.t_end=11 --reference ${kasama_reference}
+                 --case kasama --results ${SEEP_RESULTS_DIR})
+set_tests_properties(validation.kasama.slab PROPERTIES LABELS "validation;nightly" TIMEOUT 7200
                      PROCESSORS 2)

@@ -180,6 +180,7 @@ int main(int argc, char** argv) {
   // Window-mean gauge heads per (dh, dx) and dimension, for the slab against the section.
   std::map<std::pair<double, double>, std::map<int, std::map<std::string, double>>> heads_of;
   std::map<std::pair<double, double>, MetricRecord> slab_run_of; // the slab's run fields
+  std::map<std::pair<double, double>, std::string> section_variant_of;
   try {
     for (const std::string& path : scenes) {
       const seep::Scene base = seep::load_scene(path, overrides);
@@ -201,6 +202,11 @@ int main(int argc, char** argv) {
       }
       const Reference& reference = references.at(dh);
       const std::string model = base.dim == 2 ? "isph_2d" : "slab_3d";
+      // A kernel width other than the scene file's is part of the variant (the slab's test runs
+      // the section at the slab's h = 1.3 dx beside the section's own 1.2 dx).
+      const double own_h_over_dx = seep::load_scene(path, {}).h_over_dx;
+      const std::string kernel_key =
+          base.h_over_dx == own_h_over_dx ? "" : ",h_over_dx=" + number_text(base.h_over_dx);
       std::vector<double> spacings = dxs.empty() ? std::vector<double>{base.dx} : dxs;
       std::vector<double> rms_errors;
       for (double dx : spacings) {
@@ -219,7 +225,7 @@ int main(int argc, char** argv) {
         base_record.suite = "validation";
         base_record.case_name = label;
         base_record.variant =
-            "model=" + model + ",dh=" + number_text(dh) + ",dx=" + number_text(dx);
+            "model=" + model + ",dh=" + number_text(dh) + ",dx=" + number_text(dx) + kernel_key;
         base_record.dim = scene.dim;
         base_record.dx = dx;
         seep::verification::fill_run_fields(base_record, run);
@@ -232,6 +238,7 @@ int main(int argc, char** argv) {
         const int D = m.dim; // positions and gradients: D per marker, the last one vertical
         std::map<std::string, double>& heads = heads_of[{dh, dx}][scene.dim];
         if (scene.dim == 3) slab_run_of[{dh, dx}] = base_record;
+        if (scene.dim == 2) section_variant_of[{dh, dx}] = base_record.variant;
         std::vector<std::size_t> in_window;
         for (std::size_t k = 0; k < m.times.size(); ++k)
           if (m.times[k] >= run.time - window - 1e-9 && m.times[k] > 0) in_window.push_back(k);
@@ -399,6 +406,8 @@ int main(int argc, char** argv) {
         records.add_metric(base_record, "piping_onset_s", onset, std::nullopt);
         records.last().message =
             first.empty() ? "no marker became movable" : "first movable: " + first;
+        // No onset is a result, not a failed number (a NaN would be written as status failed).
+        if (first.empty()) records.last().value.reset();
         // The slab against the section, once both have run at this dh and dx.
         if (const auto& by_dim = heads_of[{dh, dx}]; by_dim.contains(2) && by_dim.contains(3)) {
           double worst_diff = 0;
@@ -411,7 +420,8 @@ int main(int argc, char** argv) {
           MetricRecord r = slab_run_of.at({dh, dx}); // the slab's run fields
           const bool complete = by_dim.at(2).size() == by_dim.at(3).size() && !where.empty();
           records.add_metric(r, "slab_head_max_diff_over_dh", complete ? worst_diff : kNaN, 0.01);
-          records.last().message = "largest at " + where + "; against model=isph_2d";
+          records.last().message =
+              "largest at " + where + "; against " + section_variant_of.at({dh, dx});
         }
         std::printf("%s dh = %s, dx = %s: %s, %ld steps, %.0f s wall, particles %zu (+%ld -%ld)\n",
                     scene.name.c_str(), number_text(dh).c_str(), number_text(dx).c_str(),
@@ -423,7 +433,7 @@ int main(int argc, char** argv) {
         MetricRecord r;
         r.suite = "validation";
         r.case_name = label;
-        r.variant = "model=" + model + ",dh=" + number_text(dh) + ",order";
+        r.variant = "model=" + model + ",dh=" + number_text(dh) + kernel_key + ",order";
         records.add(seep::verification::observed_order_record(r, "observed_order_head_rms_error",
                                                               spacings, rms_errors, spacings.size(),
                                                               std::nullopt));

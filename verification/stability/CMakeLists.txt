@@ -142,3 +142,15 @@ seep_stability_sweep(stability_viscosity_dam_break quick 600 ${dam_break} --stud
                      --sweep solver.artificial_viscosity=0,0.02 --sweep solver.shifting=none,fickian
                      --expect artificial_viscosity=0,shifting=none:unstable
                      --expect artificial_viscosity=0.02:degraded)
+# The kernel width h / dx at the paper's settings (the method's range is 1.2-1.3): in the moving
+# water of the Kasama flume the pressure's step-to-step oscillation is 6-10 times smaller at 1.3
+# than at 1.2 (validation/README.md), and the still strip's spectrum does not change with it. The
+# dam break: 1.2 diverges at L/20 and L/25, 1.3 reaches t_end at L/20 (degraded: density drift
+# 9%) and diverges at L/25, 1.5 reaches it at both (degraded: drift 6-7%).
+set(kernel_width_dam_break ${dam_break} --study dam_break --sweep solver.alpha=0.01
+    --sweep discretisation.h_over_dx=1.2,1.3,1.5 --expect h_over_dx=1.2:unstable
+    --expect h_over_dx=1.5:degraded)
+seep_stability_sweep(stability_kernel_width_dam_break quick 600 ${kernel_width_dam_break}
+                     --expect h_over_dx=1.3:degraded)
+seep_stability_sweep(stability_kernel_width_dam_break.full nightly 1800 ${kernel_width_dam_break}
+                     --expect h_over_dx=1.3:unstable --set discretisation.dx=0.00584)
