@@ -287,8 +287,9 @@ int main(int argc, char** argv) {
           for (std::size_t k : in_window)
             if (const double d = std::abs(f.head[k * nm + j] - h); d > swing)
               swing = d, swing_at = name;
-          const std::string where = "x=" + number_text(m.positions[D * j]) +
-                                    ",z=" + number_text(m.positions[D * j + D - 1]) + " unit=m";
+          const std::string place = "x=" + number_text(m.positions[D * j]) +
+                                    ",z=" + number_text(m.positions[D * j + D - 1]);
+          const std::string where = place + " unit=m";
           records.add_metric(base_record, "gauge_head:" + name, h, std::nullopt);
           records.last().message =
               where + " " + (shepard ? "eq14=" : "shepard=") + number_text(h_other);
@@ -302,6 +303,7 @@ int main(int argc, char** argv) {
               g != reference.gci_abs.end() && it->second != 0.0) {
             r.metric = "reference_gci:" + name;
             r.value = g->second / std::abs(it->second);
+            r.message = place + " unit=1 (relative to the reference head)";
             records.add(r);
           }
         }
