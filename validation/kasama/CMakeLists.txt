@@ -29,8 +29,8 @@ add_test(NAME validation.kasama.fine
 set_tests_properties(validation.kasama.fine PROPERTIES LABELS "validation;nightly" TIMEOUT 3600
                      PROCESSORS 2)
 # The observed order of the gauge heads' RMS error over dx = 2, 1, 0.5 cm, one test per dh (nightly,
-# recorded, not judged: observed_order_head_rms_error). The 0.5 cm run dominates: about 1 h on two
-# threads here at dh = 145 mm (16-17 thousand steps, 37-45 thousand particles).
+# recorded, not judged: observed_order_head_rms_error). The 0.5 cm run dominates: 70 min on one
+# thread here at dh = 145 mm (14936 steps, 37-41 thousand particles).
 foreach(dh 040 080 120 145)
   add_test(NAME validation.kasama.convergence.dh${dh}
            COMMAND kasama_case ${kasama_scenes}/kasama_dh${dh}_2d.toml --dx 0.02 0.01 0.005 --window 3

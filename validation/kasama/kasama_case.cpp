@@ -202,8 +202,8 @@ int main(int argc, char** argv) {
       }
       const Reference& reference = references.at(dh);
       const std::string model = base.dim == 2 ? "isph_2d" : "slab_3d";
-      // A kernel width other than the scene file's is part of the variant (the slab's test runs
-      // the section at the slab's h = 1.3 dx beside the section's own 1.2 dx).
+      // A kernel width other than the scene file's is part of the variant (--set
+      // discretisation.h_over_dx=...), so such runs do not share the shipped scene's series.
       const double own_h_over_dx = seep::load_scene(path, {}).h_over_dx;
       const std::string kernel_key =
           base.h_over_dx == own_h_over_dx ? "" : ",h_over_dx=" + number_text(base.h_over_dx);
