@@ -145,9 +145,8 @@ seep_stability_sweep(stability_viscosity_dam_break quick 600 ${dam_break} --stud
 # The kernel width h / dx at the paper's settings (the method's range is 1.2-1.3): in the moving
 # water of the Kasama flume (with shifting) the pressure's step-to-step oscillation is 6-16 times
 # smaller at 1.3 than at 1.2 (docs/method.md section 13); the still strip's spectrum does not
-# change with it. The
-# dam break: 1.2 diverges at L/20 and L/25, 1.3 reaches t_end at L/20 (degraded: density drift
-# 9%) and diverges at L/25, 1.5 reaches it at both (degraded: drift 6-7%).
+# change with it. The dam break: 1.2 diverges at L/20 and L/25, 1.3 reaches t_end at L/20
+# (degraded: density drift 9%) and diverges at L/25, 1.5 reaches it at both (degraded: drift 6-7%).
 set(kernel_width_dam_break ${dam_break} --study dam_break --sweep solver.alpha=0.01
     --sweep discretisation.h_over_dx=1.2,1.3,1.5 --expect h_over_dx=1.2:unstable
     --expect h_over_dx=1.5:degraded)
