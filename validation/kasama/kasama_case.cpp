@@ -181,6 +181,9 @@ int main(int argc, char** argv) {
   std::map<std::pair<double, double>, std::map<int, std::map<std::string, double>>> heads_of;
   std::map<std::pair<double, double>, MetricRecord> slab_run_of; // the slab's run fields
   std::map<std::pair<double, double>, std::string> section_variant_of;
+  // Window-mean levels at the "sea" and "harbour" level gauges, above the head datum, per (dh,
+  // dx) and dimension.
+  std::map<std::pair<double, double>, std::map<int, std::map<std::string, double>>> levels_of;
   try {
     for (const std::string& path : scenes) {
       const seep::Scene base = seep::load_scene(path, overrides);
@@ -342,6 +345,8 @@ int main(int argc, char** argv) {
               ++n;
             }
           const double mean_error = n ? s / n - zone->level : kNaN;
+          if (ok && n && (lv.names[g] == "sea" || lv.names[g] == "harbour"))
+            levels_of[{dh, dx}][scene.dim][lv.names[g]] = s / n - scene.head_datum;
           records.add_metric(base_record, "level_error:" + lv.names[g], std::abs(mean_error),
                              std::optional<double>(0.002));
           records.last().message = "signed " + number_text(mean_error) +
@@ -424,6 +429,32 @@ int main(int argc, char** argv) {
           records.add_metric(r, "slab_head_max_diff_over_dh", complete ? worst_diff : kNaN, 0.01);
           records.last().message =
               "largest at " + where + "; against " + section_variant_of.at({dh, dx});
+          // The same with each model's heads taken at its own held levels, (h - h_harbour) /
+          // (h_sea - h_harbour) from its level gauges: what the third dimension changes in the
+          // seepage, without what its zones change in the levels (validation/README.md).
+          // Recorded; the judged difference is the one above.
+          auto level = [&](int dim, const std::string& gauge) {
+            const auto& by_gauge = levels_of[{dh, dx}][dim];
+            const auto it = by_gauge.find(gauge);
+            return it == by_gauge.end() ? kNaN : it->second;
+          };
+          const double sea2 = level(2, "sea"), harbour2 = level(2, "harbour");
+          const double sea3 = level(3, "sea"), harbour3 = level(3, "harbour");
+          double worst_held = 0;
+          std::string where_held;
+          for (const auto& [name, h2] : by_dim.at(2))
+            if (const auto it = by_dim.at(3).find(name); it != by_dim.at(3).end()) {
+              const double diff = std::abs((it->second - harbour3) / (sea3 - harbour3) -
+                                           (h2 - harbour2) / (sea2 - harbour2));
+              if (diff >= worst_held) worst_held = diff, where_held = name;
+            }
+          const bool held_known = std::isfinite(sea2 + harbour2 + sea3 + harbour3);
+          records.add_metric(r, "slab_head_max_diff_over_dh_at_held_levels",
+                             complete && held_known ? worst_held : kNaN, std::nullopt);
+          records.last().message =
+              "largest at " + where_held + "; held levels above the datum (m): section sea " +
+              number_text(sea2) + ", harbour " + number_text(harbour2) + "; slab sea " +
+              number_text(sea3) + ", harbour " + number_text(harbour3);
         }
         std::printf("%s dh = %s, dx = %s: %s, %ld steps, %.0f s wall, particles %zu (+%ld -%ld)\n",
                     scene.name.c_str(), number_text(dh).c_str(), number_text(dx).c_str(),

@@ -84,8 +84,10 @@ public:
     for (const auto& r : records_) {
       const bool bad = r.passed.has_value() && !*r.passed;
       failed += bad || r.status != "ok";
-      std::printf("%-14s %-28s %-26s %10.4g %-2s %10s  %s%s%s\n", r.case_name.c_str(),
-                  r.variant.c_str(), r.metric.c_str(), r.value ? *r.value : 0.0,
+      char value[32] = "null"; // a result with no number (e.g. no piping onset), not a zero
+      if (r.value) std::snprintf(value, sizeof value, "%.4g", *r.value);
+      std::printf("%-14s %-28s %-26s %10s %-2s %10s  %s%s%s\n", r.case_name.c_str(),
+                  r.variant.c_str(), r.metric.c_str(), value,
                   r.tolerance ? r.comparison.c_str() : "",
                   r.tolerance ? std::to_string(*r.tolerance).c_str() : "-",
                   r.status != "ok" ? r.status.c_str()
