@@ -461,6 +461,7 @@ int main(int argc, char** argv) {
                     to_string(run.status), run.steps, run.wall_seconds, run.particles,
                     run.particles_added, run.particles_removed);
         if (!ok) std::printf("  %s\n", run.message.c_str());
+        std::fflush(stdout); // a run takes minutes to an hour: show each as it ends, piped or not
       }
       if (spacings.size() >= 3) {
         MetricRecord r;
