@@ -183,7 +183,10 @@ int main(int argc, char** argv) {
   std::map<std::pair<double, double>, std::string> section_variant_of;
   // Window-mean levels at the "sea" and "harbour" level gauges, above the head datum, per (dh,
   // dx) and dimension.
-  std::map<std::pair<double, double>, std::map<int, std::map<std::string, double>>> levels_of;
+  struct HeldLevels {
+    double sea = kNaN, harbour = kNaN;
+  };
+  std::map<std::pair<double, double>, std::map<int, HeldLevels>> levels_of;
   try {
     for (const std::string& path : scenes) {
       const seep::Scene base = seep::load_scene(path, overrides);
@@ -345,8 +348,10 @@ int main(int argc, char** argv) {
               ++n;
             }
           const double mean_error = n ? s / n - zone->level : kNaN;
-          if (ok && n && (lv.names[g] == "sea" || lv.names[g] == "harbour"))
-            levels_of[{dh, dx}][scene.dim][lv.names[g]] = s / n - scene.head_datum;
+          if (ok && n && (lv.names[g] == "sea" || lv.names[g] == "harbour")) {
+            HeldLevels& held = levels_of[{dh, dx}][scene.dim];
+            (lv.names[g] == "sea" ? held.sea : held.harbour) = s / n - scene.head_datum;
+          }
           records.add_metric(base_record, "level_error:" + lv.names[g], std::abs(mean_error),
                              std::optional<double>(0.002));
           records.last().message = "signed " + number_text(mean_error) +
@@ -417,44 +422,35 @@ int main(int argc, char** argv) {
         if (first.empty()) records.last().value.reset();
         // The slab against the section, once both have run at this dh and dx.
         if (const auto& by_dim = heads_of[{dh, dx}]; by_dim.contains(2) && by_dim.contains(3)) {
-          double worst_diff = 0;
-          std::string where;
+          // Beside the raw difference, each model's heads taken at its own held levels,
+          // (h - h_harbour) / (h_sea - h_harbour) from its level gauges: what the third dimension
+          // changes in the seepage, without what its zones change in the levels
+          // (validation/README.md). Recorded; the judged difference is the raw one.
+          const HeldLevels held2 = levels_of[{dh, dx}][2], held3 = levels_of[{dh, dx}][3];
+          double worst_diff = 0, worst_held = 0;
+          std::string where, where_held;
           for (const auto& [name, h2] : by_dim.at(2))
             if (const auto it = by_dim.at(3).find(name); it != by_dim.at(3).end()) {
               const double diff = std::abs(it->second - h2) / dh;
               if (diff >= worst_diff) worst_diff = diff, where = name;
+              const double held_diff =
+                  std::abs((it->second - held3.harbour) / (held3.sea - held3.harbour) -
+                           (h2 - held2.harbour) / (held2.sea - held2.harbour));
+              if (held_diff >= worst_held) worst_held = held_diff, where_held = name;
             }
           MetricRecord r = slab_run_of.at({dh, dx}); // the slab's run fields
           const bool complete = by_dim.at(2).size() == by_dim.at(3).size() && !where.empty();
           records.add_metric(r, "slab_head_max_diff_over_dh", complete ? worst_diff : kNaN, 0.01);
           records.last().message =
               "largest at " + where + "; against " + section_variant_of.at({dh, dx});
-          // The same with each model's heads taken at its own held levels, (h - h_harbour) /
-          // (h_sea - h_harbour) from its level gauges: what the third dimension changes in the
-          // seepage, without what its zones change in the levels (validation/README.md).
-          // Recorded; the judged difference is the one above.
-          auto level = [&](int dim, const std::string& gauge) {
-            const auto& by_gauge = levels_of[{dh, dx}][dim];
-            const auto it = by_gauge.find(gauge);
-            return it == by_gauge.end() ? kNaN : it->second;
-          };
-          const double sea2 = level(2, "sea"), harbour2 = level(2, "harbour");
-          const double sea3 = level(3, "sea"), harbour3 = level(3, "harbour");
-          double worst_held = 0;
-          std::string where_held;
-          for (const auto& [name, h2] : by_dim.at(2))
-            if (const auto it = by_dim.at(3).find(name); it != by_dim.at(3).end()) {
-              const double diff = std::abs((it->second - harbour3) / (sea3 - harbour3) -
-                                           (h2 - harbour2) / (sea2 - harbour2));
-              if (diff >= worst_held) worst_held = diff, where_held = name;
-            }
-          const bool held_known = std::isfinite(sea2 + harbour2 + sea3 + harbour3);
+          const bool held_known =
+              std::isfinite(held2.sea + held2.harbour + held3.sea + held3.harbour);
           records.add_metric(r, "slab_head_max_diff_over_dh_at_held_levels",
                              complete && held_known ? worst_held : kNaN, std::nullopt);
           records.last().message =
               "largest at " + where_held + "; held levels above the datum (m): section sea " +
-              number_text(sea2) + ", harbour " + number_text(harbour2) + "; slab sea " +
-              number_text(sea3) + ", harbour " + number_text(harbour3);
+              number_text(held2.sea) + ", harbour " + number_text(held2.harbour) + "; slab sea " +
+              number_text(held3.sea) + ", harbour " + number_text(held3.harbour);
         }
         std::printf("%s dh = %s, dx = %s: %s, %ld steps, %.0f s wall, particles %zu (+%ld -%ld)\n",
                     scene.name.c_str(), number_text(dh).c_str(), number_text(dx).c_str(),
