@@ -19,7 +19,7 @@ namespace {
 using hdf5::Checker;
 using hdf5::Handle;
 
-constexpr std::int64_t format_version = 1;
+constexpr std::int64_t format_version = 2; // 2: the level zones' trims
 constexpr const char* version_attribute = "seepsph_checkpoint_version";
 
 // Every field of a checkpoint with its name in the file; C is Checkpoint or const Checkpoint.
@@ -55,6 +55,7 @@ template <class C, class Visitor> void visit_fields(C& c, Visitor&& v) {
   v("coefficients", c.coefficients);
   v("zone_start_levels", c.zone_start_levels);
   v("zone_level_offsets", c.zone_level_offsets);
+  v("zone_level_trims", c.zone_level_trims);
   v("probe_times", c.probe_times);
   v("probe_pressure", c.probe_pressure);
   v("probe_head", c.probe_head);

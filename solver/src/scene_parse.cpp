@@ -803,7 +803,9 @@ private:
                                  real_of(value(zone, "level_zones[].damping_time")),
                                  value(zone, "level_zones[].measure").as_string()->get(),
                                  real_of(value(zone, "level_zones[].filter_time")),
-                                 value(zone, "level_zones[].role").as_string()->get()});
+                                 value(zone, "level_zones[].role").as_string()->get(),
+                                 value(zone, "level_zones[].sensor").as_string()->get(),
+                                 real_of(value(zone, "level_zones[].sensor_time"))});
       }
     }
     if (const toml::node* gauges = root_.get("level_gauges")) {
@@ -986,6 +988,17 @@ private:
              "the gauge's column (width " + format_number(2 * half) + " m) " + inside);
       if (!names.insert(g.name).second)
         fail(prefix + ".name", &node_at(prefix + ".name"), "duplicate level gauge name");
+    }
+    for (std::size_t i = 0; i < s.level_zones.size(); ++i) {
+      const std::string& sensor = s.level_zones[i].sensor;
+      if (sensor.empty() || names.contains(sensor)) continue;
+      const std::string key = "level_zones[" + std::to_string(i) + "].sensor";
+      std::string known;
+      for (const LevelGauge& g : s.level_gauges)
+        known += (known.empty() ? "" : ", ") + g.name;
+      fail(key, &node_at(key),
+           "no [[level_gauges]] entry of that name (the scene's: " +
+               (known.empty() ? std::string("none") : known) + ")");
     }
 
     if (!s.has_markers()) return;

@@ -544,6 +544,20 @@ std::vector<SchemaKey> make_keys() {
                     "that feeds a steady through-flow needs one way only; one that may do both "
                     "chases its reading's step-to-step noise, adding a row at rest on one step "
                     "and taking the highest particles on the next (docs/method.md, section 13)."),
+      key("level_zones[].sensor", string, "-")
+          .defaults("\"\"")
+          .describe("A [[level_gauges]] name: the level the zone holds is the one that gauge "
+                    "reads, not its own reading. From ramp_time on, the zone steers its own "
+                    "reading to level + trim, trim += (dt / sensor_time) (level - gauge); the "
+                    "trim takes out a steady difference between the zone's reading and the "
+                    "water beyond it, which the zone's added and damped water can make (a 3D "
+                    "zone: validation/README.md). (\"\": the zone's own reading.)"),
+      key("level_zones[].sensor_time", real, "s")
+          .defaults("1.0")
+          .range(above(0))
+          .describe("With `sensor`: the trim's integral time. Longer than the time a change in "
+                    "the zone takes to reach the gauge (a long wave's transit), or the loop "
+                    "overshoots; shorter than the time to steady state."),
 
       key("level_gauges[].name", string, "-")
           .required()

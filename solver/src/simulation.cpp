@@ -495,6 +495,7 @@ Checkpoint Simulation<Dim>::capture(const LoopState& loop, const RunSummary& sum
     c.coefficients.insert(c.coefficients.end(), {k.eps, k.cr, k.a, k.b});
   c.zone_start_levels = levels_control_->start_levels();
   c.zone_level_offsets = levels_control_->offsets();
+  c.zone_level_trims = levels_control_->trims();
 
   c.probe_times = probes_.times;
   c.probe_pressure = probes_.pressure;
@@ -565,6 +566,7 @@ void Simulation<Dim>::restore(const Checkpoint& c, LoopState& loop, RunSummary& 
   stepper_->restore(std::move(carried));
   levels_control_->restore_start_levels(c.zone_start_levels);
   levels_control_->restore_offsets(c.zone_level_offsets);
+  levels_control_->restore_trims(c.zone_level_trims);
 
   probes_.times = c.probe_times;
   probes_.pressure = c.probe_pressure;

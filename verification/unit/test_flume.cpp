@@ -358,6 +358,44 @@ TEST(LevelControl, RampAndDamping) {
   }
 }
 
+// A zone with a sensor trims its target by the gauge's integrated miss, from the end of the ramp
+// on (trim += dt / sensor_time (level - gauge)); the trim survives a restart.
+TEST(LevelControl, SensorZoneTrimsItsTargetByTheGaugesMiss) {
+  const std::string text = replaced(
+      kFlume, "level = 0.24", "level = 0.21\nramp_time = 1.0\nsensor = \"mid\"\nsensor_time = 0.5");
+  const seep::Scene s = seep::parse_scene(text, "flume.toml");
+  FlumeStart<2> start(s);
+  auto& p = start.particles;
+  seep::LevelController<2> zones(s);
+  zones.start(p);
+  // The gauge at x = 0.25 m reads the still water's 0.2 m; the zone adds only within x < 0.2 m.
+  const seep::LevelMeter<2> gauge(s, seep::gauge_column<2>(s, s.level_gauges[0]), "volume");
+  ASSERT_NEAR(gauge.level(p), 0.2, 1e-12);
+  zones.apply(p, 0.5, 0.1, start.mass); // during the ramp: no trim
+  EXPECT_EQ(zones.trims()[0], 0.0);
+  EXPECT_DOUBLE_EQ(zones.target(0, 0.5), 0.205);
+  zones.apply(p, 1.0, 0.1, start.mass); // 1 cm short at the gauge
+  ASSERT_NEAR(gauge.level(p), 0.2, 1e-12);
+  EXPECT_NEAR(zones.trims()[0], 0.1 / 0.5 * 0.01, 1e-12);
+  EXPECT_NEAR(zones.target(0, 1.0), 0.212, 1e-12);
+  seep::LevelController<2> restarted(s);
+  restarted.restore_start_levels(zones.start_levels());
+  restarted.restore_trims(zones.trims());
+  EXPECT_DOUBLE_EQ(restarted.target(0, 2.0), zones.target(0, 2.0));
+  EXPECT_THROW(restarted.restore_trims({}), seep::SceneError);
+  // A zone without a sensor has no trim.
+  seep::LevelController<2> plain(seep::parse_scene(kFlume, "flume.toml"));
+  EXPECT_EQ(plain.trims(), std::vector<double>{0.0});
+
+  EXPECT_NE(error_of(replaced(kFlume, "level = 0.24", "level = 0.24\nsensor = \"far\""))
+                .find("level_zones[0].sensor = \"far\": no [[level_gauges]] entry of that name "
+                      "(the scene's: mid)"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(kFlume, "level = 0.24", "level = 0.24\nsensor_time = 0.0"))
+                .find("level_zones[0].sensor_time = 0.0"),
+            std::string::npos);
+}
+
 // Water particles on the lattice with a prescribed head h(x, z); the markers read it back.
 void set_head(seep::ParticleStore<2>& p, const seep::Scene& s, double gx, double gz) {
   const double rho_g = s.rho * 9.81;

@@ -38,9 +38,9 @@ struct Checkpoint {
   std::vector<double> coefficients;     // porous (eps, Cr, a, b) per particle at the last
                                         // geometry update: the explicit-drag dt limit reads them
 
-  // Level zones: the levels at t = 0, from which their targets ramp, and the surface and hydraulic
-  // zones' filtered offsets (0 for the others).
-  std::vector<double> zone_start_levels, zone_level_offsets;
+  // Level zones: the levels at t = 0, from which their targets ramp, the surface and hydraulic
+  // zones' filtered offsets and the sensor zones' trims (0 for the others).
+  std::vector<double> zone_start_levels, zone_level_offsets, zone_level_trims;
 
   // The recorded series (their time-dependent parts; names and positions come from the scene).
   std::vector<double> probe_times;

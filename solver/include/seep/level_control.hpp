@@ -14,6 +14,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -386,7 +387,10 @@ struct LevelAction {
 /// lattice column of the zone per step) are added on top of the lowest columns, one lattice
 /// spacing above the column's highest particle, at rest, or the highest particles
 /// are removed. So the level dithers within one particle's share of the target. A zone whose
-/// role is "inflow" only adds, one whose role is "outflow" only removes.
+/// role is "inflow" only adds, one whose role is "outflow" only removes. A zone with a sensor
+/// (a level gauge) steers to its target plus a trim that integrates the gauge's miss from the
+/// end of the ramp, so the level held is the gauge's, whatever the zone's own reading makes of
+/// the water it adds and damps.
 template <int Dim> class LevelController {
 public:
   LevelController(const Scene& s) : dx_(s.dx), domain_lo_(s.domain_lo), domain_hi_(s.domain_hi) {
@@ -403,6 +407,9 @@ public:
         box.ramp_hi[d] = z.hi[d] < s.domain_hi[d] - tol ? dx_ : 0.0;
       }
       zone.meter = LevelMeter<Dim>(s, box, z.measure);
+      for (const LevelGauge& g : s.level_gauges)
+        if (g.name == z.sensor)
+          zone.sensor = LevelMeter<Dim>(s, gauge_column<Dim>(s, g), g.measure);
       // Lattice columns of the domain lattice inside the zone (horizontal coordinates): where
       // water is added.
       const ColumnGrid<Dim> inside(s, box.lo, box.hi);
@@ -443,10 +450,15 @@ public:
     restore_per_zone(offsets, &Zone::offset, "offsets");
   }
 
+  /// The level the zone steers its own reading to at time t: the ramped target plus the trim.
   double target(std::size_t k, double t) const {
-    const Zone& z = zones_[k];
-    if (z.spec.ramp_time <= 0.0 || t >= z.spec.ramp_time) return z.spec.level;
-    return z.start_level + (z.spec.level - z.start_level) * t / z.spec.ramp_time;
+    return scene_target(zones_[k], t) + zones_[k].trim;
+  }
+
+  /// The sensor zones' trims (0 for the others), for a checkpoint; restore_trims puts them back.
+  std::vector<double> trims() const { return per_zone(&Zone::trim); }
+  void restore_trims(const std::vector<double>& trims) {
+    restore_per_zone(trims, &Zone::trim, "trims");
   }
 
   /// Damps the zones' velocities over a step dt, then adds or removes water in every zone for
@@ -456,6 +468,10 @@ public:
     std::vector<std::uint8_t> drop;
     for (std::size_t k = 0; k < zones_.size(); ++k) {
       Zone& z = zones_[k];
+      // Not during the ramp: the gauge lags the rising zone, and the trim would wind up.
+      if (z.sensor && t >= z.spec.ramp_time)
+        if (const double reading = z.sensor->level(p); std::isfinite(reading))
+          z.trim += dt / z.spec.sensor_time * (z.spec.level - reading);
       // The level before the damping, which moves no particle: one volume count per step.
       double now;
       if (filtered(z)) {
@@ -496,9 +512,16 @@ private:
     LevelZone spec;
     LevelMeter<Dim> meter;
     double offset = 0.0; // filtered: the reading minus the volume level, filtered in time
+    std::optional<LevelMeter<Dim>> sensor; // the gauge whose level the zone holds
+    double trim = 0.0;                     // added to the target: the sensor's integrated miss
     std::vector<Vec<Dim - 1>> columns;
     double start_level = 0.0;
   };
+
+  static double scene_target(const Zone& z, double t) {
+    if (z.spec.ramp_time <= 0.0 || t >= z.spec.ramp_time) return z.spec.level;
+    return z.start_level + (z.spec.level - z.start_level) * t / z.spec.ramp_time;
+  }
 
   // Whether the zone steers by its volume level plus a filtered offset (a start on the lattice
   // has offset 0: there the three readings agree).

@@ -56,6 +56,9 @@ struct LevelZone {
   double filter_time = 1.0;       // s: surface | hydraulic: the reading's offset from the
                                   // volume level is filtered over it (0: raw reading)
   std::string role = "both";      // inflow (only adds) | outflow (only removes) | both
+  std::string sensor;             // a [[level_gauges]] name: the zone's target is trimmed until
+                                  // that gauge reads `level` ("": the zone's own reading)
+  double sensor_time = 1.0;       // s: the trim's integral time
 };
 
 /// A water-level gauge: the level of the water column over x in [x - width/2, x + width/2]
