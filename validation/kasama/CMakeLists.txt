@@ -41,6 +41,8 @@ endforeach()
 # The thin 3D slab (periodic across the flume) beside the 2D section at dx = 2 cm, dh = 145 mm:
 # its gauge heads within 1% of dh of the section's, and both models' wall time. Over 6-11 s:
 # 3-s means of one model differ from each other by up to 1.8% of dh (the basins' sloshing).
+# The slab's sea zone holds the level its sea gauge reads (level_zones[].sensor): 0.69% of dh,
+# 70 min on one thread beside another run (validation/README.md, "Three models").
 add_test(NAME validation.kasama.slab
          COMMAND kasama_case ${kasama_scenes}/kasama_dh145_2d.toml ${kasama_scenes}/kasama_dh145_3d.toml
                  --dx 0.02 --window 5 --set time.t_end=11 --reference ${kasama_reference}
