@@ -60,6 +60,22 @@ seep_stability_sweep(stability_neighbor_count_dam_break quick 600 ${neighbor_cou
 seep_stability_sweep(stability_neighbor_count_dam_break.full nightly 1800
                      ${neighbor_count_dam_break} --set discretisation.dx=0.00584)
 
+# The paper's own pressure gradient (eq. 12, symmetric) with the three surface and wall measures
+# above (the density term at compressed surface water, the neighbor count, the normal wall flux):
+# the first set without shifting that reaches t_end at L/16, L/20 and L/25 with the density
+# drift within its 1% (0.28, 0.19, 0.05%); the corrected gradient with the same measures drifts
+# 4-6%. Both are degraded: the wall-foot pressure's noise stays 45-75 times its tolerance
+# (docs/surface-stability.md).
+set(gradient_dam_break ${dam_break} --study dam_break --set solver.alpha=0.01
+    --sweep solver.pressure_gradient=symmetric,corrected
+    --set solver.alpha_near_surface=compression --set solver.surface_neighbor_fraction=0.5
+    --set solver.wall_flux=normal --expect pressure_gradient=symmetric:degraded
+    --expect pressure_gradient=symmetric:within=density_drift_rel
+    --expect pressure_gradient=corrected:degraded)
+seep_stability_sweep(stability_gradient_dam_break quick 600 ${gradient_dam_break})
+seep_stability_sweep(stability_gradient_dam_break.full nightly 1800 ${gradient_dam_break}
+                     --sweep discretisation.dx=0.009125,0.0073,0.00584)
+
 # The wall rows' flux along the face normal (docs/method.md, section 4): at the paper's settings
 # the dam break then runs to t_end at L/20 (degraded: drift 9.8%) where the full r_ij diverges,
 # and still diverges at L/25 (t = 0.32 s).

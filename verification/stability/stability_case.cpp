@@ -2,7 +2,9 @@
 // the first key the map's x axis, the second its y axis) and classifies every run by the rule
 // of stability_rule.hpp, writing its figures and a `stability_class` record per run.
 // --expect VARIANT:CLASS states what a run must come out as (e.g. the paper's defaults stable,
-// a known-bad setting unstable); the exit status is 0 only when every expectation holds.
+// a known-bad setting unstable), --expect VARIANT:within=METRIC that one judged figure of it
+// holds its tolerance (a degraded class names only that some figure does not); the exit
+// status is 0 only when every expectation holds.
 // A run that diverges is a result here, not a failure: the sweep is there to find where.
 #include "../common/case_records.hpp"
 #include "../common/number_text.hpp"
@@ -76,19 +78,37 @@ Pairs parse_pairs(const std::string& text) {
   return out;
 }
 
-/// --expect "alpha=0.01,cfl=0.2:stable": every run whose variant holds these pairs.
+/// --expect "alpha=0.01,cfl=0.2:stable" (a class) or "alpha=0.01:within=density_drift_rel"
+/// (a figure within its tolerance): every run whose variant holds these pairs.
 struct Expectation {
   Pairs pairs;
-  std::string class_name;
+  std::string class_name, within; // one of the two
   int matched = 0, held = 0;
+  bool figure_seen = false; // within: some matching run has a figure of that name
+
+  std::string what() const { return within.empty() ? class_name : within + " within tolerance"; }
+  bool holds(const StudyRun& r, StabilityClass c) {
+    if (within.empty()) return class_name == to_string(c);
+    for (const Figure& f : r.figures)
+      if (f.metric == within) {
+        figure_seen = f.tolerance.has_value();
+        return f.tolerance && f.value <= *f.tolerance;
+      }
+    return false;
+  }
 };
 
 Expectation parse_expectation(const std::string& text) {
   const auto colon = text.rfind(':');
-  const std::string cls = colon == std::string::npos ? "" : text.substr(colon + 1);
-  if (cls != "stable" && cls != "degraded" && cls != "unstable")
-    throw seep::SceneError("--expect " + text + ": expected VARIANT:stable|degraded|unstable");
-  return {parse_pairs(text.substr(0, colon)), cls};
+  const std::string what = colon == std::string::npos ? "" : text.substr(colon + 1);
+  Expectation e{parse_pairs(text.substr(0, colon)), what, ""};
+  if (what.starts_with("within=") && what.size() > 7) {
+    e.class_name.clear();
+    e.within = what.substr(7);
+  } else if (what != "stable" && what != "degraded" && what != "unstable")
+    throw seep::SceneError("--expect " + text +
+                           ": expected VARIANT:stable|degraded|unstable or VARIANT:within=METRIC");
+  return e;
 }
 
 bool holds_pairs(const Pairs& variant, const Pairs& wanted) {
@@ -109,7 +129,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember(studies));
   app.add_option("--sweep", sweep_texts, "key=v1,v2,... (scene key path, or a study parameter)")
       ->required();
-  app.add_option("--expect", expect_texts, "VARIANT:CLASS a run must come out as");
+  app.add_option("--expect", expect_texts,
+                 "VARIANT:CLASS a run must come out as, or VARIANT:within=METRIC");
   app.add_option("--results", results, "Folder for metrics.jsonl");
   app.add_option("--case", label, "Case name in the records")->required();
   app.add_option("--set", overrides, "Scene overrides key.path=value (all runs)");
@@ -165,7 +186,7 @@ int main(int argc, char** argv) {
         for (auto& e : expectations)
           if (holds_pairs(variant, e.pairs)) {
             ++e.matched;
-            e.held += e.class_name == to_string(c.value);
+            e.held += e.holds(r, c.value);
           }
         std::printf("%s: %s%s%s\n", variant_text.c_str(), c.rule.c_str(),
                     r.run.message.empty() ? "" : " - ", r.run.message.c_str());
@@ -197,8 +218,10 @@ int main(int argc, char** argv) {
     r.value = held ? 1.0 : 0.0;
     r.comparison = ">=";
     r.tolerance = 1.0;
-    r.message = "expected " + e.class_name + ": so in " + std::to_string(e.held) + " of " +
+    r.message = "expected " + e.what() + ": so in " + std::to_string(e.held) + " of " +
                 std::to_string(e.matched) + " matching runs";
+    if (!e.within.empty() && e.matched > 0 && !e.figure_seen)
+      r.message += " (the study has no judged figure '" + e.within + "')";
     records.add(r);
     ok = ok && held;
   }
