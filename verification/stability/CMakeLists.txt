@@ -73,6 +73,23 @@ set(gradient_dam_break ${dam_break} --study dam_break --set solver.alpha=0.01
     --expect pressure_gradient=symmetric:within=density_drift_rel
     --expect pressure_gradient=corrected:degraded)
 seep_stability_sweep(stability_gradient_dam_break quick 600 ${gradient_dam_break})
+# The within form can fail: the corrected gradient's drift (4.6% at L/20) is beyond its 1%.
+add_test(NAME verification.stability_expect_within_fails
+         COMMAND stability_case ${dam_break} --study dam_break --case stability_expect_within
+                 --sweep solver.pressure_gradient=corrected --set solver.alpha_near_surface=compression
+                 --set solver.surface_neighbor_fraction=0.5 --set solver.wall_flux=normal
+                 --expect pressure_gradient=corrected:within=density_drift_rel
+                 --results ${CMAKE_CURRENT_BINARY_DIR}/expect_within)
+set_tests_properties(verification.stability_expect_within_fails PROPERTIES
+  LABELS "verification;quick" TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1
+  PASS_REGULAR_EXPRESSION "FAIL: expected density_drift_rel within tolerance: so in 0 of 1")
+add_test(NAME verification.stability_expect_rejects_bad_form
+         COMMAND stability_case ${dam_break} --study dam_break --case stability_expect_form
+                 --sweep solver.alpha=0.01 --expect alpha=0.01:within=
+                 --results ${CMAKE_CURRENT_BINARY_DIR}/expect_form)
+set_tests_properties(verification.stability_expect_rejects_bad_form PROPERTIES
+  LABELS "verification;quick" TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "expected VARIANT:stable\\|degraded\\|unstable or VARIANT:within=METRIC")
 seep_stability_sweep(stability_gradient_dam_break.full nightly 1800 ${gradient_dam_break}
                      --sweep discretisation.dx=0.009125,0.0073,0.00584)
 

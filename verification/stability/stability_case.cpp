@@ -91,7 +91,7 @@ struct Expectation {
     if (within.empty()) return class_name == to_string(c);
     for (const Figure& f : r.figures)
       if (f.metric == within) {
-        figure_seen = f.tolerance.has_value();
+        figure_seen = figure_seen || f.tolerance.has_value();
         return f.tolerance && f.value <= *f.tolerance;
       }
     return false;
