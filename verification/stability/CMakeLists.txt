@@ -64,7 +64,7 @@ seep_stability_sweep(stability_neighbor_count_dam_break.full nightly 1800
 # above (the density term at compressed surface water, the neighbor count, the normal wall flux):
 # the first set without shifting that reaches t_end at L/16, L/20 and L/25 with the density
 # drift within its 1% (0.28, 0.19, 0.05%); the corrected gradient with the same measures drifts
-# 4-6%. Both are degraded: the wall-foot pressure's noise stays 45-75 times its tolerance
+# 4-6%. Both are degraded: the wall-foot pressure's noise stays 55-62 times its tolerance
 # (docs/surface-stability.md).
 set(gradient_dam_break ${dam_break} --study dam_break --set solver.alpha=0.01
     --sweep solver.pressure_gradient=symmetric,corrected
