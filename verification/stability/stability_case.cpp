@@ -92,7 +92,7 @@ struct Expectation {
     for (const Figure& f : r.figures)
       if (f.metric == within) {
         figure_seen = figure_seen || f.tolerance.has_value();
-        return f.tolerance && f.value <= *f.tolerance;
+        return f.within();
       }
     return false;
   }
@@ -101,11 +101,13 @@ struct Expectation {
 Expectation parse_expectation(const std::string& text) {
   const auto colon = text.rfind(':');
   const std::string what = colon == std::string::npos ? "" : text.substr(colon + 1);
-  Expectation e{parse_pairs(text.substr(0, colon)), what, ""};
-  if (what.starts_with("within=") && what.size() > 7) {
-    e.class_name.clear();
+  Expectation e;
+  e.pairs = parse_pairs(text.substr(0, colon));
+  if (what.starts_with("within=") && what.size() > 7)
     e.within = what.substr(7);
-  } else if (what != "stable" && what != "degraded" && what != "unstable")
+  else if (what == "stable" || what == "degraded" || what == "unstable")
+    e.class_name = what;
+  else
     throw seep::SceneError("--expect " + text +
                            ": expected VARIANT:stable|degraded|unstable or VARIANT:within=METRIC");
   return e;

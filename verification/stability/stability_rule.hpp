@@ -27,6 +27,9 @@ struct Figure {
   std::string metric;
   double value = 0;
   std::optional<double> tolerance;
+
+  /// Judged and within its tolerance (the rule's test of one figure).
+  bool within() const { return tolerance && value <= *tolerance; }
 };
 
 /// A study's own swept parameters (not scene keys), e.g. a_dt of the drag study.
@@ -81,8 +84,8 @@ inline Classification classify(const StudyRun& r) {
       return {StabilityClass::unstable,
               "unstable (non-finite figure): " + f.metric + " of a finished run is not finite"};
     if (!f.tolerance) continue;
-    std::string& list = f.value <= *f.tolerance ? within : beyond;
-    list += (list.empty() ? "" : ", ") + f.metric + (f.value <= *f.tolerance ? " <= " : " > ") +
+    std::string& list = f.within() ? within : beyond;
+    list += (list.empty() ? "" : ", ") + f.metric + (f.within() ? " <= " : " > ") +
             number_text(*f.tolerance, 3);
   }
   if (!beyond.empty()) return {StabilityClass::degraded, "degraded (tolerance): " + beyond};
