@@ -66,18 +66,20 @@ seep_stability_sweep(stability_neighbor_count_dam_break.full nightly 1800
 # drift within its 1% (0.28, 0.19, 0.05%); the corrected gradient with the same measures drifts
 # 4-6%. Both are degraded: the wall-foot pressure's noise stays 55-62 times its tolerance
 # (docs/surface-stability.md).
+set(surface_and_wall_measures --set solver.alpha_near_surface=compression
+    --set solver.surface_neighbor_fraction=0.5 --set solver.wall_flux=normal)
 set(gradient_dam_break ${dam_break} --study dam_break --set solver.alpha=0.01
-    --sweep solver.pressure_gradient=symmetric,corrected
-    --set solver.alpha_near_surface=compression --set solver.surface_neighbor_fraction=0.5
-    --set solver.wall_flux=normal --expect pressure_gradient=symmetric:degraded
+    --sweep solver.pressure_gradient=symmetric,corrected ${surface_and_wall_measures}
+    --expect pressure_gradient=symmetric:degraded
     --expect pressure_gradient=symmetric:within=density_drift_rel
     --expect pressure_gradient=corrected:degraded)
 seep_stability_sweep(stability_gradient_dam_break quick 600 ${gradient_dam_break})
+seep_stability_sweep(stability_gradient_dam_break.full nightly 1800 ${gradient_dam_break}
+                     --sweep discretisation.dx=0.009125,0.0073,0.00584)
 # The within form can fail: the corrected gradient's drift (4.6% at L/20) is beyond its 1%.
 add_test(NAME verification.stability_expect_within_fails
          COMMAND stability_case ${dam_break} --study dam_break --case stability_expect_within
-                 --sweep solver.pressure_gradient=corrected --set solver.alpha_near_surface=compression
-                 --set solver.surface_neighbor_fraction=0.5 --set solver.wall_flux=normal
+                 --sweep solver.pressure_gradient=corrected ${surface_and_wall_measures}
                  --expect pressure_gradient=corrected:within=density_drift_rel
                  --results ${CMAKE_CURRENT_BINARY_DIR}/expect_within)
 set_tests_properties(verification.stability_expect_within_fails PROPERTIES
@@ -90,8 +92,6 @@ add_test(NAME verification.stability_expect_rejects_bad_form
 set_tests_properties(verification.stability_expect_rejects_bad_form PROPERTIES
   LABELS "verification;quick" TIMEOUT 60
   PASS_REGULAR_EXPRESSION "expected VARIANT:stable\\|degraded\\|unstable or VARIANT:within=METRIC")
-seep_stability_sweep(stability_gradient_dam_break.full nightly 1800 ${gradient_dam_break}
-                     --sweep discretisation.dx=0.009125,0.0073,0.00584)
 
 # The wall rows' flux along the face normal (docs/method.md, section 4): at the paper's settings
 # the dam break then runs to t_end at L/20 (degraded: drift 9.8%) where the full r_ij diverges,
