@@ -308,8 +308,9 @@ std::vector<SchemaKey> make_keys() {
       key("solver.artificial_viscosity", real, "-")
           .defaults("0")
           .range(closed(0, 1))
-          .describe("C of an artificial viscosity nu_a = C h U added to physics.nu (h the "
-                    "smoothing length, U the time step's velocity scale), which shrinks with h. "
+          .describe("C of an artificial viscosity nu_a = C h U added to physics.nu between "
+                    "water particles, not against walls (h the smoothing length, U the time "
+                    "step's velocity scale), which shrinks with h. "
                     "0: the paper's. With water's nu the step amplifies a short surface wave "
                     "and a particle-pairing mode of still water; C = 0.02 holds them at dx = 2 "
                     "and 1 cm (docs/method.md, section 14)."),

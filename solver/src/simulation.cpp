@@ -132,9 +132,10 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
     velocity_scale_ = std::sqrt(2.0 * s.gravity.norm() * height);
     if (!(velocity_scale_ > 0)) velocity_scale_ = 1.0; // no gravity: a unit scale
   }
-  // The artificial part scales with h, so the scheme tends to physics.nu as dx shrinks.
-  s.nu = scene.nu + scene.artificial_viscosity * h * velocity_scale_;
-  viscosity_ = s.nu;
+  // The artificial part scales with h, so the scheme tends to physics.nu as dx shrinks. It acts
+  // between water particles only; the viscous limit takes the larger water-water viscosity.
+  s.artificial_nu = scene.artificial_viscosity * h * velocity_scale_;
+  viscosity_ = s.nu + s.artificial_nu;
   if (scene.dt && scene.artificial_viscosity > 0 &&
       *scene.dt > scene.viscous_number * h * h / viscosity_)
     throw SceneError(scene.source_path + ": time.dt = " + std::to_string(*scene.dt) +

@@ -169,7 +169,7 @@ seep_stability_sweep(stability_surface_spectrum.fine nightly 1800 ${spectrum}
                      --sweep solver.artificial_viscosity=0,0.02 --sweep solver.alpha=0.01
                      --set discretisation.dx=0.01 --set time.dt=0.00075)
 # The same viscosity in the dam break (L/20, alpha 0.01): it no longer diverges without
-# shifting, but its density drifts (6.7%) and its wall pressure stays noisy (0.45 rho g H; 0.16
+# shifting, but its density drifts (6.1%) and its wall pressure stays noisy (0.42 rho g H; 0.16
 # with shifting): degraded at every C tried (0.01 .. 0.05), the linear modes are not all of it.
 seep_stability_sweep(stability_viscosity_dam_break quick 600 ${dam_break} --study dam_break
                      --sweep solver.artificial_viscosity=0,0.02 --sweep solver.shifting=none,fickian

@@ -79,7 +79,7 @@ public:
   double stable_dt() const;
   /// Speed scale for the CFL limit and blow-up detection: the scene's or sqrt(2|g|H).
   double velocity_scale() const { return velocity_scale_; }
-  /// Kinematic viscosity of the step: physics.nu plus the artificial C h U.
+  /// Kinematic viscosity between water particles: physics.nu plus the artificial C h U.
   double viscosity() const { return viscosity_; }
   /// Empty while the state is sound; else why not (non-finite values, a speed beyond
   /// 10 x velocity_scale(), or water beyond the outer layer of a wall face), naming the

@@ -24,7 +24,8 @@ namespace seep {
 
 template <int Dim> struct IsphSettings {
   double rho0 = 1000.0;
-  double nu = 1e-6;
+  double nu = 1e-6;           // physics.nu: between water particles and against walls
+  double artificial_nu = 0.0; // nu_a = C h U: between water particles only
   Vec<Dim> gravity = Vec<Dim>::Zero();
   double alpha = 0.01;                // density-invariance relaxation
   double beta = 0.95;                 // free surface: n_i / n_0 < beta
@@ -227,8 +228,13 @@ public:
       Vec<Dim> visc = Vec<Dim>::Zero();
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        visc -= volume_[j] * 0.5 * (nu[i] + nu[j]) * s_.laplacian_scale *
-                laplacian_weight(pairs_, k, eta2_) * (v[i] - v[j]);
+        // The artificial part damps the water's own particle-scale modes; against a wall it
+        // would be a friction nu_a / nu times the water's (310 in the porous dam break at
+        // 5 mm; docs/method.md, section 14).
+        const double nu_ij =
+            0.5 * (nu[i] + nu[j]) + (p.type[j] == ParticleType::fluid ? s_.artificial_nu : 0.0);
+        visc -= volume_[j] * nu_ij * s_.laplacian_scale * laplacian_weight(pairs_, k, eta2_) *
+                (v[i] - v[j]);
       }
       return visc;
     };
