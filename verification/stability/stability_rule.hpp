@@ -84,8 +84,9 @@ inline Classification classify(const StudyRun& r) {
       return {StabilityClass::unstable,
               "unstable (non-finite figure): " + f.metric + " of a finished run is not finite"};
     if (!f.tolerance) continue;
-    std::string& list = f.within() ? within : beyond;
-    list += (list.empty() ? "" : ", ") + f.metric + (f.within() ? " <= " : " > ") +
+    const bool ok = f.within();
+    std::string& list = ok ? within : beyond;
+    list += (list.empty() ? "" : ", ") + f.metric + (ok ? " <= " : " > ") +
             number_text(*f.tolerance, 3);
   }
   if (!beyond.empty()) return {StabilityClass::degraded, "degraded (tolerance): " + beyond};
