@@ -3,7 +3,8 @@
 // 1.55 and 1.95 s is compared with the measured profiles (validation/README.md).
 //
 // The run is driven step by step and its last steps before each measured time are split
-// equally, so every profile is taken exactly at that time (no interpolation in time).
+// equally, so every profile is taken exactly at that time (no interpolation in time). It ends
+// at the last measured time up to the scene's time.t_end.
 //
 // Free surface: the column volume per unit length, eta(x) = sum_i V_i W(x - x_i), W a 1D cubic
 // spline of smoothing length 2 dx (support 4 dx), with the particles mirrored at the side walls
@@ -81,6 +82,19 @@ std::vector<Profile> read_profiles(const std::string& path) {
   }
   if (out.empty()) throw seep::SceneError(path + ": no profile after t = 0");
   return out;
+}
+
+// The profiles up to the scene's time.t_end: a shorter run compares the early profiles only (the
+// shipped scene ends at the last measured time).
+std::vector<Profile> profiles_until(std::vector<Profile> all, double t_end,
+                                    const std::string& scene_path) {
+  const double first = all.front().t;
+  std::erase_if(all, [&](const Profile& p) { return p.t > t_end * (1 + 1e-12); });
+  if (all.empty())
+    throw seep::SceneError(scene_path + ": time.t_end = " + number_text(t_end) +
+                           " s ends before the first measured profile (t = " + number_text(first) +
+                           " s)");
+  return all;
 }
 
 // 1D cubic spline of smoothing length h (support 2h), unit integral.
@@ -243,8 +257,8 @@ int main(int argc, char** argv) {
 
   seep::verification::CaseRecords records(results);
   try {
-    const auto measured = read_profiles(reference_path);
     const seep::Scene base = seep::load_scene(scene_path, overrides);
+    const auto measured = profiles_until(read_profiles(reference_path), base.t_end, scene_path);
     if (base.dim != 2 || base.porous.size() != 1)
       throw seep::SceneError(scene_path + ": the dam break case needs a 2D scene with one block");
     if (dxs.empty()) dxs.push_back(base.dx);
