@@ -1,6 +1,8 @@
 """The cases a ctest tier must produce records for, from the build's test list: every test
 labelled verification or validation (and with one of --tier's labels, when given) named
-`<suite>.<case>` or `<suite>.<case>.<variant>` gives `<case>`. One name per line.
+`<suite>.<case>` or `<suite>.<case>.<variant>` gives `<case>`. One name per line. A test
+judged by its output (PASS_REGULAR_EXPRESSION) or expected to fail (WILL_FAIL) checks how a
+case program refuses or fails, and writes no records to the results folder: it gives no case.
 
 Usage: /usr/bin/python3 reports/expected_cases.py BUILD_DIR [--tier quick nightly]
 Exit status: 0 (also with no cases), 2 when ctest cannot list the tests.
@@ -18,12 +20,16 @@ def cases(tests, tiers=()):
     out = []
     for t in tests:
         labels = set()
+        checks_output = False
         for p in t.get("properties", []):
             if p.get("name") == "LABELS":
                 labels.update(p.get("value") or [])
+            elif p.get("name") == "PASS_REGULAR_EXPRESSION" or (
+                    p.get("name") == "WILL_FAIL" and p.get("value")):
+                checks_output = True
         suite, _, rest = t.get("name", "").partition(".")
         case = rest.partition(".")[0]  # <suite>.<case>[.<variant>]
-        if suite in SUITES and suite in labels and case and (
+        if suite in SUITES and suite in labels and case and not checks_output and (
                 not tiers or labels.intersection(tiers)) and case not in out:
             out.append(case)
     return out

@@ -20,6 +20,13 @@ class ExpectedCases(unittest.TestCase):
              test("benchmarks.ppe", "benchmark", "nightly"),
              {"name": "verification.unlabelled"}]
 
+    def test_a_test_of_a_refusal_gives_no_case(self):
+        refusal = test("verification.stability_expect_form", "quick", "verification")
+        refusal["properties"].append({"name": "PASS_REGULAR_EXPRESSION", "value": ["expected"]})
+        failing = test("validation.bad_scene", "quick", "validation")
+        failing["properties"].append({"name": "WILL_FAIL", "value": True})
+        self.assertEqual(cases(self.TESTS + [refusal, failing], ["quick"]), ["hydrostatic_2d"])
+
     def test_all_and_by_tier(self):
         self.assertEqual(cases(self.TESTS), ["hydrostatic_2d", "dam_break_3d", "kasama"])
         self.assertEqual(cases(self.TESTS, ["quick"]), ["hydrostatic_2d"])
