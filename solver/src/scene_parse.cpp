@@ -741,6 +741,9 @@ private:
     const toml::table* solver = section("solver");
     s.alpha = real_of(value(solver, "solver.alpha"));
     s.beta = real_of(value(solver, "solver.beta"));
+    s.surface_detection = value(solver, "solver.surface_detection").as_string()->get();
+    s.surface_divergence_fraction =
+        real_of(value(solver, "solver.surface_divergence_fraction"));
     s.surface_neighbor_fraction = real_of(value(solver, "solver.surface_neighbor_fraction"));
     s.pressure_gradient = value(solver, "solver.pressure_gradient").as_string()->get();
     s.eddy_viscosity = value(solver, "solver.eddy_viscosity").as_string()->get();
@@ -752,6 +755,9 @@ private:
     s.drag_treatment = value(solver, "solver.drag_treatment").as_string()->get();
     s.alpha_at_porosity_jumps = value(solver, "solver.alpha_at_porosity_jumps").as_string()->get();
     s.alpha_near_surface = value(solver, "solver.alpha_near_surface").as_string()->get();
+    s.wall_pressure = value(solver, "solver.wall_pressure").as_string()->get();
+    s.wall_contact = value(solver, "solver.wall_contact").as_string()->get();
+    s.negative_pressure = value(solver, "solver.negative_pressure").as_string()->get();
     s.wall_flux = value(solver, "solver.wall_flux").as_string()->get();
     s.projection_positions = value(solver, "solver.projection_positions").as_string()->get();
     s.velocity_divergence = value(solver, "solver.velocity_divergence").as_string()->get();

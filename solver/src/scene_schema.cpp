@@ -284,7 +284,22 @@ std::vector<SchemaKey> make_keys() {
       key("solver.beta", real, "-")
           .defaults("0.95")
           .range(open(0, 1))
-          .describe("Free-surface threshold on the number density ratio n_i / n_0."),
+          .describe("Free-surface threshold on the number density ratio n_i / n_0 (with "
+                    "surface_detection = \"number_density\")."),
+      key("solver.surface_detection", string, "-")
+          .defaults("\"number_density\"")
+          .choices({"number_density", "position_divergence"})
+          .describe("Free-surface test: n_i / n_0 < beta (\"number_density\", the paper's), or "
+                    "the divergence of position div r_i = -sum_j V_j r_ij . grad W_ij (walls "
+                    "counted as filled) below surface_divergence_fraction of the lattice's "
+                    "(\"position_divergence\"; Lee et al. 2008, Lind et al. 2012): it reads the "
+                    "support's lopsidedness, not its density, so a first row lifted off the floor "
+                    "under a deep column is not flagged (docs/method.md, section 3)."),
+      key("solver.surface_divergence_fraction", real, "-")
+          .defaults("0.75")
+          .range(open(0, 1))
+          .describe("Threshold of the position-divergence surface test, as a share of a full "
+                    "lattice's div r (0.75: Lee et al.'s 1.5 of 2 in 2D)."),
       key("solver.surface_neighbor_fraction", real, "-")
           .defaults("0")
           .range(closed(0, 1))
@@ -295,8 +310,10 @@ std::vector<SchemaKey> make_keys() {
                     "test; 0.5 flags it (docs/method.md, section 3)."),
       key("solver.pressure_gradient", string, "-")
           .defaults("\"corrected\"")
-          .choices({"corrected", "symmetric"})
-          .describe("Pressure gradient operator: with kernel-gradient correction, or symmetric."),
+          .choices({"corrected", "symmetric", "difference"})
+          .describe("Pressure gradient operator of the corrector: the difference form with the "
+                    "kernel-gradient correction (exact for linear fields), the paper's symmetric "
+                    "form (eq. 12), or the plain difference form sum_j V_j (P_j - P_i) grad W_ij."),
       key("solver.eddy_viscosity", string, "-")
           .defaults("\"none\"")
           .choices({"none", "smagorinsky"})
@@ -350,6 +367,30 @@ std::vector<SchemaKey> make_keys() {
                     "blows up near t = 23 s at H/25; \"compression\": only where the density "
                     "exceeds its target, which the cut-off cannot cause; docs/method.md, section "
                     "3)."),
+      key("solver.wall_pressure", string, "-")
+          .defaults("\"flux_rows\"")
+          .choices({"flux_rows", "mirrored"})
+          .describe("Pressure of the wall and dummy particles: PPE unknowns whose rows carry the "
+                    "projection's flux condition (\"flux_rows\"; solver.wall_flux sets its arm), "
+                    "or the water's own pressure mirrored onto them, P_w = P_i + rho g.(x_w - "
+                    "x_i) from each water particle i, with the no-penetration condition in the "
+                    "water rows' divergence (\"mirrored\": no wall unknowns, so no wall row can "
+                    "answer a front's tip with an impulsive pressure; docs/method.md, section "
+                    "4)."),
+      key("solver.wall_contact", string, "-")
+          .defaults("\"none\"")
+          .choices({"none", "no_penetration"})
+          .describe("Kinematic wall condition: water closer to a wall than the first lattice row "
+                    "(dx/2 from the face) loses the part of its velocity and of its shift that "
+                    "points into the wall (\"no_penetration\"), or the projection alone holds it "
+                    "off (\"none\"), which it does on average only: a free-surface particle has "
+                    "no pressure row (docs/method.md, section 4)."),
+      key("solver.negative_pressure", string, "-")
+          .defaults("\"allowed\"")
+          .choices({"allowed", "clamped"})
+          .describe("Negative water pressures kept (\"allowed\"), or set to 0 after each solve "
+                    "(\"clamped\": water holds no tension, as MPS codes assume; the clumps that "
+                    "a tension pulls together at a front diverge; docs/method.md, section 4)."),
       key("solver.wall_flux", string, "-")
           .defaults("\"radial\"")
           .choices({"radial", "normal"})

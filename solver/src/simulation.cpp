@@ -94,11 +94,19 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.gravity = to_vec<Dim>(scene.gravity);
   s.alpha = scene.alpha;
   s.beta = scene.beta;
+  s.surface_detection = scene.surface_detection == "position_divergence"
+                            ? IsphSettings<Dim>::SurfaceDetection::position_divergence
+                            : IsphSettings<Dim>::SurfaceDetection::number_density;
+  s.surface_divergence = scene.surface_divergence_fraction *
+                         seep::lattice_position_divergence(kernel, scene.dx);
   s.surface_min_neighbors =
       scene.surface_neighbor_fraction * seep::lattice_neighbor_count(kernel, scene.dx);
   s.dx = scene.dx;
   s.n0 = n0_;
-  s.corrected_gradient = scene.pressure_gradient == "corrected";
+  using Gradient = typename IsphSettings<Dim>::PressureGradient;
+  s.pressure_gradient = scene.pressure_gradient == "symmetric"    ? Gradient::symmetric
+                        : scene.pressure_gradient == "difference" ? Gradient::difference
+                                                                  : Gradient::corrected;
   s.smagorinsky = scene.eddy_viscosity == "smagorinsky";
   s.smagorinsky_cs = scene.smagorinsky_cs;
   s.shifting = scene.shifting == "fickian";
@@ -109,6 +117,14 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.alpha_near_surface = scene.alpha_near_surface == "on"            ? NearSurface::on
                          : scene.alpha_near_surface == "compression" ? NearSurface::compression
                                                                      : NearSurface::off;
+  s.wall_pressure = scene.wall_pressure == "mirrored" ? IsphSettings<Dim>::WallPressure::mirrored
+                                                      : IsphSettings<Dim>::WallPressure::flux_rows;
+  s.wall_contact = scene.wall_contact == "no_penetration"
+                       ? IsphSettings<Dim>::WallContactRule::no_penetration
+                       : IsphSettings<Dim>::WallContactRule::none;
+  s.negative_pressure = scene.negative_pressure == "clamped"
+                            ? IsphSettings<Dim>::NegativePressure::clamped
+                            : IsphSettings<Dim>::NegativePressure::allowed;
   s.normal_wall_flux = scene.wall_flux == "normal";
   s.project_at_predicted = scene.projection_positions == "predicted";
   s.corrected_divergence = scene.velocity_divergence == "corrected";

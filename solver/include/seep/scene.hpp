@@ -129,6 +129,8 @@ struct Scene {
   // [solver]
   double alpha = 0.01;                    // density-invariance relaxation (Asai 2012), in [0, 1]
   double beta = 0.95;                     // free-surface threshold on n_i/n_0, in (0, 1)
+  std::string surface_detection = "number_density"; // number_density | position_divergence
+  double surface_divergence_fraction = 0.75;        // of the lattice's div r (1.5 of 2 in 2D)
   double surface_neighbor_fraction = 0.0; // also surface below this share of a lattice's neighbors
   std::string pressure_gradient = "corrected"; // corrected | symmetric
   std::string eddy_viscosity = "none";         // none | smagorinsky
@@ -140,6 +142,9 @@ struct Scene {
   std::string drag_treatment = "implicit";              // implicit | explicit
   std::string alpha_at_porosity_jumps = "off";          // off | on (the paper's literal form)
   std::string alpha_near_surface = "off";               // off | compression | on (the paper's)
+  std::string wall_pressure = "flux_rows";              // flux_rows | mirrored
+  std::string wall_contact = "none";                    // none | no_penetration
+  std::string negative_pressure = "allowed";            // allowed | clamped
   std::string wall_flux = "radial";                     // radial | normal (wall rows' flux)
   std::string projection_positions = "current";         // current | predicted (x + dt v*)
   std::string velocity_divergence = "plain";            // plain | corrected (PPE source)

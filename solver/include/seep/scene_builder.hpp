@@ -92,6 +92,18 @@ template <int Dim> int lattice_neighbor_count(const Kernel<Dim>& kernel, double 
   return count;
 }
 
+/// Divergence of position, div r_i = -sum_j V_j r_ij . grad W_ij with V_j = 1/n_0, on the
+/// full regular lattice: Dim for an exact kernel sum (1.98 for the cubic spline at h = 1.2 dx in
+/// 2D); the free-surface test by position divergence is measured against it.
+template <int Dim> double lattice_position_divergence(const Kernel<Dim>& kernel, double dx) {
+  double s = 0.0;
+  for_each_lattice_offset(kernel, dx, [&](const Vec<Dim>& r) {
+    const double d = r.norm();
+    if (d > 0) s += -d * kernel.derivative(d);
+  });
+  return s / lattice_number_density(kernel, dx);
+}
+
 /// Second moment m2 = (1/n_0) sum_j w_ij x_j^2 / 2 of the Morris Laplacian weights
 /// (laplacian_weight, eta = 0.1 h) on the full regular lattice: the factor by which that
 /// Laplacian of a quadratic is off at fixed h/dx (0.981 for the cubic spline at h = 1.2 dx in

@@ -9,11 +9,13 @@
 #include "seep/porous_media.hpp"
 #include "seep/ppe_solvers.hpp"
 #include "seep/sph_operators.hpp"
+#include "seep/wall_contact.hpp"
 
 #include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -29,10 +31,22 @@ template <int Dim> struct IsphSettings {
   Vec<Dim> gravity = Vec<Dim>::Zero();
   double alpha = 0.01;                // density-invariance relaxation
   double beta = 0.95;                 // free surface: n_i / n_0 < beta
+  // Free-surface test: the number density (n_i / n_0 < beta, the paper's), or the divergence of
+  // position, div r_i = -sum_j V_j r_ij . grad W_ij (walls counted as filled) below
+  // surface_divergence (Lee et al. 2008; Lind et al. 2012: 1.5 of 2 in 2D, 2.4 of 3 in 3D).
+  // The divergence of position reads the support's lopsidedness, not its density, so a first row
+  // lifted 0.2 dx off the floor under a deep column is water (its n_i / n_0 is 0.95).
+  enum class SurfaceDetection { number_density, position_divergence };
+  SurfaceDetection surface_detection = SurfaceDetection::number_density;
+  double surface_divergence = 1.5;
   double surface_min_neighbors = 0.0; // ... or fewer neighbors in the support than this
   double dx = 0.01;
   double n0 = 1.0;                // lattice number density
-  bool corrected_gradient = true; // kernel-gradient-corrected difference form for grad P
+  // grad P in the corrector: the difference form with the kernel-gradient correction (exact
+  // for linear fields), the paper's symmetric form (eq. 12: conserves momentum, and a positive
+  // pressure repels particles from each other), or the plain difference form.
+  enum class PressureGradient { corrected, symmetric, difference };
+  PressureGradient pressure_gradient = PressureGradient::corrected;
   bool smagorinsky = false;
   double smagorinsky_cs = 0.12;
   bool shifting = false;             // Fickian shifting (Lind et al. 2012)
@@ -44,6 +58,20 @@ template <int Dim> struct IsphSettings {
   // both ways (the paper's literal form).
   enum class NearSurface { off, compression, on };
   NearSurface alpha_near_surface = NearSurface::off;
+  // Wall and dummy particles' pressure: PPE unknowns whose rows carry the projection's flux
+  // condition (flux_rows), or the water's own pressure mirrored onto them, P_w = P_i +
+  // rho g.(x_w - x_i) as seen from each water particle i (mirrored: dP/dn = rho g.n; the no-
+  // penetration enters the water rows' divergence with the wall at rest; docs/method.md,
+  // section 4).
+  enum class WallPressure { flux_rows, mirrored };
+  WallPressure wall_pressure = WallPressure::flux_rows;
+  // Water closer to a wall than the first lattice row loses its velocity into the wall
+  // (WallContact), or nothing is done (none: the projection alone holds it off).
+  enum class WallContactRule { none, no_penetration };
+  WallContactRule wall_contact = WallContactRule::none;
+  // Negative pressures kept (allowed), or set to 0 after each solve (clamped: no tension).
+  enum class NegativePressure { allowed, clamped };
+  NegativePressure negative_pressure = NegativePressure::allowed;
   // Wall rows' flux along the domain face's normal only (solid bodies, corners: r_ij).
   bool normal_wall_flux = false;
   bool project_at_predicted = false; // PPE and corrector at x* = x + dt v*/eps, not at x
@@ -91,7 +119,12 @@ public:
                                         : 1.0),
                 box),
         solver_(std::move(solver)), porosity_(std::move(porosity)),
-        eta2_(0.01 * kernel.h() * kernel.h()) {}
+        eta2_(0.01 * kernel.h() * kernel.h()), g_static_(settings.gravity) {
+    for (int d = 0; d < Dim; ++d)
+      if (search_.box().periodic[d]) g_static_[d] = 0.0;
+    if (settings.wall_contact == IsphSettings<Dim>::WallContactRule::no_penetration)
+      contact_.emplace(settings.dx);
+  }
 
   /// Neighbors, pair kernel data, densities and free-surface flags at the current positions.
   /// step() calls it first; callers may call it to inspect the state before the first step.
@@ -178,10 +211,25 @@ public:
       const bool fluid = p.type[i] == ParticleType::fluid;
       // Boundary particles keep their lattice volume: their own support is cut off outside.
       volume_[i] = fluid ? p.mass[i] / p.density[i] : 1.0 / s_.n0;
+    }
+    const bool by_divergence =
+        s_.surface_detection == IsphSettings<Dim>::SurfaceDetection::position_divergence;
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      if (p.type[i] != ParticleType::fluid) continue;
+      bool open = false;
+      if (by_divergence) {
+        // Lattice volumes, walls counted as filled: a sparse support reads as one.
+        double div_r = 0.0;
+        for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
+          div_r -= pairs_.r[k].dot(pairs_.grad_w[k]);
+        open = div_r / (target_[i] * s_.n0) < s_.surface_divergence;
+      } else {
+        open = n_[i] / (target_[i] * s_.n0) < s_.beta;
+      }
       // A clump of two or three particles has n_i / n_0 ~ 1 from their own W(0): the neighbor
       // count tells it from water (docs/method.md, section 3).
-      surface_[i] = fluid && (n_[i] / (target_[i] * s_.n0) < s_.beta ||
-                              neighbors_[i] < s_.surface_min_neighbors);
+      surface_[i] = open || neighbors_[i] < s_.surface_min_neighbors;
     }
     // grad C_i = sum_j V_j grad W_ij (walls counted as filled) on water: the surface normal of
     // the half-spacing surface pressure and the shifting's direction, both at this geometry.
@@ -253,7 +301,8 @@ public:
         force_[i] += body_force_(x);
       }
       if (theta > 0.0)
-        grad_p_old_[i] = gradient_difference(i, list_, pairs_, volume_, P_old, &correction_[i]);
+        grad_p_old_[i] =
+            pressure_gradient(p, i, P_old, 1.0, IsphSettings<Dim>::PressureGradient::corrected);
     }
     // Midpoint scheme: the viscous force at t^(n+1/2), extrapolated along each particle's path
     // from this step's and the last step's (Adams-Bashforth 2 for variable steps); Lagrangian,
@@ -309,7 +358,8 @@ public:
 
     // 2. Pressure Poisson equation.
     StepReport report;
-    if (s_.corrected_gradient || s_.corrected_divergence)
+    if (s_.pressure_gradient == IsphSettings<Dim>::PressureGradient::corrected ||
+        s_.corrected_divergence)
       correction_ = gradient_correction(list_, pairs_, volume_);
     assemble_ppe(p, dt, report);
     auto t2 = clock::now();
@@ -337,14 +387,28 @@ public:
                                           : (surface_[i] ? surface_pressure_[i] : 0.0);
 
     // 3. Corrector and 4. move.
+    // No tension: water does not hold a negative (gauge) pressure; the clumps that one pulls
+    // together at a front are what diverges (docs/method.md, section 4).
+    if (s_.negative_pressure == IsphSettings<Dim>::NegativePressure::clamped)
+      for (std::size_t i = 0; i < n; ++i)
+        if (p.type[i] == ParticleType::fluid && p.pressure[i] < 0.0) {
+          increment_[i] -= p.pressure[i];
+          p.pressure[i] = 0.0;
+        }
     const std::span<const double> P(increment_);
+    if (mirrored_walls()) {
+      extrapolate_wall_pressure(p, p.pressure, 1.0);
+      extrapolate_wall_pressure(p, increment_, 1.0 - theta);
+    }
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
-      const Vec<Dim> grad_p =
-          s_.corrected_gradient ? gradient_difference(i, list_, pairs_, volume_, P, &correction_[i])
-                                : gradient_symmetric(i, list_, pairs_, p.mass, p.density, P);
+      const Vec<Dim> grad_p = pressure_gradient(p, i, P, 1.0 - theta, s_.pressure_gradient);
       p.velocity[i] = vstar_[i] - dt * k_[i] / s_.rho0 * grad_p;
+    }
+    if (contact_) {
+      contact_->find_contacts(p, list_, pairs_);
+      contact_->remove_inward(p.velocity);
     }
     if (s_.shifting) shift_open_water(p);
     for (std::size_t i = 0; i < n; ++i) {
@@ -480,7 +544,7 @@ private:
       bool unknown = false;
       if (is_fluid(i))
         unknown = !surface_[i];
-      else
+      else if (!mirrored_walls())
         for (std::int64_t k = list_.begin(i); k < list_.end(i) && !unknown; ++k)
           unknown = is_fluid(list_.index[k]);
       if (unknown) {
@@ -519,6 +583,40 @@ private:
       volume = 0.5 * v0 * (1.0 / lattice_[i] + 1.0 / lattice_[j]);
       return volume * w * 2.0 * k_[i] * k_[j] / (k_[i] + k_[j]);
     };
+    div_.assign(n, 0.0);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      if (!is_fluid(i)) continue;
+          double div = 0.0;
+          Mat<Dim> grad = Mat<Dim>::Zero();
+          // Mirrored walls: the wall particles at rest are counted, the no-penetration condition.
+          for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
+            const auto j = list_.index[k];
+            if (!is_fluid(j) && !mirrored_walls()) continue;
+            if (s_.corrected_divergence)
+              grad += volume_[j] * pairs_.grad_w[k] * (vstar[j] - vstar[i]).transpose();
+            else
+              div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w[k]);
+          }
+          if (s_.corrected_divergence) div = (correction_[i] * grad).trace();
+          div_[i] = div;
+    }
+    if (std::getenv("SEEP_SMOOTHDIV")) {
+      std::vector<double> sm(n, 0.0);
+#pragma omp parallel for schedule(static)
+      for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+        if (!is_fluid(i)) continue;
+        double a = kernel_.value(0.0, kernel_.h()) * volume_[i] * div_[i], w = kernel_.value(0.0, kernel_.h()) * volume_[i];
+        for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
+          const auto j = list_.index[k];
+          if (!is_fluid(j)) continue;
+          a += pairs_.w[k] * volume_[j] * div_[j];
+          w += pairs_.w[k] * volume_[j];
+        }
+        sm[i] = a / w;
+      }
+      div_.swap(sm);
+    }
     std::vector<std::vector<Eigen::Triplet<double>>> local(nu);
     b_.resize(nu);
 #pragma omp parallel for schedule(static)
@@ -530,7 +628,8 @@ private:
       auto& row = local[u];
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        if (!fluid_row && !is_fluid(j)) continue;
+        // Mirrored walls: P'_w = P'_i, so the pair adds nothing to the Laplacian of P'.
+        if (!is_fluid(j) && (!fluid_row || mirrored_walls())) continue;
         double volume = v0;
         const double morris = s_.laplacian_scale * laplacian_weight(pairs_, k, eta2_);
         const double w = pair_weight(i, j, morris, volume);
@@ -548,17 +647,7 @@ private:
         // rows' job; counting it here as well would double the wall's push.
         // Corrected: trace(L_i sum_j V_j grad W_ij (v*_j - v*_i)^T), exact for linear fields on
         // any arrangement; the plain sum reads a strained lattice's anisotropy as divergence.
-        double div = 0.0;
-        Mat<Dim> grad = Mat<Dim>::Zero();
-        for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
-          const auto j = list_.index[k];
-          if (!is_fluid(j)) continue;
-          if (s_.corrected_divergence)
-            grad += volume_[j] * pairs_.grad_w[k] * (vstar[j] - vstar[i]).transpose();
-          else
-            div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w[k]);
-        }
-        if (s_.corrected_divergence) div = (correction_[i] * grad).trace();
+        const double div = div_[i];
         // At a porosity jump the alpha term fed a growing flow in still water (docs/method.md,
         // section 10): there only the divergence condition holds the water.
         // Next to the free surface the support is cut off, so n_i < n_0 there without any
@@ -627,6 +716,63 @@ private:
         rows[at] = t.col();
         values[at++] = t.value();
       }
+    }
+  }
+
+  bool mirrored_walls() const {
+    return s_.wall_pressure == IsphSettings<Dim>::WallPressure::mirrored;
+  }
+
+  // grad P_i of the pressure field P (difference form, kernel-gradient corrected, or the
+  // paper's symmetric form). With mirrored walls a wall neighbor's pressure is P_i plus the
+  // hydrostatic difference, hydrostatic * rho g_s.(x_j - x_i) (hydrostatic: the share of
+  // rho g_s.x that P carries; 1 - theta for the increment).
+  Vec<Dim> pressure_gradient(const ParticleStore<Dim>& p, std::int64_t i, std::span<const double> P,
+                             double hydrostatic,
+                             typename IsphSettings<Dim>::PressureGradient form) const {
+    using Form = typename IsphSettings<Dim>::PressureGradient;
+    const bool symmetric = form == Form::symmetric;
+    const Mat<Dim>* L = form == Form::corrected ? &correction_[i] : nullptr;
+    if (!mirrored_walls())
+      return symmetric ? gradient_symmetric(i, list_, pairs_, p.mass, p.density, P)
+                       : gradient_difference(i, list_, pairs_, volume_, P, L);
+    const double rho_i = p.density[i], a_i = P[i] / (rho_i * rho_i);
+    Vec<Dim> g = Vec<Dim>::Zero();
+    for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
+      const auto j = list_.index[k];
+      const bool fluid = p.type[j] == ParticleType::fluid;
+      // r_ij = x_i - x_j, so x_j - x_i = -r_ij. A surface particle has no pressure row to hold
+      // it off the wall: it sees the wall's pressure extrapolated from the water around.
+      const double P_j = fluid || surface_[i]
+                             ? P[j]
+                             : P[i] - hydrostatic * s_.rho0 * g_static_.dot(pairs_.r[k]);
+      if (!symmetric)
+        g += volume_[j] * (P_j - P[i]) * pairs_.grad_w[k];
+      else
+        g += p.mass[j] * (P_j / (fluid ? p.density[j] * p.density[j] : rho_i * rho_i) + a_i) *
+             pairs_.grad_w[k];
+    }
+    if (symmetric) return rho_i * g;
+    return L ? Vec<Dim>(*L * g) : g;
+  }
+
+  // Wall and dummy particles' pressure for output and the wall's sensors: the kernel-weighted
+  // mean of the water's mirrored pressures, sum_j W_wj (P_j + rho g_s.(x_w - x_j)) / sum_j W_wj
+  // (Adami et al. 2012 for a wall at rest); 0 without water in the support.
+  void extrapolate_wall_pressure(const ParticleStore<Dim>& p, std::vector<double>& P,
+                                 double hydrostatic) const {
+    const std::int64_t n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (p.type[i] == ParticleType::fluid) continue;
+      double sum = 0.0, weight = 0.0;
+      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
+        const auto j = list_.index[k];
+        if (p.type[j] != ParticleType::fluid) continue;
+        sum += pairs_.w[k] * (P[j] + hydrostatic * s_.rho0 * g_static_.dot(pairs_.r[k]));
+        weight += pairs_.w[k];
+      }
+      P[i] = weight > 0.0 ? sum / weight : 0.0;
     }
   }
 
@@ -725,6 +871,7 @@ private:
       if (len > cap) d *= cap / len;
       dr[i] = d;
     }
+    if (contact_) contact_->remove_inward(dr);
     for (std::size_t i = 0; i < n; ++i)
       p.position[i] += dr[i];
   }
@@ -735,6 +882,8 @@ private:
   std::unique_ptr<PpeSolver> solver_;
   PorosityField<Dim> porosity_;
   double eta2_;
+  std::optional<WallContact<Dim>> contact_;
+  Vec<Dim> g_static_; // gravity along the non-periodic directions: its hydrostatic part
   std::function<Vec<Dim>(const Vec<Dim>&)> body_force_;
 
   NeighborList list_;
@@ -744,7 +893,7 @@ private:
   std::vector<std::uint8_t> surface_, at_jump_;
   std::vector<int> neighbors_;
   std::vector<Vec<Dim>> vstar_, vdyn_, grad_c_;
-  std::vector<double> hydro_, increment_, surface_pressure_;
+  std::vector<double> hydro_, increment_, surface_pressure_, div_;
   std::vector<Vec<Dim>> velocity_old_, force_, grad_p_old_, visc_now_, visc_prev_;
   double dt_prev_ = 0.0;
   std::optional<LatticeRemesher<Dim>> remesher_;
