@@ -639,8 +639,12 @@ private:
 
   const toml::node& value_or_default(const toml::table* table, const SchemaKey& key) {
     if (const toml::node* node = table ? table->get(key.name()) : nullptr) return *node;
-    const std::string_view text =
+    std::string_view text =
         dim_ == 3 && !key.default_value_3d.empty() ? key.default_value_3d : key.default_value;
+    // solver.scheme's preset replaces the schema's default of the keys it names.
+    if (scheme_)
+      for (const auto& [path, preset] : scheme_->defaults)
+        if (path == key.path) text = preset;
     if (key.presence != Presence::defaulted || text.empty())
       throw std::logic_error("scene schema: no default for " + std::string(key.path));
     defaults_.push_back(toml::parse("v = " + std::string(text), default_source));
@@ -739,6 +743,8 @@ private:
     s.added_mass_coefficient = real_of(value(physics, "physics.added_mass_coefficient"));
 
     const toml::table* solver = section("solver");
+    s.scheme = value(solver, "solver.scheme").as_string()->get();
+    scheme_ = find_scheme_preset(s.scheme); // a bad name is refused by the checks
     s.alpha = real_of(value(solver, "solver.alpha"));
     s.beta = real_of(value(solver, "solver.beta"));
     s.surface_detection = value(solver, "solver.surface_detection").as_string()->get();
@@ -1152,6 +1158,7 @@ private:
   std::set<std::string, std::less<>> overridden_; // key paths set by --set, named as such
   int dim_ = 2;
   std::deque<toml::table> defaults_; // parsed defaults; deque keeps references stable
+  const SchemePreset* scheme_ = nullptr; // solver.scheme's preset, once [solver] is read
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -5,7 +5,7 @@
 // domain; particles_in_walls_max, tolerance 0), and the water volume from the particles'
 // density, sum_i m_i / rho_i with rho_0 for the free-surface particles and those with one in
 // their support (whose summation density is a cut-off support, not an expansion), within 1% of
-// the start (water_volume_change_max).
+// the start on the dry bed (water_volume_change_max; recorded for the impact).
 //
 // Dry bed (--front-reference, columns T,Z: T = t sqrt(2 g / L), Z = front / L, L the column's
 // width): the front, the largest x of the water plus dx/2, against each measured series (RMS
@@ -266,8 +266,11 @@ int main(int argc, char** argv) {
       r.dx = dx;
       seep::verification::fill_run_fields(r, res.run);
       records.add_metric(r, "particles_in_walls_max", static_cast<double>(res.in_walls_max), 0.0);
-      records.add_metric(r, "water_volume_change_max", res.volume_change_max, 0.01);
       const bool dry = !fronts.empty();
+      // Judged on the dry bed (the 1%); recorded for the impact, whose spray and
+      // entrained air the density-based volume cannot tell from expansion.
+      records.add_metric(r, "water_volume_change_max", res.volume_change_max,
+                         dry ? std::optional<double>(0.01) : std::nullopt);
       const double T_scale = dry ? std::sqrt(2 * g / L) : std::sqrt(g / H);
       const double window = 0.1 * (dry ? std::sqrt(L / g) : std::sqrt(H / g));
       const double noise = seep::verification::high_frequency_rms(res.t, res.probe, window) /

@@ -6,15 +6,18 @@ target_link_libraries(stability_case PRIVATE seep seep_warnings CLI11::CLI11)
 # measured, known-bad settings unstable. Small runs: one OpenMP thread each, two at a time.
 # The paper's settings: alpha = 0.01, cfl = 0.2, implicit drag, no shifting, no remeshing (the
 # project's default porosity profile smoothed_resistance, docs/method.md section 10).
+# These sweeps were measured under the defaults before the robust scheme, which they name
+# (solver.scheme = "steady"; docs/method.md, section 4), and the dam break to T = 4 (the front at
+# the right wall), as they were measured.
 function(seep_stability_sweep name tier timeout)
-  add_test(NAME verification.${name} COMMAND stability_case ${ARGN} --case ${name}
-           --results ${SEEP_RESULTS_DIR})
+  add_test(NAME verification.${name} COMMAND stability_case ${ARGN} --set solver.scheme=steady
+           --case ${name} --results ${SEEP_RESULTS_DIR})
   set_tests_properties(verification.${name} PROPERTIES LABELS "verification;${tier}"
                        TIMEOUT ${timeout} ENVIRONMENT OMP_NUM_THREADS=1)
 endfunction()
 
 set(tank ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.toml)
-set(dam_break ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.toml)
+set(dam_break ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.toml --set time.t_end=0.34488)
 
 # 1. The relaxation coefficient alpha: still tank (quick H/20 for 5 s, nightly H/25 for 20 s)
 # and dam break (quick L/20, nightly L/25). The dam break at the paper's settings diverges at
@@ -187,3 +190,19 @@ seep_stability_sweep(stability_kernel_width_dam_break quick 600 ${kernel_width_d
                      --expect h_over_dx=1.3:degraded)
 seep_stability_sweep(stability_kernel_width_dam_break.full nightly 1800 ${kernel_width_dam_break}
                      --expect h_over_dx=1.3:unstable --set discretisation.dx=0.00584)
+
+# The schemes (solver.scheme) on the dry dam break to T = 8, past the impact on the right wall:
+# the robust defaults run (degraded: the wall-foot pressure noise is above dx/(2H), the open part
+# of docs/method.md section 4), the paper's literal settings and the former defaults diverge.
+set(scheme_dam_break ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.toml --study dam_break
+    --sweep solver.scheme=robust,paper,steady --expect scheme=robust:degraded
+    --expect scheme=paper:unstable --expect scheme=steady:unstable)
+add_test(NAME verification.stability_scheme_dam_break COMMAND stability_case ${scheme_dam_break}
+         --case stability_scheme_dam_break --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.stability_scheme_dam_break PROPERTIES
+                     LABELS "verification;quick" TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
+add_test(NAME verification.stability_scheme_dam_break.full
+         COMMAND stability_case ${scheme_dam_break} --set discretisation.dx=0.00365
+                 --case stability_scheme_dam_break --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.stability_scheme_dam_break.full PROPERTIES
+                     LABELS "verification;nightly" TIMEOUT 1800 ENVIRONMENT OMP_NUM_THREADS=1)

@@ -208,6 +208,7 @@ TEST(Ppe, NormalWallFluxLetsWaterSlideAlongTheFloor) {
 std::vector<std::uint8_t> surface_with_clump(double neighbor_fraction) {
   auto scene = small_tank("cholmod");
   scene.surface_neighbor_fraction = neighbor_fraction;
+  scene.surface_detection = "number_density"; // the test the count completes
   seep::Simulation<2> sim(scene);
   auto& p = sim.mutable_particles();
   double mass = 0.0, top = 0.0;

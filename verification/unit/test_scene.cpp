@@ -578,7 +578,7 @@ TEST(SceneErrors, UnknownTopLevelKey) {
 
 TEST(SceneErrors, UnknownNestedKey) {
   expect_error(kScene2D + "\n[solver]\nalpah = 0.1\n",
-               {"solver.alpah = 0.1: unknown key (allowed in [solver]: alpha, beta,"});
+               {"solver.alpah = 0.1: unknown key (allowed in [solver]: scheme, alpha, beta,"});
 }
 
 TEST(SceneErrors, UnknownKeyInArrayOfTables) {
@@ -945,7 +945,7 @@ TEST(SceneOverrides, LaterOverrideWins) {
 TEST(SceneOverrides, BadOverride) {
   const std::string path = write_temp_scene("bad_override.toml", kScene2D);
   expect_message(error_of_overrides(path, {"solver.alpah=0.1"}),
-                 {path + ": --set solver.alpah: unknown key (allowed in [solver]: alpha,"});
+                 {path + ": --set solver.alpah: unknown key (allowed in [solver]: scheme, alpha,"});
   expect_message(error_of_overrides(path, {"solvr.alpha=0.1"}), {"--set solvr.alpha: unknown key"});
   expect_message(error_of_overrides(path, {"solver.alpha=2"}),
                  {path + ": --set solver.alpha = 2: must be in [0, 1]"});

@@ -72,6 +72,18 @@ struct NamedDragLaw {
 const NamedDragLaw* find_drag_law(std::string_view name);
 const std::vector<NamedDragLaw>& named_drag_laws();
 
+/// A named set of [solver] defaults (solver.scheme): the keys a scene leaves out take these
+/// values instead of the schema's; keys it gives keep theirs.
+struct SchemePreset {
+  std::string_view name;
+  std::string_view description;
+  std::vector<std::pair<std::string_view, std::string_view>> defaults; // key path, TOML text
+};
+
+/// "robust" (the schema's own defaults), "paper", "steady"; nullptr for an unknown name.
+const SchemePreset* find_scheme_preset(std::string_view name);
+const std::vector<SchemePreset>& scheme_presets();
+
 /// Sections in file order; validation and docs follow this order.
 const std::vector<SchemaSection>& scene_sections();
 

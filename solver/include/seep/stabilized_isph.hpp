@@ -15,7 +15,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -587,35 +586,22 @@ private:
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (!is_fluid(i)) continue;
-          double div = 0.0;
-          Mat<Dim> grad = Mat<Dim>::Zero();
-          // Mirrored walls: the wall particles at rest are counted, the no-penetration condition.
-          for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
-            const auto j = list_.index[k];
-            if (!is_fluid(j) && !mirrored_walls()) continue;
-            if (s_.corrected_divergence)
-              grad += volume_[j] * pairs_.grad_w[k] * (vstar[j] - vstar[i]).transpose();
-            else
-              div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w[k]);
-          }
-          if (s_.corrected_divergence) div = (correction_[i] * grad).trace();
-          div_[i] = div;
-    }
-    if (std::getenv("SEEP_SMOOTHDIV")) {
-      std::vector<double> sm(n, 0.0);
-#pragma omp parallel for schedule(static)
-      for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-        if (!is_fluid(i)) continue;
-        double a = kernel_.value(0.0, kernel_.h()) * volume_[i] * div_[i], w = kernel_.value(0.0, kernel_.h()) * volume_[i];
-        for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
-          const auto j = list_.index[k];
-          if (!is_fluid(j)) continue;
-          a += pairs_.w[k] * volume_[j] * div_[j];
-          w += pairs_.w[k] * volume_[j];
-        }
-        sm[i] = a / w;
+      // Divergence over water neighbors only: the wall's flux condition is the boundary rows'
+      // job; counting it here as well would double the wall's push. Mirrored walls: the wall
+      // particles at rest are counted, the no-penetration condition.
+      // Corrected: trace(L_i sum_j V_j grad W_ij (v*_j - v*_i)^T), exact for linear fields on
+      // any arrangement; the plain sum reads a strained lattice's anisotropy as divergence.
+      double div = 0.0;
+      Mat<Dim> grad = Mat<Dim>::Zero();
+      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
+        const auto j = list_.index[k];
+        if (!is_fluid(j) && !mirrored_walls()) continue;
+        if (s_.corrected_divergence)
+          grad += volume_[j] * pairs_.grad_w[k] * (vstar[j] - vstar[i]).transpose();
+        else
+          div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w[k]);
       }
-      div_.swap(sm);
+      div_[i] = s_.corrected_divergence ? (correction_[i] * grad).trace() : div;
     }
     std::vector<std::vector<Eigen::Triplet<double>>> local(nu);
     b_.resize(nu);
@@ -643,10 +629,6 @@ private:
           known += w * (surface_pressure_[j] - hydro_[j] - s_.pressure_theta * p.pressure[j]);
       }
       if (fluid_row) {
-        // Divergence over water neighbors only: the wall's flux condition is the boundary
-        // rows' job; counting it here as well would double the wall's push.
-        // Corrected: trace(L_i sum_j V_j grad W_ij (v*_j - v*_i)^T), exact for linear fields on
-        // any arrangement; the plain sum reads a strained lattice's anisotropy as divergence.
         const double div = div_[i];
         // At a porosity jump the alpha term fed a growing flow in still water (docs/method.md,
         // section 10): there only the divergence condition holds the water.
