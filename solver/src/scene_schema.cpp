@@ -278,17 +278,17 @@ std::vector<SchemaKey> make_keys() {
                     "(Van Gent 1995)."),
 
       key("solver.scheme", string, "-")
-          .defaults("\"robust\"")
-          .choices({"robust", "paper", "steady"})
+          .defaults("\"steady\"")
+          .choices({"steady", "robust", "paper"})
           .describe("Named set of defaults for the other [solver] keys; a key the scene gives "
-                    "keeps its value. \"robust\": the defaults listed here. \"paper\": Goda & "
-                    "Asai's literal settings (pressure_gradient = \"symmetric\", "
-                    "alpha_near_surface = \"on\", shifting = \"none\", "
-                    "wall_flux = \"radial\", wall_contact = \"none\", negative_pressure = "
-                    "\"allowed\", surface_detection = \"number_density\"). \"steady\": the "
-                    "defaults before the robust scheme (as \"paper\", but with the corrected "
-                    "gradient and alpha_near_surface = \"off\"), under which the steady "
-                    "seepage cases were validated (docs/method.md, section 4)."),
+                    "keeps its value. \"steady\": the defaults listed here, under which the "
+                    "steady seepage cases are validated. \"robust\": for violent free-surface "
+                    "flow: shifting = \"fickian\", wall_flux = \"normal\", wall_contact = "
+                    "\"no_penetration\", negative_pressure = \"clamped\", surface_detection = "
+                    "\"position_divergence\" (it runs the dam break to T = 8 but does not yet "
+                    "hold still water to the hydrostatic case's tolerances). \"paper\": Goda & "
+                    "Asai's literal settings, pressure_gradient = \"symmetric\" and "
+                    "alpha_near_surface = \"on\" (docs/method.md, section 4)."),
       key("solver.alpha", real, "-")
           .defaults("0.01")
           .range(closed(0, 1))
@@ -299,7 +299,7 @@ std::vector<SchemaKey> make_keys() {
           .describe("Free-surface threshold on the number density ratio n_i / n_0 (with "
                     "surface_detection = \"number_density\")."),
       key("solver.surface_detection", string, "-")
-          .defaults("\"position_divergence\"")
+          .defaults("\"number_density\"")
           .choices({"number_density", "position_divergence"})
           .describe("Free-surface test: n_i / n_0 < beta (\"number_density\", the paper's), or "
                     "the divergence of position div r_i = -sum_j V_j r_ij . grad W_ij (walls "
@@ -344,7 +344,7 @@ std::vector<SchemaKey> make_keys() {
                     "and a particle-pairing mode of still water; C = 0.02 holds them at dx = 2 "
                     "and 1 cm (docs/method.md, section 14)."),
       key("solver.shifting", string, "-")
-          .defaults("\"fickian\"")
+          .defaults("\"none\"")
           .choices({"none", "fickian"})
           .describe("Particle shifting (Lind et al. 2012). In 3D use h_over_dx = 1.3: at 1.2 the "
                     "shift itself disorders a cubic lattice (docs/method.md, section 5)."),
@@ -390,7 +390,7 @@ std::vector<SchemaKey> make_keys() {
                     "answer a front's tip with an impulsive pressure; docs/method.md, section "
                     "4)."),
       key("solver.wall_contact", string, "-")
-          .defaults("\"no_penetration\"")
+          .defaults("\"none\"")
           .choices({"none", "no_penetration"})
           .describe("Kinematic wall condition: water closer to a wall than the first lattice row "
                     "(dx/2 from the face) loses the part of its velocity and of its shift that "
@@ -398,13 +398,15 @@ std::vector<SchemaKey> make_keys() {
                     "off (\"none\"), which it does on average only: a free-surface particle has "
                     "no pressure row (docs/method.md, section 4)."),
       key("solver.negative_pressure", string, "-")
-          .defaults("\"clamped\"")
+          .defaults("\"allowed\"")
           .choices({"allowed", "clamped"})
           .describe("Negative water pressures kept (\"allowed\"), or set to 0 after each solve "
                     "(\"clamped\": water holds no tension, as MPS codes assume; the clumps that "
-                    "a tension pulls together at a front diverge; docs/method.md, section 4)."),
+                    "a tension pulls together at a front diverge; docs/method.md, section 4). "
+                    "Water without a free surface (a closed or periodic box, whose pressure level "
+                    "is pinned arbitrarily) keeps its pressures either way."),
       key("solver.wall_flux", string, "-")
-          .defaults("\"normal\"")
+          .defaults("\"radial\"")
           .choices({"radial", "normal"})
           .describe("Flux term of a wall particle's pressure row: rho/dt sum_j V_j w_ij "
                     "(v*_j - v_w).r_ij over its water neighbors (\"radial\"), or with r_ij "
@@ -687,29 +689,25 @@ const std::vector<NamedDragLaw> drag_laws = {
 };
 
 // The schemes of solver.scheme. "robust" is the schema's defaults; the others name what differs.
+// The schemes of solver.scheme. "steady" is the schema's defaults; the others name what differs.
 const std::vector<SchemePreset> presets = {
-    {"robust",
-     "the defaults: violent free-surface flow runs (dam break to T = 8, wall impact; "
-     "docs/method.md, section 4)",
-     {}},
-    {"paper",
-     "Goda & Asai's literal settings: symmetric gradient, the density term everywhere, no "
-     "shifting, wall rows with the radial flux, tension allowed, the number-density surface test",
-     {{"solver.pressure_gradient", "\"symmetric\""},
-      {"solver.alpha_near_surface", "\"on\""},
-      {"solver.shifting", "\"none\""},
-      {"solver.wall_flux", "\"radial\""},
-      {"solver.wall_contact", "\"none\""},
-      {"solver.negative_pressure", "\"allowed\""},
-      {"solver.surface_detection", "\"number_density\""}}},
     {"steady",
-     "the defaults before the robust scheme, under which the steady seepage cases were "
-     "validated: no shifting, radial flux, tension allowed, the number-density surface test",
-     {{"solver.shifting", "\"none\""},
-      {"solver.wall_flux", "\"radial\""},
-      {"solver.wall_contact", "\"none\""},
-      {"solver.negative_pressure", "\"allowed\""},
-      {"solver.surface_detection", "\"number_density\""}}},
+     "the defaults, under which the steady seepage cases are validated: corrected gradient, no "
+     "shifting, radial wall flux, tension allowed, the number-density surface test",
+     {}},
+    {"robust",
+     "for violent free-surface flow (the dam break to T = 8, the wall impact; docs/method.md, "
+     "section 4): fickian shifting, normal wall flux, wall contact, no tension, the "
+     "position-divergence surface test",
+     {{"solver.shifting", "\"fickian\""},
+      {"solver.wall_flux", "\"normal\""},
+      {"solver.wall_contact", "\"no_penetration\""},
+      {"solver.negative_pressure", "\"clamped\""},
+      {"solver.surface_detection", "\"position_divergence\""}}},
+    {"paper",
+     "Goda & Asai's literal settings: symmetric gradient, the density term everywhere, the rest "
+     "as steady",
+     {{"solver.pressure_gradient", "\"symmetric\""}, {"solver.alpha_near_surface", "\"on\""}}},
 };
 
 std::string md_cell(std::string_view text) {

@@ -343,13 +343,6 @@ int main(int argc, char** argv) {
           s += e * e;
         }
         records.add_metric(r, "pressure_rms_rel", std::sqrt(s / sensor->x.size()), std::nullopt);
-        // The series itself, for the report: every 0.05 of T.
-        for (double at = 0.0; at <= T.back() + 1e-9; at += 0.05) {
-          MetricRecord q = r;
-          q.message = "T=" + number_text(at, 4);
-          records.add_metric(q, "sensor_pressure:T" + number_text(at, 4), interpolate(T, P, at),
-                             std::nullopt);
-        }
       }
       records.add_metric(r, "particle_steps_per_s",
                          res.run.wall_seconds > 0 ? res.run.steps *

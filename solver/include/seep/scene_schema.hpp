@@ -80,7 +80,7 @@ struct SchemePreset {
   std::vector<std::pair<std::string_view, std::string_view>> defaults; // key path, TOML text
 };
 
-/// "robust" (the schema's own defaults), "paper", "steady"; nullptr for an unknown name.
+/// "steady" (the schema's own defaults), "robust", "paper"; nullptr for an unknown name.
 const SchemePreset* find_scheme_preset(std::string_view name);
 const std::vector<SchemePreset>& scheme_presets();
 

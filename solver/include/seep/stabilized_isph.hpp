@@ -387,8 +387,10 @@ public:
 
     // 3. Corrector and 4. move.
     // No tension: water does not hold a negative (gauge) pressure; the clumps that one pulls
-    // together at a front are what diverges (docs/method.md, section 4).
-    if (s_.negative_pressure == IsphSettings<Dim>::NegativePressure::clamped)
+    // together at a front are what diverges (docs/method.md, section 4). Without a free surface
+    // (a closed or periodic box) the pressure's level is pinned arbitrarily: nothing to clamp.
+    if (s_.negative_pressure == IsphSettings<Dim>::NegativePressure::clamped &&
+        report.surface_particles > 0)
       for (std::size_t i = 0; i < n; ++i)
         if (p.type[i] == ParticleType::fluid && p.pressure[i] < 0.0) {
           increment_[i] -= p.pressure[i];
