@@ -748,8 +748,7 @@ private:
     s.alpha = real_of(value(solver, "solver.alpha"));
     s.beta = real_of(value(solver, "solver.beta"));
     s.surface_detection = value(solver, "solver.surface_detection").as_string()->get();
-    s.surface_divergence_fraction =
-        real_of(value(solver, "solver.surface_divergence_fraction"));
+    s.surface_divergence_fraction = real_of(value(solver, "solver.surface_divergence_fraction"));
     s.surface_neighbor_fraction = real_of(value(solver, "solver.surface_neighbor_fraction"));
     s.pressure_gradient = value(solver, "solver.pressure_gradient").as_string()->get();
     s.eddy_viscosity = value(solver, "solver.eddy_viscosity").as_string()->get();
@@ -1157,7 +1156,7 @@ private:
   const SourceTexts& texts_;
   std::set<std::string, std::less<>> overridden_; // key paths set by --set, named as such
   int dim_ = 2;
-  std::deque<toml::table> defaults_; // parsed defaults; deque keeps references stable
+  std::deque<toml::table> defaults_;     // parsed defaults; deque keeps references stable
   const SchemePreset* scheme_ = nullptr; // solver.scheme's preset, once [solver] is read
 };
 

@@ -285,7 +285,9 @@ std::vector<SchemaKey> make_keys() {
                     "steady seepage cases are validated. \"robust\": for violent free-surface "
                     "flow: shifting = \"fickian\", wall_flux = \"normal\", wall_contact = "
                     "\"no_penetration\", negative_pressure = \"clamped\", surface_detection = "
-                    "\"position_divergence\" (it runs the dam break to T = 8 but does not yet "
+                    "\"position_divergence\", surface_neighbor_fraction = 0.5, "
+                    "alpha_near_surface = \"compression\" (it runs the dam break to T = 8 but does "
+                    "not yet "
                     "hold still water to the hydrostatic case's tolerances). \"paper\": Goda & "
                     "Asai's literal settings, pressure_gradient = \"symmetric\" and "
                     "alpha_near_surface = \"on\" (docs/method.md, section 4)."),
@@ -698,8 +700,11 @@ const std::vector<SchemePreset> presets = {
     {"robust",
      "for violent free-surface flow (the dam break to T = 8, the wall impact; docs/method.md, "
      "section 4): fickian shifting, normal wall flux, wall contact, no tension, the "
-     "position-divergence surface test",
+     "position-divergence surface test with the neighbor count, the density term where "
+     "surface water is compressed",
      {{"solver.shifting", "\"fickian\""},
+      {"solver.alpha_near_surface", "\"compression\""},
+      {"solver.surface_neighbor_fraction", "0.5"},
       {"solver.wall_flux", "\"normal\""},
       {"solver.wall_contact", "\"no_penetration\""},
       {"solver.negative_pressure", "\"clamped\""},

@@ -97,8 +97,8 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.surface_detection = scene.surface_detection == "position_divergence"
                             ? IsphSettings<Dim>::SurfaceDetection::position_divergence
                             : IsphSettings<Dim>::SurfaceDetection::number_density;
-  s.surface_divergence = scene.surface_divergence_fraction *
-                         seep::lattice_position_divergence(kernel, scene.dx);
+  s.surface_divergence =
+      scene.surface_divergence_fraction * seep::lattice_position_divergence(kernel, scene.dx);
   s.surface_min_neighbors =
       scene.surface_neighbor_fraction * seep::lattice_neighbor_count(kernel, scene.dx);
   s.dx = scene.dx;

@@ -1,6 +1,7 @@
 # Dam breaks (validation/dam_break/dam_break_case.cpp): the dry bed against Koshizuka & Oka (1996)
 # and Martin & Moyce (1952), and the wall impact against Buchner's (2002) sensor P1
-# (data/README.md). Quick: L/20 to T = 8 and the impact at H/20, the noise recorded; nightly: three
+# (data/README.md). Quick: L/20 to T = 8 (every figure judged) and the impact at H/20 (its targets
+# and noise recorded: they are judged at the finest resolution); nightly: three
 # resolutions each, the noise and the impact's targets judged at the finest.
 add_executable(dam_break_case dam_break_case.cpp)
 target_link_libraries(dam_break_case PRIVATE seep seep_warnings CLI11::CLI11)
@@ -11,7 +12,7 @@ set(dam_break_fronts --front-reference ${dam_break_data}/koshizuka_oka_1996.csv
 set(dam_break_impact --pressure-reference ${dam_break_data}/buchner_2002_P1.csv)
 add_test(NAME validation.dam_break_2d.quick
          COMMAND dam_break_case ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.toml --dx 0.0073
-                 ${dam_break_fronts} --noise-recorded --case dam_break_2d
+                 ${dam_break_fronts} --case dam_break_2d
                  --results ${SEEP_RESULTS_DIR})
 set_tests_properties(validation.dam_break_2d.quick PROPERTIES LABELS "validation;quick"
                      TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)

@@ -273,14 +273,14 @@ int main(int argc, char** argv) {
                          dry ? std::optional<double>(0.01) : std::nullopt);
       const double T_scale = dry ? std::sqrt(2 * g / L) : std::sqrt(g / H);
       const double window = 0.1 * (dry ? std::sqrt(L / g) : std::sqrt(H / g));
-      const double noise = seep::verification::high_frequency_rms(res.t, res.probe, window) /
-                           rho_g_H;
+      const double noise =
+          seep::verification::high_frequency_rms(res.t, res.probe, window) / rho_g_H;
       records.add_metric(r, "pressure_noise_rel", noise,
                          noise_recorded ? std::nullopt : target(dx / (2 * H)));
       if (noise_recorded)
         records.last().message += (records.last().message.empty() ? "" : "; ") +
-                                  std::string("tolerance dx/(2H) = ") +
-                                  number_text(dx / (2 * H)) + ", recorded: open target";
+                                  std::string("tolerance dx/(2H) = ") + number_text(dx / (2 * H)) +
+                                  ", recorded: open target";
       if (dry) {
         records.add_metric(r, "wall_film_height_dx", res.film_max, 2.0);
         for (const auto& m : fronts)
@@ -324,19 +324,22 @@ int main(int argc, char** argv) {
         records.add_metric(imp, "impact_time_error",
                            impact && measured_impact ? std::abs(*impact - *measured_impact) : 0.0,
                            target(0.1));
-        records.last().message += "T_impact " + number_text(impact.value_or(-1)) + " vs " +
-                                  number_text(measured_impact.value_or(-1));
+        auto append = [&](const std::string& text) {
+          auto& m = records.last().message;
+          m += (m.empty() ? "" : "; ") + text;
+        };
+        append("T_impact " + number_text(impact.value_or(-1)) + " vs " +
+               number_text(measured_impact.value_or(-1)));
         const double peak = impact ? peak_after(T, P, *impact) : 0.0;
         const double peak_measured =
             measured_impact ? peak_after(sensor->x, sensor->y, *measured_impact) : 0.0;
         records.add_metric(imp, "peak_pressure_rel_error", peak / peak_measured - 1.0,
                            std::nullopt);
-        records.last().message += "peak " + number_text(peak) + " vs " + number_text(peak_measured);
+        append("peak " + number_text(peak) + " vs " + number_text(peak_measured));
         const double plateau = mean_over(T, P, 3.3, 5.0);
         records.add_metric(r, "plateau_pressure_rel_error",
                            std::abs(plateau / plateau_measured - 1.0), target(0.1));
-        records.last().message +=
-            "plateau " + number_text(plateau) + " vs " + number_text(plateau_measured);
+        append("plateau " + number_text(plateau) + " vs " + number_text(plateau_measured));
         double s = 0;
         for (std::size_t k = 0; k < sensor->x.size(); ++k) {
           const double e = interpolate(T, P, sensor->x[k]) - sensor->y[k];
@@ -345,10 +348,10 @@ int main(int argc, char** argv) {
         records.add_metric(r, "pressure_rms_rel", std::sqrt(s / sensor->x.size()), std::nullopt);
       }
       records.add_metric(r, "particle_steps_per_s",
-                         res.run.wall_seconds > 0 ? res.run.steps *
-                                                        static_cast<double>(res.run.particles) /
-                                                        res.run.wall_seconds
-                                                  : 0.0,
+                         res.run.wall_seconds > 0
+                             ? res.run.steps * static_cast<double>(res.run.particles) /
+                                   res.run.wall_seconds
+                             : 0.0,
                          std::nullopt);
       std::printf("dx %g: %s, %ld steps to t = %.4g s, %.1f s wall, in walls %ld, volume %.2e, "
                   "noise %.3g%s%s\n",
@@ -394,8 +397,8 @@ int main(int argc, char** argv) {
         d.dx = dxs[j];
         d.metric = "front_self_difference";
         d.value = diffs.back();
-        d.message = "RMS of Z(dx) - Z(dx=" + number_text(dxs[j + 1]) + ") at the " + m.name +
-                    " times";
+        d.message =
+            "RMS of Z(dx) - Z(dx=" + number_text(dxs[j + 1]) + ") at the " + m.name + " times";
         records.add(d);
       }
       if (runs.size() >= 3)

@@ -17,7 +17,8 @@ function(seep_stability_sweep name tier timeout)
 endfunction()
 
 set(tank ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.toml)
-set(dam_break ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.toml --set time.t_end=0.34488)
+set(dam_break ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.toml --set time.t_end=0.34488
+    --set solver.scheme=steady)
 
 # 1. The relaxation coefficient alpha: still tank (quick H/20 for 5 s, nightly H/25 for 20 s)
 # and dam break (quick L/20, nightly L/25). The dam break at the paper's settings diverges at
@@ -192,17 +193,20 @@ seep_stability_sweep(stability_kernel_width_dam_break.full nightly 1800 ${kernel
                      --expect h_over_dx=1.3:unstable --set discretisation.dx=0.00584)
 
 # The schemes (solver.scheme) on the dry dam break to T = 8, past the impact on the right wall:
-# the robust defaults run (degraded: the wall-foot pressure noise is above dx/(2H), the open part
-# of docs/method.md section 4), the paper's literal settings and the former defaults diverge.
+# the robust set runs within every tolerance at L/20 (noise 0.0060 against 0.0125) and is
+# degraded at L/40 (0.0070 against 0.0063; nightly); the paper's literal settings and the
+# steady defaults diverge (docs/method.md, section 4).
 set(scheme_dam_break ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.toml --study dam_break
-    --sweep solver.scheme=robust,paper,steady --expect scheme=robust:degraded
+    --sweep solver.scheme=robust,paper,steady
     --expect scheme=paper:unstable --expect scheme=steady:unstable)
 add_test(NAME verification.stability_scheme_dam_break COMMAND stability_case ${scheme_dam_break}
-         --case stability_scheme_dam_break --results ${SEEP_RESULTS_DIR})
+         --expect scheme=robust:stable --case stability_scheme_dam_break
+         --results ${SEEP_RESULTS_DIR})
 set_tests_properties(verification.stability_scheme_dam_break PROPERTIES
                      LABELS "verification;quick" TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
 add_test(NAME verification.stability_scheme_dam_break.full
          COMMAND stability_case ${scheme_dam_break} --set discretisation.dx=0.00365
-                 --case stability_scheme_dam_break --results ${SEEP_RESULTS_DIR})
+                 --expect scheme=robust:degraded --case stability_scheme_dam_break
+                 --results ${SEEP_RESULTS_DIR})
 set_tests_properties(verification.stability_scheme_dam_break.full PROPERTIES
                      LABELS "verification;nightly" TIMEOUT 1800 ENVIRONMENT OMP_NUM_THREADS=1)

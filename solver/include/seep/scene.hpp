@@ -127,9 +127,9 @@ struct Scene {
   double added_mass_coefficient = 0.34; // Cr = 1 + c (1 - eps)/eps (Van Gent 1995)
 
   // [solver]
-  std::string scheme = "steady";          // steady | robust | paper: the defaults of the rest
-  double alpha = 0.01;                    // density-invariance relaxation (Asai 2012), in [0, 1]
-  double beta = 0.95;                     // free-surface threshold on n_i/n_0, in (0, 1)
+  std::string scheme = "steady"; // steady | robust | paper: the defaults of the rest
+  double alpha = 0.01;           // density-invariance relaxation (Asai 2012), in [0, 1]
+  double beta = 0.95;            // free-surface threshold on n_i/n_0, in (0, 1)
   std::string surface_detection = "number_density"; // number_density | position_divergence
   double surface_divergence_fraction = 0.75;        // of the lattice's div r (1.5 of 2 in 2D)
   double surface_neighbor_fraction = 0.0; // also surface below this share of a lattice's neighbors

@@ -28,8 +28,8 @@ template <int Dim> struct IsphSettings {
   double nu = 1e-6;           // physics.nu: between water particles and against walls
   double artificial_nu = 0.0; // nu_a = C h U: between water particles only
   Vec<Dim> gravity = Vec<Dim>::Zero();
-  double alpha = 0.01;                // density-invariance relaxation
-  double beta = 0.95;                 // free surface: n_i / n_0 < beta
+  double alpha = 0.01; // density-invariance relaxation
+  double beta = 0.95;  // free surface: n_i / n_0 < beta
   // Free-surface test: the number density (n_i / n_0 < beta, the paper's), or the divergence of
   // position, div r_i = -sum_j V_j r_ij . grad W_ij (walls counted as filled) below
   // surface_divergence (Lee et al. 2008; Lind et al. 2012: 1.5 of 2 in 2D, 2.4 of 3 in 3D).
@@ -40,7 +40,7 @@ template <int Dim> struct IsphSettings {
   double surface_divergence = 1.5;
   double surface_min_neighbors = 0.0; // ... or fewer neighbors in the support than this
   double dx = 0.01;
-  double n0 = 1.0;                // lattice number density
+  double n0 = 1.0; // lattice number density
   // grad P in the corrector: the difference form with the kernel-gradient correction (exact
   // for linear fields), the paper's symmetric form (eq. 12: conserves momentum, and a positive
   // pressure repels particles from each other), or the plain difference form.
@@ -727,9 +727,8 @@ private:
       const bool fluid = p.type[j] == ParticleType::fluid;
       // r_ij = x_i - x_j, so x_j - x_i = -r_ij. A surface particle has no pressure row to hold
       // it off the wall: it sees the wall's pressure extrapolated from the water around.
-      const double P_j = fluid || surface_[i]
-                             ? P[j]
-                             : P[i] - hydrostatic * s_.rho0 * g_static_.dot(pairs_.r[k]);
+      const double P_j =
+          fluid || surface_[i] ? P[j] : P[i] - hydrostatic * s_.rho0 * g_static_.dot(pairs_.r[k]);
       if (!symmetric)
         g += volume_[j] * (P_j - P[i]) * pairs_.grad_w[k];
       else
