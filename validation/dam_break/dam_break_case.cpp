@@ -30,6 +30,7 @@
 #include "../../verification/common/case_records.hpp"
 #include "../../verification/common/convergence.hpp"
 #include "../../verification/common/number_text.hpp"
+#include "../../verification/common/stepping.hpp"
 #include "../../verification/stability/probe_noise.hpp"
 #include "seep/probes.hpp"
 #include "seep/scene.hpp"
@@ -154,34 +155,12 @@ RunResult run_case(const seep::Scene& scene, double L) {
   double t = 0;
   observe(t);
   try {
-    while (t < scene.t_end * (1 - 1e-12)) {
-      // What remains split into equal steps, as run() does: a sliver of a step would scale the
-      // PPE's density source by 1/dt^2.
-      const double remaining = scene.t_end - t;
-      const double dt = remaining / std::ceil(remaining / sim.stable_dt() * (1.0 - 1e-12));
-      sim.advance(dt);
-      t = (remaining - dt) <= 1e-12 * scene.t_end ? scene.t_end : t + dt;
-      ++run.steps;
-      run.dt_min = run.steps == 1 ? dt : std::min(run.dt_min, dt);
-      run.dt_max = std::max(run.dt_max, dt);
-      if (const auto bad = sim.check_state(run.steps, t); !bad.empty()) {
-        run.status = seep::RunStatus::diverged;
-        run.message = bad;
-        break;
-      }
-      if (run.steps >= scene.max_steps) {
-        run.status = seep::RunStatus::failed;
-        run.message = "reached time.max_steps";
-        break;
-      }
-      for (std::size_t i = 0; i < p.size(); ++i)
-        if (p.type[i] == seep::ParticleType::fluid)
-          run.max_speed = std::max(run.max_speed, p.velocity[i].norm());
+    seep::verification::advance_to(sim, scene.t_end, t, run, [&](double now) {
       // The densities and flags are those of the step's geometry (its start): the volume of
       // the state the step began from.
       out.volume_change_max = std::max(out.volume_change_max, std::abs(volume() / volume0 - 1));
-      observe(t);
-    }
+      observe(now);
+    });
   } catch (const seep::PpeError& e) {
     run.status = seep::RunStatus::diverged;
     run.message = e.what();

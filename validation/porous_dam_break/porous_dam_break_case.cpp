@@ -30,6 +30,7 @@
 #include "../../verification/common/case_records.hpp"
 #include "../../verification/common/convergence.hpp"
 #include "../../verification/common/number_text.hpp"
+#include "../../verification/common/stepping.hpp"
 #include "seep/porous_media.hpp"
 #include "seep/scene.hpp"
 #include "seep/scene_schema.hpp"
@@ -186,29 +187,9 @@ RunResult run_case(const seep::Scene& scene, const std::vector<Profile>& measure
   try {
     for (std::size_t k = 0; k < measured.size() && run.status == seep::RunStatus::ok; ++k) {
       const double target = measured[k].t;
-      while (t < target * (1 - 1e-12)) {
-        // What remains to the measured time split into equal steps, as run() does for outputs:
-        // a sliver of a step would scale the PPE's density source by 1/dt^2.
-        const double remaining = target - t;
-        const double dt = remaining / std::ceil(remaining / sim.stable_dt() * (1.0 - 1e-12));
-        sim.advance(dt);
-        t = (remaining - dt) <= 1e-12 * target ? target : t + dt;
-        ++run.steps;
-        if (const auto bad = sim.check_state(run.steps, t); !bad.empty()) {
-          run.status = seep::RunStatus::diverged;
-          run.message = bad;
-          break;
-        }
-        if (run.steps >= scene.max_steps) {
-          run.status = seep::RunStatus::failed;
-          run.message = "reached time.max_steps";
-          break;
-        }
-        for (std::size_t i = 0; i < sim.particles().size(); ++i)
-          if (sim.particles().type[i] == seep::ParticleType::fluid)
-            run.max_speed = std::max(run.max_speed, sim.particles().velocity[i].norm());
-      }
-      if (run.status != seep::RunStatus::ok) break;
+      // The last steps before each measured time are split equally, so every profile is taken
+      // exactly at that time.
+      if (!seep::verification::advance_to(sim, target, t, run, [](double) {})) break;
       std::vector<double> eta;
       for (double x : measured[k].x)
         eta.push_back(surface.eta(x));
