@@ -2,6 +2,7 @@
 // becomes a table cell.
 #include "seep/scene_schema.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -278,18 +279,17 @@ std::vector<SchemaKey> make_keys() {
                     "(Van Gent 1995)."),
 
       key("solver.scheme", string, "-")
-          .defaults("\"steady\"")
+          .defaults("\"robust\"")
           .choices({"steady", "robust", "paper"})
           .describe("Named set of defaults for the other [solver] keys; a key the scene gives "
-                    "keeps its value. \"steady\": the defaults listed here, under which the "
-                    "steady seepage cases are validated. \"robust\": for violent free-surface "
-                    "flow: shifting = \"fickian\", wall_flux = \"normal\", wall_contact = "
-                    "\"no_penetration\", negative_pressure = \"clamped\", surface_detection = "
-                    "\"position_divergence\", surface_neighbor_fraction = 0.5, "
-                    "alpha_near_surface = \"compression\" (it runs the dam break to T = 8 but does "
-                    "not yet "
-                    "hold still water to the hydrostatic case's tolerances). \"paper\": Goda & "
-                    "Asai's literal settings, pressure_gradient = \"symmetric\" and "
+                    "keeps its value. \"robust\": the defaults listed here, for free-surface flow "
+                    "from still water to the dam break's wall impact. \"steady\": the former "
+                    "defaults (shifting = \"none\", alpha_near_surface = \"off\", "
+                    "surface_neighbor_fraction = 0, wall_flux = \"radial\", wall_contact = "
+                    "\"none\", negative_pressure = \"allowed\", surface_detection = "
+                    "\"number_density\", artificial_viscosity = 0): they hold steady seepage but "
+                    "a standing wave diverges under them. \"paper\": Goda & Asai's literal "
+                    "settings, steady's with pressure_gradient = \"symmetric\" and "
                     "alpha_near_surface = \"on\" (docs/method.md, section 4)."),
       key("solver.alpha", real, "-")
           .defaults("0.01")
@@ -301,21 +301,24 @@ std::vector<SchemaKey> make_keys() {
           .describe("Free-surface threshold on the number density ratio n_i / n_0 (with "
                     "surface_detection = \"number_density\")."),
       key("solver.surface_detection", string, "-")
-          .defaults("\"number_density\"")
-          .choices({"number_density", "position_divergence"})
-          .describe("Free-surface test: n_i / n_0 < beta (\"number_density\", the paper's), or "
+          .defaults("\"position_divergence\"")
+          .choices({"number_density", "position_divergence", "scan_region"})
+          .describe("Free-surface test: n_i / n_0 < beta (\"number_density\", the paper's), "
                     "the divergence of position div r_i = -sum_j V_j r_ij . grad W_ij (walls "
                     "counted as filled) below surface_divergence_fraction of the lattice's "
                     "(\"position_divergence\"; Lee et al. 2008, Lind et al. 2012): it reads the "
                     "support's lopsidedness, not its density, so a first row lifted off the floor "
-                    "under a deep column is not flagged (docs/method.md, section 3)."),
+                    "under a deep column is not flagged; or Marrone et al.'s (2010) least "
+                    "eigenvalue of the position-gradient matrix with their scan region along the "
+                    "normal (\"scan_region\"), which also flags the water's corner at a wall's "
+                    "water line (docs/method.md, section 3)."),
       key("solver.surface_divergence_fraction", real, "-")
           .defaults("0.75")
           .range(open(0, 1))
           .describe("Threshold of the position-divergence surface test, as a share of a full "
                     "lattice's div r (0.75: Lee et al.'s 1.5 of 2 in 2D)."),
       key("solver.surface_neighbor_fraction", real, "-")
-          .defaults("0")
+          .defaults("0.5")
           .range(closed(0, 1))
           .describe("A water particle is also a free-surface particle when it has fewer "
                     "neighbors in its support than this share of a full lattice's (20 in 2D at "
@@ -337,7 +340,7 @@ std::vector<SchemaKey> make_keys() {
           .range(left_open(0, 1))
           .describe("Smagorinsky constant; used with eddy_viscosity = \"smagorinsky\"."),
       key("solver.artificial_viscosity", real, "-")
-          .defaults("0")
+          .defaults("0.02")
           .range(closed(0, 1))
           .describe("C of an artificial viscosity nu_a = C h U added to physics.nu between "
                     "water particles, not against walls (h the smoothing length, U the time "
@@ -346,7 +349,7 @@ std::vector<SchemaKey> make_keys() {
                     "and a particle-pairing mode of still water; C = 0.02 holds them at dx = 2 "
                     "and 1 cm (docs/method.md, section 14)."),
       key("solver.shifting", string, "-")
-          .defaults("\"none\"")
+          .defaults("\"fickian\"")
           .choices({"none", "fickian"})
           .describe("Particle shifting (Lind et al. 2012). In 3D use h_over_dx = 1.3: at 1.2 the "
                     "shift itself disorders a cubic lattice (docs/method.md, section 5)."),
@@ -373,7 +376,7 @@ std::vector<SchemaKey> make_keys() {
                     "porosity jump (\"on\": the paper's literal form, unstable in still water; "
                     "docs/method.md, section 10)."),
       key("solver.alpha_near_surface", string, "-")
-          .defaults("\"off\"")
+          .defaults("\"compression\"")
           .choices({"off", "compression", "on"})
           .describe("Whether the alpha density term acts on water with a free-surface particle in "
                     "its kernel support, whose summation density is low from the cut-off support "
@@ -392,7 +395,7 @@ std::vector<SchemaKey> make_keys() {
                     "answer a front's tip with an impulsive pressure; docs/method.md, section "
                     "4)."),
       key("solver.wall_contact", string, "-")
-          .defaults("\"none\"")
+          .defaults("\"no_penetration\"")
           .choices({"none", "no_penetration"})
           .describe("Kinematic wall condition: water closer to a wall than the first lattice row "
                     "(dx/2 from the face) loses the part of its velocity and of its shift that "
@@ -400,7 +403,7 @@ std::vector<SchemaKey> make_keys() {
                     "off (\"none\"), which it does on average only: a free-surface particle has "
                     "no pressure row (docs/method.md, section 4)."),
       key("solver.negative_pressure", string, "-")
-          .defaults("\"allowed\"")
+          .defaults("\"clamped\"")
           .choices({"allowed", "clamped"})
           .describe("Negative water pressures kept (\"allowed\"), or set to 0 after each solve "
                     "(\"clamped\": water holds no tension, as MPS codes assume; the clumps that "
@@ -408,7 +411,7 @@ std::vector<SchemaKey> make_keys() {
                     "Water without a free surface (a closed or periodic box, whose pressure level "
                     "is pinned arbitrarily) keeps its pressures either way."),
       key("solver.wall_flux", string, "-")
-          .defaults("\"radial\"")
+          .defaults("\"normal\"")
           .choices({"radial", "normal"})
           .describe("Flux term of a wall particle's pressure row: rho/dt sum_j V_j w_ij "
                     "(v*_j - v_w).r_ij over its water neighbors (\"radial\"), or with r_ij "
@@ -691,28 +694,47 @@ const std::vector<NamedDragLaw> drag_laws = {
 };
 
 // The schemes of solver.scheme. "robust" is the schema's defaults; the others name what differs.
-// The schemes of solver.scheme. "steady" is the schema's defaults; the others name what differs.
+using PresetKeys = std::vector<std::pair<std::string_view, std::string_view>>;
+
+// The former defaults, under which the steady seepage cases and the stability sweeps were
+// measured before the robust set; `changes` replaced or added.
+PresetKeys steady_keys(const PresetKeys& changes = {}) {
+  PresetKeys keys = {{"solver.shifting", "\"none\""},
+                     {"solver.alpha_near_surface", "\"off\""},
+                     {"solver.surface_neighbor_fraction", "0"},
+                     {"solver.wall_flux", "\"radial\""},
+                     {"solver.wall_contact", "\"none\""},
+                     {"solver.negative_pressure", "\"allowed\""},
+                     {"solver.surface_detection", "\"number_density\""},
+                     {"solver.artificial_viscosity", "0"}};
+  for (const auto& change : changes) {
+    auto at = std::find_if(keys.begin(), keys.end(),
+                           [&](const auto& k) { return k.first == change.first; });
+    if (at != keys.end())
+      at->second = change.second;
+    else
+      keys.push_back(change);
+  }
+  return keys;
+}
+
 const std::vector<SchemePreset> presets = {
-    {"steady",
-     "the defaults, under which the steady seepage cases are validated: corrected gradient, no "
-     "shifting, radial wall flux, tension allowed, the number-density surface test",
-     {}},
     {"robust",
-     "for violent free-surface flow (the dam break to T = 8, the wall impact; docs/method.md, "
-     "section 4): fickian shifting, normal wall flux, wall contact, no tension, the "
-     "position-divergence surface test with the neighbor count, the density term where "
-     "surface water is compressed",
-     {{"solver.shifting", "\"fickian\""},
-      {"solver.alpha_near_surface", "\"compression\""},
-      {"solver.surface_neighbor_fraction", "0.5"},
-      {"solver.wall_flux", "\"normal\""},
-      {"solver.wall_contact", "\"no_penetration\""},
-      {"solver.negative_pressure", "\"clamped\""},
-      {"solver.surface_detection", "\"position_divergence\""}}},
+     "the defaults: for free-surface flow from still water to the dam break and its wall impact "
+     "(docs/method.md, section 4): fickian shifting, normal wall flux, wall contact, no tension, "
+     "the position-divergence surface test with the neighbor count, the density term where "
+     "surface water is compressed, artificial viscosity C = 0.02",
+     {}},
+    {"steady",
+     "the former defaults, under which the steady seepage cases were first validated: no "
+     "shifting, radial wall flux, tension allowed, the number-density surface test, no "
+     "artificial viscosity",
+     steady_keys()},
     {"paper",
      "Goda & Asai's literal settings: symmetric gradient, the density term everywhere, the rest "
      "as steady",
-     {{"solver.pressure_gradient", "\"symmetric\""}, {"solver.alpha_near_surface", "\"on\""}}},
+     steady_keys(
+         {{"solver.pressure_gradient", "\"symmetric\""}, {"solver.alpha_near_surface", "\"on\""}})},
 };
 
 std::string md_cell(std::string_view text) {

@@ -27,6 +27,7 @@
 // the "at the finest resolution"; at the other spacings they are recorded. The walls,
 // the volume and the film are judged at every spacing. --noise-recorded records the noise
 // without judging it anywhere (the quick tier: the target is open, docs/surface-stability.md).
+#include "../../verification/common/case_options.hpp"
 #include "../../verification/common/case_records.hpp"
 #include "../../verification/common/convergence.hpp"
 #include "../../verification/common/number_text.hpp"
@@ -154,21 +155,15 @@ RunResult run_case(const seep::Scene& scene, double L) {
   const double volume0 = volume();
   double t = 0;
   observe(t);
-  try {
+  seep::verification::timed_run(run, t, start, [&] {
     seep::verification::advance_to(sim, scene.t_end, t, run, [&](double now) {
       // The densities and flags are those of the step's geometry (its start): the volume of
       // the state the step began from.
       out.volume_change_max = std::max(out.volume_change_max, std::abs(volume() / volume0 - 1));
       observe(now);
     });
-  } catch (const seep::PpeError& e) {
-    run.status = seep::RunStatus::diverged;
-    run.message = e.what();
-  }
-  run.time = t;
+  });
   run.timings = sim.stepper().timings();
-  run.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 
@@ -194,8 +189,10 @@ double front_rms(const RunResult& r, const Series& m, double time_scale, double 
 
 int main(int argc, char** argv) {
   CLI::App app{"Dam break validation case: front, wall impact, walls, volume, noise"};
-  std::string scene_path, results = "results", label = "dam_break_2d", pressure_path;
-  std::vector<std::string> front_paths, overrides;
+  std::string scene_path, pressure_path;
+  seep::verification::CaseOptions opt;
+  opt.label = "dam_break_2d";
+  std::vector<std::string> front_paths;
   std::vector<double> dxs;
   bool noise_recorded = false;
   std::optional<double> judge_dx;
@@ -205,14 +202,12 @@ int main(int argc, char** argv) {
   app.add_option("--pressure-reference", pressure_path, "Measured wall pressure (T,P)");
   app.add_flag("--noise-recorded", noise_recorded, "Record the noise without judging it");
   app.add_option("--judge-dx", judge_dx, "Spacing whose impact and noise figures are judged");
-  app.add_option("--results", results, "Folder for metrics.jsonl");
-  app.add_option("--case", label, "Case name in the records");
-  app.add_option("--set", overrides, "Scene overrides key.path=value");
+  seep::verification::add_case_options(app, opt);
   CLI11_PARSE(app, argc, argv);
 
-  seep::verification::CaseRecords records(results);
+  seep::verification::CaseRecords records(opt.results);
   try {
-    const seep::Scene base = seep::load_scene(scene_path, overrides);
+    const seep::Scene base = seep::load_scene(scene_path, opt.overrides);
     if (base.dim != 2 || base.fluid.size() != 1 || base.probes.empty())
       throw seep::SceneError(scene_path + ": the dam break case needs a 2D scene with one "
                                           "water column and a probe");
@@ -231,7 +226,7 @@ int main(int argc, char** argv) {
 
     std::vector<RunResult> runs;
     for (double dx : dxs) {
-      auto set = overrides;
+      auto set = opt.overrides;
       set.push_back("discretisation.dx=" + number_text(dx, 17));
       const seep::Scene scene = seep::load_scene(scene_path, set);
       RunResult res = run_case(scene, L);
@@ -239,7 +234,7 @@ int main(int argc, char** argv) {
       auto target = [&](double tol) { return judged ? std::optional<double>(tol) : std::nullopt; };
       MetricRecord r;
       r.suite = "validation";
-      r.case_name = label;
+      r.case_name = opt.label;
       r.variant = "dx=" + number_text(dx);
       r.dim = 2;
       r.dx = dx;
@@ -346,7 +341,7 @@ int main(int argc, char** argv) {
       const double T_scale = std::sqrt(2 * g / L);
       MetricRecord r;
       r.suite = "validation";
-      r.case_name = label;
+      r.case_name = opt.label;
       r.variant = "order";
       std::vector<double> pair_dx, diffs;
       for (std::size_t j = 0; j + 1 < runs.size(); ++j) {

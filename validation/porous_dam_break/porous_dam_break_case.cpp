@@ -184,7 +184,7 @@ RunResult run_case(const seep::Scene& scene, const std::vector<Profile>& measure
   for (std::size_t i = 0; i < sim.particles().size(); ++i)
     run.fluid_particles += sim.particles().type[i] == seep::ParticleType::fluid;
   double t = 0;
-  try {
+  seep::verification::timed_run(run, t, start, [&] {
     for (std::size_t k = 0; k < measured.size() && run.status == seep::RunStatus::ok; ++k) {
       const double target = measured[k].t;
       // The last steps before each measured time are split equally, so every profile is taken
@@ -196,13 +196,7 @@ RunResult run_case(const seep::Scene& scene, const std::vector<Profile>& measure
       out.eta[k] = std::move(eta);
       out.water_change.push_back(surface.total_water() / water0 - 1.0);
     }
-  } catch (const seep::PpeError& e) {
-    run.status = seep::RunStatus::diverged;
-    run.message = e.what();
-  }
-  run.time = t;
-  run.wall_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  });
   return out;
 }
 

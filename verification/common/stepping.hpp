@@ -4,6 +4,7 @@
 #include "seep/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace seep::verification {
@@ -41,6 +42,22 @@ bool advance_to(Simulation<Dim>& sim, double target, double& t, RunSummary& run,
     after_step(t);
   }
   return true;
+}
+
+/// Runs `steps` (calls of advance_to), a failed pressure solve reported as divergence, then sets
+/// run.time = t and run.wall_seconds since `start`.
+template <class Steps>
+void timed_run(RunSummary& run, const double& t, std::chrono::steady_clock::time_point start,
+               Steps&& steps) {
+  try {
+    steps();
+  } catch (const PpeError& e) {
+    run.status = RunStatus::diverged;
+    run.message = e.what();
+  }
+  run.time = t;
+  run.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 } // namespace seep::verification

@@ -126,27 +126,28 @@ struct Scene {
   double nu = 1.0e-6;                   // kinematic viscosity (m^2/s)
   double added_mass_coefficient = 0.34; // Cr = 1 + c (1 - eps)/eps (Van Gent 1995)
 
-  // [solver]
-  std::string scheme = "steady"; // steady | robust | paper: the defaults of the rest
+  // [solver]: the robust scheme's values, as the schema's defaults (scene_schema.cpp).
+  std::string scheme = "robust"; // robust | steady | paper: the defaults of the rest
   double alpha = 0.01;           // density-invariance relaxation (Asai 2012), in [0, 1]
   double beta = 0.95;            // free-surface threshold on n_i/n_0, in (0, 1)
-  std::string surface_detection = "number_density"; // number_density | position_divergence
-  double surface_divergence_fraction = 0.75;        // of the lattice's div r (1.5 of 2 in 2D)
-  double surface_neighbor_fraction = 0.0; // also surface below this share of a lattice's neighbors
+  std::string surface_detection =
+      "position_divergence";                 // number_density | position_divergence | scan_region
+  double surface_divergence_fraction = 0.75; // of the lattice's div r (1.5 of 2 in 2D)
+  double surface_neighbor_fraction = 0.5; // also surface below this share of a lattice's neighbors
   std::string pressure_gradient = "corrected"; // corrected | symmetric
   std::string eddy_viscosity = "none";         // none | smagorinsky
   double smagorinsky_cs = 0.12;
-  double artificial_viscosity = 0.0; // C of nu_a = C h U (U: the velocity scale); 0 the paper's
-  std::string shifting = "none";     // none | fickian (Lind et al. 2012)
-  double shifting_coefficient = 0.5; // D = coefficient * h^2 (dimensionless prefactor)
+  double artificial_viscosity = 0.02; // C of nu_a = C h U (U: the velocity scale); 0 the paper's
+  std::string shifting = "fickian";   // none | fickian (Lind et al. 2012)
+  double shifting_coefficient = 0.5;  // D = coefficient * h^2 (dimensionless prefactor)
   std::string porosity_profile = "smoothed_resistance"; // sharp | smoothed | smoothed_resistance
   std::string drag_treatment = "implicit";              // implicit | explicit
   std::string alpha_at_porosity_jumps = "off";          // off | on (the paper's literal form)
-  std::string alpha_near_surface = "off";               // off | compression | on (the paper's)
+  std::string alpha_near_surface = "compression";       // off | compression | on (the paper's)
   std::string wall_pressure = "flux_rows";              // flux_rows | mirrored
-  std::string wall_contact = "none";                    // none | no_penetration
-  std::string negative_pressure = "allowed";            // allowed | clamped
-  std::string wall_flux = "radial";                     // radial | normal (wall rows' flux)
+  std::string wall_contact = "no_penetration";          // none | no_penetration
+  std::string negative_pressure = "clamped";            // allowed | clamped
+  std::string wall_flux = "normal";                     // radial | normal (wall rows' flux)
   std::string projection_positions = "current";         // current | predicted (x + dt v*)
   std::string velocity_divergence = "plain";            // plain | corrected (PPE source)
   std::string surface_pressure = "zero";                // zero | half_spacing (rho g.n dx/2)

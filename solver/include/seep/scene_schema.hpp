@@ -80,7 +80,7 @@ struct SchemePreset {
   std::vector<std::pair<std::string_view, std::string_view>> defaults; // key path, TOML text
 };
 
-/// "steady" (the schema's own defaults), "robust", "paper"; nullptr for an unknown name.
+/// "robust" (the schema's own defaults), "steady", "paper"; nullptr for an unknown name.
 const SchemePreset* find_scheme_preset(std::string_view name);
 const std::vector<SchemePreset>& scheme_presets();
 

@@ -2,6 +2,7 @@
 // relaxed density-invariance source (alpha), corrector, move. docs/method.md states every term.
 #pragma once
 
+#include "seep/free_surface_detection.hpp"
 #include "seep/kernels.hpp"
 #include "seep/lattice_remeshing.hpp"
 #include "seep/neighbor_search.hpp"
@@ -30,14 +31,15 @@ template <int Dim> struct IsphSettings {
   Vec<Dim> gravity = Vec<Dim>::Zero();
   double alpha = 0.01; // density-invariance relaxation
   double beta = 0.95;  // free surface: n_i / n_0 < beta
-  // Free-surface test: the number density (n_i / n_0 < beta, the paper's), or the divergence of
-  // position, div r_i = -sum_j V_j r_ij . grad W_ij (walls counted as filled) below
-  // surface_divergence (Lee et al. 2008; Lind et al. 2012: 1.5 of 2 in 2D, 2.4 of 3 in 3D).
-  // The divergence of position reads the support's lopsidedness, not its density, so a first row
-  // lifted 0.2 dx off the floor under a deep column is water (its n_i / n_0 is 0.95).
-  enum class SurfaceDetection { number_density, position_divergence };
+  // Free-surface test (free_surface_detection.hpp): the number density (n_i / n_0 < beta, the
+  // paper's), the divergence of position below surface_divergence (Lee et al. 2008; Lind et al.
+  // 2012: 1.5 of 2 in 2D), or Marrone et al.'s (2010) eigenvalue and scan-region test.
+  // lattice_divergence is a full lattice's div r (1.98 for the cubic spline at h = 1.2 dx, 2D).
+  enum class SurfaceDetection { number_density, position_divergence, scan_region };
   SurfaceDetection surface_detection = SurfaceDetection::number_density;
   double surface_divergence = 1.5;
+  double lattice_divergence = Dim;
+  WallFaces<Dim> wall_faces;          // the domain's walled faces (the position-divergence test)
   double surface_min_neighbors = 0.0; // ... or fewer neighbors in the support than this
   double dx = 0.01;
   double n0 = 1.0; // lattice number density
@@ -123,6 +125,19 @@ public:
       if (search_.box().periodic[d]) g_static_[d] = 0.0;
     if (settings.wall_contact == IsphSettings<Dim>::WallContactRule::no_penetration)
       contact_.emplace(settings.dx);
+    using Test = typename IsphSettings<Dim>::SurfaceDetection;
+    switch (settings.surface_detection) {
+    case Test::number_density:
+      surface_test_ = std::make_unique<NumberDensityTest<Dim>>(settings.beta);
+      break;
+    case Test::position_divergence:
+      surface_test_ = std::make_unique<PositionDivergenceTest<Dim>>(settings.surface_divergence,
+                                                                    settings.wall_faces);
+      break;
+    case Test::scan_region:
+      surface_test_ = std::make_unique<ScanRegionTest<Dim>>(settings.lattice_divergence);
+      break;
+    }
   }
 
   /// Neighbors, pair kernel data, densities and free-surface flags at the current positions.
@@ -211,27 +226,18 @@ public:
       // Boundary particles keep their lattice volume: their own support is cut off outside.
       volume_[i] = fluid ? p.mass[i] / p.density[i] : 1.0 / s_.n0;
     }
-    const bool by_divergence =
-        s_.surface_detection == IsphSettings<Dim>::SurfaceDetection::position_divergence;
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      if (p.type[i] != ParticleType::fluid) continue;
-      bool open = false;
-      if (by_divergence) {
-        // Lattice volumes, walls counted as filled: a sparse support reads as one.
-        double div_r = 0.0;
-        for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
-          div_r -= pairs_.r[k].dot(pairs_.grad_w[k]);
-        open = div_r / (target_[i] * s_.n0) < s_.surface_divergence;
-      } else {
-        open = n_[i] / (target_[i] * s_.n0) < s_.beta;
-      }
-      // A clump of two or three particles has n_i / n_0 ~ 1 from their own W(0): the neighbor
-      // count tells it from water (docs/method.md, section 3).
-      surface_[i] = open || neighbors_[i] < s_.surface_min_neighbors;
-    }
-    // grad C_i = sum_j V_j grad W_ij (walls counted as filled) on water: the surface normal of
+    surface_test_->detect({p, list_, pairs_, n_, target_, lattice_, s_.n0, kernel_}, surface_);
+    // A clump of two or three particles has n_i / n_0 ~ 1 from their own W(0): the neighbor
+    // count tells it from water (docs/method.md, section 3).
+    for (std::size_t i = 0; i < n; ++i)
+      if (p.type[i] == ParticleType::fluid && neighbors_[i] < s_.surface_min_neighbors)
+        surface_[i] = 1;
+    // grad C_i = sum_j V0_j grad W_ij (walls counted as filled) on water: the surface normal of
     // the half-spacing surface pressure and the shifting's direction, both at this geometry.
+    // V0_j is the lattice volume 1 / (eps_W n_0), not m_j / rho_j: the summation density of the
+    // two rows under a free surface reads low (their support is cut off), and with their larger
+    // volumes grad C pointed into the water at the rows beneath, so the shifting moved a still
+    // lattice (0.64 m/s at H/20 in 6 s; verification/free_surface).
     grad_c_.clear();
     if (s_.surface_half_spacing || s_.shifting) {
       grad_c_.assign(n, Vec<Dim>::Zero());
@@ -239,7 +245,7 @@ public:
       for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
         if (p.type[i] == ParticleType::fluid)
           for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
-            grad_c_[i] += volume_[list_.index[k]] * pairs_.grad_w[k];
+            grad_c_[i] += pairs_.grad_w[k] / (lattice_[list_.index[k]] * s_.n0);
     }
     timings_.neighbors += seconds(t0, t1);
     timings_.kernel_pairs += seconds(t1, clock::now());
@@ -866,6 +872,7 @@ private:
   PorosityField<Dim> porosity_;
   double eta2_;
   std::optional<WallContact<Dim>> contact_;
+  std::unique_ptr<FreeSurfaceTest<Dim>> surface_test_;
   Vec<Dim> g_static_; // gravity along the non-periodic directions: its hydrostatic part
   std::function<Vec<Dim>(const Vec<Dim>&)> body_force_;
 

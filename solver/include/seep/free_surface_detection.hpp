@@ -1,0 +1,194 @@
+// Free-surface tests: which water particles carry the Dirichlet condition P = P_s. One class per
+// test, chosen by solver.surface_detection (docs/method.md, section 3).
+#pragma once
+
+#include "seep/kernels.hpp"
+#include "seep/neighbor_search.hpp"
+#include "seep/particles.hpp"
+#include "seep/sph_operators.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <array>
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace seep {
+
+/// What a surface test reads: the neighbors and pair kernel data of the step's geometry, the
+/// particles' types, number densities n_i and density targets (n_i / n_0 of a full support).
+/// Walls are counted as filled throughout: a wall stands in for water.
+template <int Dim> struct SurfaceGeometry {
+  const ParticleStore<Dim>& particles;
+  const NeighborList& list;
+  const PairData<Dim>& pairs;
+  std::span<const double> number_density; // n_i
+  std::span<const double> target;         // n_i / n_0 of i's full support
+  std::span<const double> lattice;        // each particle's lattice density share (eps_W or 1)
+  double n0;                              // the lattice's number density
+  const Kernel<Dim>& kernel;
+};
+
+/// The domain's walled faces, for tests that mirror the water across them.
+template <int Dim> struct WallFaces {
+  Vec<Dim> lo = Vec<Dim>::Zero(), hi = Vec<Dim>::Zero();
+  std::array<std::array<bool, 2>, Dim> walled{}; // [d][0]: the lower face, [d][1]: the upper
+};
+
+template <int Dim> class FreeSurfaceTest {
+public:
+  virtual ~FreeSurfaceTest() = default;
+  /// Sets open[i] for water particles (1: free surface); leaves boundary particles alone.
+  virtual void detect(const SurfaceGeometry<Dim>& g, std::vector<std::uint8_t>& open) const = 0;
+};
+
+/// The paper's: n_i / n_0 < beta. A sparse support reads as surface, so a first row lifted off
+/// the floor under a deep column (n_i / n_0 ~ 0.95) is flagged.
+template <int Dim> class NumberDensityTest final : public FreeSurfaceTest<Dim> {
+public:
+  explicit NumberDensityTest(double beta) : beta_(beta) {}
+  void detect(const SurfaceGeometry<Dim>& g, std::vector<std::uint8_t>& open) const override {
+    const auto n = static_cast<std::int64_t>(g.particles.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i)
+      if (g.particles.type[i] == ParticleType::fluid)
+        open[i] = g.number_density[i] / (g.target[i] * g.n0) < beta_;
+  }
+
+private:
+  double beta_;
+};
+
+/// div r_i = -sum_j V_j r_ij . grad W_ij (lattice volumes) below `threshold` (Lee et al. 2008;
+/// Lind et al. 2012: 1.5 of 2 in 2D). It reads the support's lopsidedness, not its density.
+/// Next to a walled face of the domain the wall counts as filled only where it stands in for
+/// water: the face's wall particles are left out and the water in the support is mirrored
+/// across the face (and across both faces at a corner). Counted as filled, the dry wall above a
+/// water line made the water's corner there read 3/4 of the lattice's value, on Lind's
+/// threshold; unflagged, its row pulled it down and still water moved (0.009 m/s in 6 s at
+/// H/20, verification/free_surface). Solid bodies inside the domain still count as filled.
+template <int Dim> class PositionDivergenceTest final : public FreeSurfaceTest<Dim> {
+public:
+  PositionDivergenceTest(double threshold, WallFaces<Dim> faces)
+      : threshold_(threshold), faces_(faces) {}
+  void detect(const SurfaceGeometry<Dim>& g, std::vector<std::uint8_t>& open) const override {
+    const auto n = static_cast<std::int64_t>(g.particles.size());
+    const auto& x = g.particles.position;
+    const double reach = g.kernel.support();
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (g.particles.type[i] != ParticleType::fluid) continue;
+      // The walled faces within reach of i: (direction, the face's coordinate).
+      std::array<std::pair<int, double>, Dim> near{};
+      int faces = 0;
+      for (int d = 0; d < Dim; ++d)
+        for (int side = 0; side < 2; ++side) {
+          const double at = side ? faces_.hi[d] : faces_.lo[d];
+          if (faces_.walled[d][side] && std::abs(x[i][d] - at) < 0.5 * reach)
+            near[faces++] = {d, at};
+        }
+      double div_r = 0.0;
+      auto mirrored = [&](const Vec<Dim>& xj) {
+        // Every nonempty set of the near faces: one reflection, or two at a corner.
+        for (int set = 1; set < (1 << faces); ++set) {
+          Vec<Dim> image = xj;
+          for (int f = 0; f < faces; ++f)
+            if (set & (1 << f)) image[near[f].first] = 2 * near[f].second - image[near[f].first];
+          const double d = (x[i] - image).norm();
+          if (d > 0 && d < reach) div_r -= d * g.kernel.derivative(d);
+        }
+      };
+      if (faces > 0) mirrored(x[i]);
+      for (std::int64_t k = g.list.begin(i); k < g.list.end(i); ++k) {
+        const auto j = g.list.index[k];
+        const bool water = g.particles.type[j] == ParticleType::fluid;
+        if (!water && faces > 0 && outside(x[j])) continue; // a face's wall: mirrored instead
+        div_r -= g.pairs.r[k].dot(g.pairs.grad_w[k]);
+        if (water && faces > 0) mirrored(x[j]);
+      }
+      open[i] = div_r / (g.target[i] * g.n0) < threshold_;
+    }
+  }
+
+private:
+  bool outside(const Vec<Dim>& x) const {
+    for (int d = 0; d < Dim; ++d)
+      if ((faces_.walled[d][0] && x[d] < faces_.lo[d]) ||
+          (faces_.walled[d][1] && x[d] > faces_.hi[d]))
+        return true;
+    return false;
+  }
+  double threshold_;
+  WallFaces<Dim> faces_;
+};
+
+/// Marrone et al. (2010, J. Comput. Phys. 229): lambda_i, the least eigenvalue of
+/// M_i = -sum_j V_j r_ij (x) grad W_ij (the identity on a full lattice, after dividing by the
+/// lattice's value), sorts the water: lambda <= 0.2 is surface (splash, a thin jet), lambda >
+/// 0.75 interior, and in between the umbrella-shaped region along the normal n_i = -M_i^-1 grad
+/// C_i / |.| decides: a neighbor j (water or wall) with |x_ji| >= sqrt(2) h and |x_j - T| < h,
+/// T = x_i + h n_i, or with |x_ji| < sqrt(2) h and |n.x_jT| + |t.x_jT| < h (t the tangent; in
+/// 3D the distance from the axis; a cone of half-angle 45 degrees at x_i), occupies it; an empty
+/// region is a free surface. The corner of the water at a wall's water line is flagged: the region
+/// above and beside it holds neither water nor wall.
+template <int Dim> class ScanRegionTest final : public FreeSurfaceTest<Dim> {
+public:
+  explicit ScanRegionTest(double lattice_divergence) : lattice_(lattice_divergence / Dim) {}
+  void detect(const SurfaceGeometry<Dim>& g, std::vector<std::uint8_t>& open) const override {
+    const auto n = static_cast<std::int64_t>(g.particles.size());
+    const double h = g.kernel.h(), far = std::sqrt(2.0) * h;
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      if (g.particles.type[i] != ParticleType::fluid) continue;
+      Mat<Dim> M = Mat<Dim>::Zero();
+      Vec<Dim> grad_c = Vec<Dim>::Zero();
+      for (std::int64_t k = g.list.begin(i); k < g.list.end(i); ++k) {
+        const double v = 1.0 / (g.lattice[g.list.index[k]] * g.n0);
+        M -= v * g.pairs.r[k] * g.pairs.grad_w[k].transpose();
+        grad_c += v * g.pairs.grad_w[k];
+      }
+      M /= lattice_ * g.target[i] / g.lattice[i];
+      Eigen::SelfAdjointEigenSolver<Mat<Dim>> eig;
+      eig.computeDirect(M, Eigen::EigenvaluesOnly);
+      const double lambda = eig.eigenvalues()[0];
+      if (lambda <= 0.2) {
+        open[i] = 1;
+        continue;
+      }
+      if (lambda > 0.75) {
+        open[i] = 0;
+        continue;
+      }
+      Vec<Dim> normal = -M.inverse() * grad_c;
+      if (!(normal.norm() > 0)) {
+        open[i] = 0;
+        continue;
+      }
+      normal.normalize();
+      const Vec<Dim> T = h * normal; // relative to x_i
+      bool occupied = false;
+      for (std::int64_t k = g.list.begin(i); k < g.list.end(i) && !occupied; ++k) {
+        const Vec<Dim> x = -g.pairs.r[k]; // x_j - x_i
+        const double d = g.pairs.distance[k];
+        if (d == 0.0) continue;
+        const Vec<Dim> y = x - T;
+        if (d >= far) {
+          occupied = y.norm() < h;
+        } else {
+          const double along = normal.dot(y);
+          occupied = std::abs(along) + (y - along * normal).norm() < h;
+        }
+      }
+      open[i] = !occupied;
+    }
+  }
+
+private:
+  double lattice_; // a full lattice's M_i = lattice_ I
+};
+
+} // namespace seep
