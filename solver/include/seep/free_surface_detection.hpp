@@ -39,6 +39,55 @@ template <int Dim> struct WallFaces {
   std::array<std::array<bool, 2>, Dim> walled{}; // [d][0]: the lower face, [d][1]: the upper
 };
 
+/// Water mirrored across the walled faces of the domain: where a support reaches a face, the
+/// images of the water stand in for the face's wall particles, so that a wall counts as filled
+/// only where it stands in for water (not above a water line).
+template <int Dim> class WallMirror {
+public:
+  WallMirror(WallFaces<Dim> faces, double reach) : f_(faces), reach_(reach) {}
+
+  /// Whether x lies in a walled face's wall (beyond the face).
+  bool in_face_wall(const Vec<Dim>& x) const {
+    for (int d = 0; d < Dim; ++d)
+      if ((f_.walled[d][0] && x[d] < f_.lo[d]) || (f_.walled[d][1] && x[d] > f_.hi[d])) return true;
+    return false;
+  }
+
+  /// The walled faces within the reach of x (their wall particles may be, and the images of
+  /// water beside x): (direction, the face's coordinate).
+  struct Near {
+    std::array<std::pair<int, double>, 2 * Dim> face{};
+    int count = 0;
+  };
+  Near near(const Vec<Dim>& x) const {
+    Near n;
+    for (int d = 0; d < Dim; ++d)
+      for (int side = 0; side < 2; ++side) {
+        const double at = side ? f_.hi[d] : f_.lo[d];
+        if (f_.walled[d][side] && std::abs(x[d] - at) < reach_) n.face[n.count++] = {d, at};
+      }
+    return n;
+  }
+
+  /// Calls f(r) for each image of x_j (across one near face, or two at a corner) within the
+  /// reach of x_i, r = x_i - image.
+  template <class F>
+  void images(const Near& n, const Vec<Dim>& xi, const Vec<Dim>& xj, F&& f) const {
+    for (int set = 1; set < (1 << n.count); ++set) {
+      Vec<Dim> image = xj;
+      for (int k = 0; k < n.count; ++k)
+        if (set & (1 << k)) image[n.face[k].first] = 2 * n.face[k].second - image[n.face[k].first];
+      const Vec<Dim> r = xi - image;
+      const double d = r.norm();
+      if (d > 0 && d < reach_) f(r, d);
+    }
+  }
+
+private:
+  WallFaces<Dim> f_;
+  double reach_;
+};
+
 template <int Dim> class FreeSurfaceTest {
 public:
   virtual ~FreeSurfaceTest() = default;
@@ -73,57 +122,35 @@ private:
 /// H/20, verification/free_surface). Solid bodies inside the domain still count as filled.
 template <int Dim> class PositionDivergenceTest final : public FreeSurfaceTest<Dim> {
 public:
-  PositionDivergenceTest(double threshold, WallFaces<Dim> faces)
-      : threshold_(threshold), faces_(faces) {}
+  PositionDivergenceTest(double threshold, WallMirror<Dim> mirror)
+      : threshold_(threshold), mirror_(mirror) {}
   void detect(const SurfaceGeometry<Dim>& g, std::vector<std::uint8_t>& open) const override {
     const auto n = static_cast<std::int64_t>(g.particles.size());
     const auto& x = g.particles.position;
-    const double reach = g.kernel.support();
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
       if (g.particles.type[i] != ParticleType::fluid) continue;
-      // The walled faces within reach of i: (direction, the face's coordinate).
-      std::array<std::pair<int, double>, Dim> near{};
-      int faces = 0;
-      for (int d = 0; d < Dim; ++d)
-        for (int side = 0; side < 2; ++side) {
-          const double at = side ? faces_.hi[d] : faces_.lo[d];
-          if (faces_.walled[d][side] && std::abs(x[i][d] - at) < 0.5 * reach)
-            near[faces++] = {d, at};
-        }
+      const auto near = mirror_.near(x[i]);
       double div_r = 0.0;
-      auto mirrored = [&](const Vec<Dim>& xj) {
-        // Every nonempty set of the near faces: one reflection, or two at a corner.
-        for (int set = 1; set < (1 << faces); ++set) {
-          Vec<Dim> image = xj;
-          for (int f = 0; f < faces; ++f)
-            if (set & (1 << f)) image[near[f].first] = 2 * near[f].second - image[near[f].first];
-          const double d = (x[i] - image).norm();
-          if (d > 0 && d < reach) div_r -= d * g.kernel.derivative(d);
-        }
+      auto add_images = [&](const Vec<Dim>& xj) {
+        mirror_.images(near, x[i], xj,
+                       [&](const Vec<Dim>&, double d) { div_r -= d * g.kernel.derivative(d); });
       };
-      if (faces > 0) mirrored(x[i]);
+      if (near.count > 0) add_images(x[i]);
       for (std::int64_t k = g.list.begin(i); k < g.list.end(i); ++k) {
         const auto j = g.list.index[k];
         const bool water = g.particles.type[j] == ParticleType::fluid;
-        if (!water && faces > 0 && outside(x[j])) continue; // a face's wall: mirrored instead
+        if (near.count > 0 && !water && mirror_.in_face_wall(x[j])) continue; // mirrored instead
         div_r -= g.pairs.r[k].dot(g.pairs.grad_w[k]);
-        if (water && faces > 0) mirrored(x[j]);
+        if (water && near.count > 0) add_images(x[j]);
       }
       open[i] = div_r / (g.target[i] * g.n0) < threshold_;
     }
   }
 
 private:
-  bool outside(const Vec<Dim>& x) const {
-    for (int d = 0; d < Dim; ++d)
-      if ((faces_.walled[d][0] && x[d] < faces_.lo[d]) ||
-          (faces_.walled[d][1] && x[d] > faces_.hi[d]))
-        return true;
-    return false;
-  }
   double threshold_;
-  WallFaces<Dim> faces_;
+  WallMirror<Dim> mirror_;
 };
 
 /// Marrone et al. (2010, J. Comput. Phys. 229): lambda_i, the least eigenvalue of

@@ -131,8 +131,8 @@ public:
       surface_test_ = std::make_unique<NumberDensityTest<Dim>>(settings.beta);
       break;
     case Test::position_divergence:
-      surface_test_ = std::make_unique<PositionDivergenceTest<Dim>>(settings.surface_divergence,
-                                                                    settings.wall_faces);
+      surface_test_ = std::make_unique<PositionDivergenceTest<Dim>>(
+          settings.surface_divergence, WallMirror<Dim>(settings.wall_faces, kernel.support()));
       break;
     case Test::scan_region:
       surface_test_ = std::make_unique<ScanRegionTest<Dim>>(settings.lattice_divergence);
@@ -232,20 +232,36 @@ public:
     for (std::size_t i = 0; i < n; ++i)
       if (p.type[i] == ParticleType::fluid && neighbors_[i] < s_.surface_min_neighbors)
         surface_[i] = 1;
-    // grad C_i = sum_j V0_j grad W_ij (walls counted as filled) on water: the surface normal of
-    // the half-spacing surface pressure and the shifting's direction, both at this geometry.
-    // V0_j is the lattice volume 1 / (eps_W n_0), not m_j / rho_j: the summation density of the
-    // two rows under a free surface reads low (their support is cut off), and with their larger
-    // volumes grad C pointed into the water at the rows beneath, so the shifting moved a still
-    // lattice (0.64 m/s at H/20 in 6 s; verification/free_surface).
+    // grad C_i = sum_j V0_j grad W_ij on water, the walls' faces mirrored as in the surface
+    // test (a wall counts as filled only where it stands in for water: at a water line on a
+    // wall the normal points up, not off the wall): the surface normal of the half-spacing
+    // surface pressure and the shifting's direction, both at this geometry. V0_j is the lattice
+    // volume 1 / (eps_W n_0), not m_j / rho_j: the summation density of the two rows under a
+    // free surface reads low (their support is cut off), and with their larger volumes grad C
+    // pointed into the water at the rows beneath, so the shifting moved a still lattice
+    // (0.64 m/s at H/20 in 6 s; verification/free_surface).
     grad_c_.clear();
     if (s_.surface_half_spacing || s_.shifting) {
       grad_c_.assign(n, Vec<Dim>::Zero());
+      const WallMirror<Dim> mirror(s_.wall_faces, kernel_.support());
 #pragma omp parallel for schedule(static)
-      for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
-        if (p.type[i] == ParticleType::fluid)
-          for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k)
-            grad_c_[i] += pairs_.grad_w[k] / (lattice_[list_.index[k]] * s_.n0);
+      for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+        if (p.type[i] != ParticleType::fluid) continue;
+        const auto near = mirror.near(p.position[i]);
+        auto add_images = [&](std::int64_t j) {
+          mirror.images(near, p.position[i], p.position[j], [&](const Vec<Dim>& r, double d) {
+            grad_c_[i] += r * (kernel_.derivative(d) / (d * lattice_[j] * s_.n0));
+          });
+        };
+        if (near.count > 0) add_images(i);
+        for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
+          const auto j = list_.index[k];
+          const bool water = p.type[j] == ParticleType::fluid;
+          if (near.count > 0 && !water && mirror.in_face_wall(p.position[j])) continue;
+          grad_c_[i] += pairs_.grad_w[k] / (lattice_[j] * s_.n0);
+          if (water && near.count > 0) add_images(j);
+        }
+      }
     }
     timings_.neighbors += seconds(t0, t1);
     timings_.kernel_pairs += seconds(t1, clock::now());
