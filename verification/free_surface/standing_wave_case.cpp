@@ -1,14 +1,14 @@
-// Standing wave in a closed tank: linear theory's first mode, k = pi / L in water of depth H,
+// Standing wave in a closed tank: linear theory's mode n (odd), k = n pi / L in water of depth H,
 // against the dispersion relation omega^2 = g k tanh(k H), at each resolution H / N.
 //
 // Start: the surface flat and the velocity of the potential phi = (a omega / k) cosh(k y) /
 // sinh(k H) cos(k x) cos(omega t) at t = 0 (y up from the bed), where the surface eta = a cos(k x)
 // sin(omega t) crosses its rest level; the pressure hydrostatic (phi_t = 0 then). Measured: the
-// horizontal centre of the water, x_c - L/2 = -(2 a L / (pi^2 H)) sin(omega t) e^(-gamma t) for
-// the first mode: an integral over all the water, so free of the surface's particle noise. Its
-// zero crossings give the period (least-squares slope of crossing time against crossing
-// number), its extrema between crossings (parabola through the largest three samples) the decay
-// rate gamma (slope of log |extremum| against time).
+// horizontal centre of the water, x_c - L/2 = -(2 a L / (n^2 pi^2 H)) sin(omega t) e^(-gamma t)
+// (0 for an even mode, hence odd n): an integral over all the water, so free of the surface's
+// particle noise. Its zero crossings give the period (least-squares slope of crossing time against
+// crossing number), its extrema between crossings (parabola through the largest three samples) the
+// decay rate gamma (slope of log |extremum| against time).
 //
 // Judged: |omega / omega_theory - 1| <= 1% at the finest resolution (the target;
 // recorded at the others) and its observed order >= 1 over the resolutions given (at least
@@ -102,12 +102,21 @@ int main(int argc, char** argv) {
   opt.label = "standing_wave_2d";
   std::vector<int> resolutions;
   double amplitude = 0.01;
+  int mode = 1;
   bool order_recorded = false;
   app.add_option("scene", scene_path, "Scene file (one water box filling the tank's length)")
       ->required();
   app.add_option("--resolutions", resolutions, "Particles per depth H (>= 3 for the order)")
       ->required();
   app.add_option("--amplitude", amplitude, "Wave amplitude a (m)")->check(CLI::PositiveNumber);
+  app.add_option("--mode", mode, "Mode n, odd: k = n pi / L")
+      ->check(CLI::PositiveNumber & CLI::Validator(
+                                        [](std::string& v) {
+                                          return std::stoi(v) % 2 == 1
+                                                     ? std::string()
+                                                     : std::string("the mode must be odd");
+                                        },
+                                        "ODD"));
   app.add_flag("--order-recorded", order_recorded, "Record the observed order without judging it");
   app.add_option("--series", series_path, "CSV file for t, x_c - L/2 and the theory, per run");
   seep::verification::add_case_options(app, opt);
@@ -122,7 +131,7 @@ int main(int argc, char** argv) {
     const auto& box = base.fluid[0];
     const double L = box.hi.at(0) - box.lo.at(0), H = box.hi.at(1) - box.lo.at(1);
     const double x0 = box.lo.at(0), y0 = box.lo.at(1);
-    const double g = std::abs(base.gravity.at(1)), k = std::numbers::pi / L;
+    const double g = std::abs(base.gravity.at(1)), k = mode * std::numbers::pi / L;
     const double omega = std::sqrt(g * k * std::tanh(k * H)), period = 2 * std::numbers::pi / omega;
     const double gamma_viscous = 2 * base.nu * k * k;
     const int finest = *std::max_element(resolutions.begin(), resolutions.end());
@@ -171,7 +180,7 @@ int main(int argc, char** argv) {
         std::FILE* f = std::fopen(series_path.c_str(), N == resolutions.front() ? "w" : "a");
         if (!f) throw seep::SceneError(series_path + ": cannot write the series");
         if (N == resolutions.front()) std::fprintf(f, "N,t,centre,theory\n");
-        const double c = -2 * amplitude * L / (std::numbers::pi * std::numbers::pi * H);
+        const double c = -2 * amplitude * L / (std::pow(mode * std::numbers::pi, 2) * H);
         for (std::size_t q = 0; q < ts.size(); ++q)
           std::fprintf(f, "%d,%.6g,%.6g,%.6g\n", N, ts[q], xc[q],
                        c * std::sin(omega * ts[q]) * std::exp(-gamma_viscous * ts[q]));
@@ -181,7 +190,7 @@ int main(int argc, char** argv) {
       MetricRecord r;
       r.suite = "verification";
       r.case_name = opt.label;
-      r.variant = "H/" + std::to_string(N);
+      r.variant = "mode=" + std::to_string(mode) + ",H/" + std::to_string(N);
       r.dim = 2;
       r.dx = dx;
       seep::verification::fill_run_fields(r, run);
@@ -223,7 +232,7 @@ int main(int argc, char** argv) {
     MetricRecord order;
     order.suite = "verification";
     order.case_name = opt.label;
-    order.variant = "order";
+    order.variant = "mode=" + std::to_string(mode) + ",order";
     order.dim = 2;
     records.add(seep::verification::observed_order_record(
         order, "observed_order_frequency", dxs, errors, resolutions.size(),

@@ -16,6 +16,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -144,9 +145,25 @@ int main(int argc, char** argv) {
       r.case_name = label;
       r.variant = "ppe=" + base.ppe_backend + ",surface_p=" + base.surface_pressure + ",order";
       r.dim = dim;
-      records.add(seep::verification::observed_order_record(r, "observed_order_pressure_L2", dxs,
-                                                            errors, resolutions.size(),
-                                                            order_expected - order_margin));
+      // Errors at the solver's tolerance at every resolution are exact (the half-spacing surface
+      // pressure: a linear field the corrected gradient reproduces): there is no order to
+      // observe, and the record judges the exactness instead.
+      const double exact = 100 * base.ppe_tolerance;
+      const bool all_exact =
+          errors.size() == resolutions.size() &&
+          std::all_of(errors.begin(), errors.end(), [&](double e) { return e < exact; });
+      if (all_exact) {
+        r.metric = "pressure_L2_rel_max";
+        r.value = *std::max_element(errors.begin(), errors.end());
+        r.tolerance = exact;
+        r.comparison = "<=";
+        r.message = "exact to 100 x the PPE tolerance at every resolution: no order to observe";
+        records.add(r);
+      } else {
+        records.add(seep::verification::observed_order_record(r, "observed_order_pressure_L2", dxs,
+                                                              errors, resolutions.size(),
+                                                              order_expected - order_margin));
+      }
     }
   } catch (const seep::SceneError& e) {
     std::fprintf(stderr, "hydrostatic_case: %s\n", e.what());

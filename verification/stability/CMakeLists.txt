@@ -6,9 +6,9 @@ target_link_libraries(stability_case PRIVATE seep seep_warnings CLI11::CLI11)
 # measured, known-bad settings unstable. Small runs: one OpenMP thread each, two at a time.
 # The paper's settings: alpha = 0.01, cfl = 0.2, implicit drag, no shifting, no remeshing (the
 # project's default porosity profile smoothed_resistance, docs/method.md section 10).
-# These sweeps were measured under the defaults before the robust scheme, which they name
-# (solver.scheme = "steady"; docs/method.md, section 4), and the dam break to T = 4 (the front at
-# the right wall), as they were measured.
+# These sweeps were measured under the former defaults, which they name (solver.scheme =
+# "steady"; docs/method.md, section 4), and the dam break to T = 4 (the front at the right
+# wall), as they were measured.
 function(seep_stability_sweep name tier timeout)
   add_test(NAME verification.${name} COMMAND stability_case ${ARGN} --set solver.scheme=steady
            --case ${name} --results ${SEEP_RESULTS_DIR})
@@ -193,9 +193,9 @@ seep_stability_sweep(stability_kernel_width_dam_break.full nightly 1800 ${kernel
                      --expect h_over_dx=1.3:unstable --set discretisation.dx=0.00584)
 
 # The schemes (solver.scheme) on the dry dam break to T = 8, past the impact on the right wall:
-# the robust set runs within every tolerance at L/20 (noise 0.0060 against 0.0125) and is
-# degraded at L/40 (0.0070 against 0.0063; nightly); the paper's literal settings and the
-# steady defaults diverge (docs/method.md, section 4).
+# the robust set (the default) runs within every tolerance at L/20 (noise 0.0057 against
+# 0.0125) and at L/40 (0.0030 against 0.0063; nightly); the paper's literal settings and the
+# former defaults (steady) diverge (docs/method.md, section 4).
 set(scheme_dam_break ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.toml --study dam_break
     --sweep solver.scheme=robust,paper,steady
     --expect scheme=paper:unstable --expect scheme=steady:unstable)
@@ -206,7 +206,17 @@ set_tests_properties(verification.stability_scheme_dam_break PROPERTIES
                      LABELS "verification;quick" TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
 add_test(NAME verification.stability_scheme_dam_break.full
          COMMAND stability_case ${scheme_dam_break} --set discretisation.dx=0.00365
-                 --expect scheme=robust:degraded --case stability_scheme_dam_break
+                 --expect scheme=robust:stable --case stability_scheme_dam_break
                  --results ${SEEP_RESULTS_DIR})
 set_tests_properties(verification.stability_scheme_dam_break.full PROPERTIES
                      LABELS "verification;nightly" TIMEOUT 1800 ENVIRONMENT OMP_NUM_THREADS=1)
+# The same schemes on still water (the tank at H/20 for 5 s): robust and steady hold it to
+# 5e-9 sqrt(gH); the paper's symmetric gradient throws water over the wall at 0.43 s.
+add_test(NAME verification.stability_scheme_still_tank
+         COMMAND stability_case ${tank} --study still_tank --set discretisation.dx=0.025
+                 --set time.t_end=5 --sweep solver.scheme=robust,steady,paper
+                 --expect scheme=robust:stable --expect scheme=steady:stable
+                 --expect scheme=paper:unstable --case stability_scheme_still_tank
+                 --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.stability_scheme_still_tank PROPERTIES
+                     LABELS "verification;quick" TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
