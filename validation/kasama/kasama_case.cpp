@@ -265,6 +265,11 @@ int main(int argc, char** argv) {
         double settled = 0.0;
         double swing = 0.0; // the largest |head - window mean| of any gauge in the window
         std::string swing_at;
+        // The gauges' noise: the standard deviation of the change of a gauge's head from one
+        // marker sample to the next over sqrt(2) (the noise's own for noise uncorrelated
+        // between samples), RMS over the gauges, in the window: how much averaging they need.
+        double noise_sq = 0.0;
+        int noise_gauges = 0;
         for (std::size_t j = 0; j < nm; ++j) {
           if (!m.is_gauge[j]) continue;
           const std::string& name = m.names[j];
@@ -293,6 +298,16 @@ int main(int argc, char** argv) {
           for (std::size_t k : in_window)
             if (const double d = std::abs(f.head[k * nm + j] - h); d > swing)
               swing = d, swing_at = name;
+          if (in_window.size() >= 3) {
+            double s1 = 0, s2 = 0;
+            for (std::size_t q = 1; q < in_window.size(); ++q) {
+              const double d = f.head[in_window[q] * nm + j] - f.head[in_window[q - 1] * nm + j];
+              s1 += d, s2 += d * d;
+            }
+            const double count = static_cast<double>(in_window.size() - 1);
+            noise_sq += (s2 / count - (s1 / count) * (s1 / count)) / 2.0;
+            ++noise_gauges;
+          }
           const std::string place = "x=" + number_text(m.positions[D * j]) +
                                     ",z=" + number_text(m.positions[D * j + D - 1]);
           const std::string where = place + " unit=m";
@@ -330,6 +345,11 @@ int main(int argc, char** argv) {
         // How steady the window itself is: the largest excursion of an averaged head.
         records.add_metric(base_record, "head_window_swing_over_dh", swing / dh, std::nullopt);
         records.last().message = "largest at " + swing_at;
+        records.add_metric(base_record, "gauge_head_noise_over_dh",
+                           noise_gauges ? std::sqrt(noise_sq / noise_gauges) / dh : kNaN,
+                           std::nullopt);
+        records.last().message = "sample-to-sample, markers every " +
+                                 number_text(scene.markers.interval) + " s, RMS over the gauges";
         if (ok) rms_errors.push_back(rms);
 
         // Levels held: window means and extremes at the level gauges against the targets.
