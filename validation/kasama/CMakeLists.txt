@@ -14,7 +14,7 @@ add_test(NAME validation.kasama
                  --window 3 --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR})
 set_tests_properties(validation.kasama PROPERTIES LABELS "validation;nightly" TIMEOUT 3600
                      PROCESSORS 2)
-# The quick tier's: dh = 145 mm at dx = 2 cm, its levels judged (+0.2 and +1.0 mm), the gauge
+# The quick tier's: dh = 145 mm at dx = 2 cm, its levels judged (+0.02 and +1.4 mm), the gauge
 # heads and the piping map recorded (judged at dx <= 1 cm). 1 min.
 add_test(NAME validation.kasama.quick
          COMMAND kasama_case ${kasama_scenes}/kasama_dh145_2d.toml --dx 0.02 --window 3
