@@ -267,183 +267,19 @@ public:
     timings_.kernel_pairs += seconds(t1, clock::now());
   }
 
+  /// One step: the geometry at x^n, then the named stages below (docs/method.md, section 5).
   StepReport step(ParticleStore<Dim>& p, double dt) {
     update_geometry(p);
-    const std::size_t n = p.size();
     auto t0 = clock::now();
-
-    // 1. Predictor for the Darcy velocity (docs/method.md, section 5):
-    //    v* = v + dt (eps/Cr) [g/eps + nu_E lap v - a v* - b |v| v*],  nu_E = nu / eps,
-    //    drag implicit (divide by 1 + D, D = dt (eps/Cr)(a + b|v|)) or explicit (at v).
-    //    Boundary particles are fixed (v = 0).
-    std::vector<double> nu(n, s_.nu);
-    if (s_.smagorinsky) {
-      const auto L = gradient_correction(list_, pairs_, volume_);
-      const auto nu_t =
-          smagorinsky_viscosity(list_, pairs_, volume_, std::span<const Vec<Dim>>(p.velocity), L,
-                                s_.smagorinsky_cs * s_.dx);
-      for (std::size_t i = 0; i < n; ++i)
-        if (p.type[i] == ParticleType::fluid) nu[i] += nu_t[i];
-    }
-    vstar_.assign(n, Vec<Dim>::Zero());
-    k_.assign(n, 1.0);
-    const bool midpoint = s_.midpoint_time;
-    const double theta = s_.pressure_theta;
-    if (midpoint) velocity_old_ = p.velocity;
-    if (theta > 0.0) correction_ = gradient_correction(list_, pairs_, volume_);
-    const std::span<const double> P_old(p.pressure);
-    auto viscous = [&](std::int64_t i) {
-      const std::vector<Vec<Dim>>& v = p.velocity;
-      Vec<Dim> visc = Vec<Dim>::Zero();
-      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
-        const auto j = list_.index[k];
-        // The artificial part damps the water's own particle-scale modes; against a wall it
-        // would be a friction nu_a / nu times the water's (310 in the porous dam break at
-        // 5 mm; docs/method.md, section 14).
-        const double nu_ij =
-            0.5 * (nu[i] + nu[j]) + (p.type[j] == ParticleType::fluid ? s_.artificial_nu : 0.0);
-        visc -= volume_[j] * nu_ij * s_.laplacian_scale * laplacian_weight(pairs_, k, eta2_) *
-                (v[i] - v[j]);
-      }
-      return visc;
-    };
-    // Body force: at x^n, or (midpoint scheme) at the step's middle, x^n + dt v^n / 2.
-    force_.assign(n, s_.gravity);
-    grad_p_old_.assign(n, Vec<Dim>::Zero());
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      if (p.type[i] != ParticleType::fluid) continue;
-      if (body_force_) {
-        Vec<Dim> x = p.position[i];
-        if (midpoint) {
-          x += 0.5 * dt * p.velocity[i] / (s_.pore_velocity_advection ? coef_[i].eps : 1.0);
-          search_.box().wrap(x);
-        }
-        force_[i] += body_force_(x);
-      }
-      if (theta > 0.0)
-        grad_p_old_[i] =
-            pressure_gradient(p, i, P_old, 1.0, IsphSettings<Dim>::PressureGradient::corrected);
-    }
-    // Midpoint scheme: the viscous force at t^(n+1/2), extrapolated along each particle's path
-    // from this step's and the last step's (Adams-Bashforth 2 for variable steps); Lagrangian,
-    // so no new geometry. Forward (this step's) where there is no last one.
-    const bool extrapolate = midpoint && visc_prev_.size() == n && dt_prev_ > 0.0;
-    visc_now_.assign(n, Vec<Dim>::Zero());
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      if (p.type[i] != ParticleType::fluid) continue;
-      visc_now_[i] = viscous(i);
-      const Vec<Dim> visc =
-          extrapolate
-              ? Vec<Dim>(visc_now_[i] + 0.5 * dt / dt_prev_ * (visc_now_[i] - visc_prev_[i]))
-              : visc_now_[i];
-      const auto& c = coef_[i];
-      const Vec<Dim>& v = p.velocity[i];
-      const double drag = (c.eps / c.cr) * (c.a + c.b * v.norm());
-      const Vec<Dim> accel = (force_[i] + visc) / c.cr; // (eps/Cr)(g/eps + (nu/eps) lap v)
-      double d = 0.0;
-      if (s_.implicit_drag) {
-        d = dt * drag;
-        vstar_[i] = (v + dt * accel) / (1.0 + d);
-      } else {
-        vstar_[i] = v + dt * (accel - drag * v);
-      }
-      // The corrector's pressure term carries the same factor: v = v* - dt k grad P / rho.
-      k_[i] = 1.0 / (c.cr * (1.0 + d));
-      vstar_[i] -= theta * dt * k_[i] / s_.rho0 * grad_p_old_[i];
-    }
-    if (midpoint) {
-      visc_prev_.swap(visc_now_);
-      dt_prev_ = dt;
-    }
-    auto t1 = clock::now();
-    timings_.update += seconds(t0, t1);
-
-    // Pore-velocity divisor of the move, from the porosity at x^n (1: Darcy-velocity advection).
-    move_eps_.resize(n);
-    for (std::size_t i = 0; i < n; ++i)
-      move_eps_[i] = s_.pore_velocity_advection ? coef_[i].eps : 1.0;
-    // Projection at the predicted positions: the corrected velocity is made divergence-free
-    // where the particles will be, not where they were, so the pressure acts in the step whose
-    // motion calls for it (one step late otherwise: an O(dt) error in a vortex).
-    if (s_.project_at_predicted) {
-      for (std::size_t i = 0; i < n; ++i) {
-        if (p.type[i] != ParticleType::fluid) continue;
-        p.position[i] += dt * vstar_[i] / move_eps_[i];
-        search_.box().wrap(p.position[i]);
-      }
-      update_geometry(p);
-      t1 = clock::now();
-    }
-
-    // 2. Pressure Poisson equation.
+    predict(p, dt);
+    timings_.update += seconds(t0, clock::now());
+    if (s_.project_at_predicted) move_to_predicted(p, dt);
     StepReport report;
-    if (s_.pressure_gradient == IsphSettings<Dim>::PressureGradient::corrected ||
-        s_.corrected_divergence)
-      correction_ = gradient_correction(list_, pairs_, volume_);
-    assemble_ppe(p, dt, report);
-    auto t2 = clock::now();
-    timings_.ppe_assembly += seconds(t1, t2);
-    // Warm start: the increment is about (1 - theta) P^n.
-    Eigen::VectorXd x(unknown_particle_.size());
-    for (std::size_t u = 0; u < unknown_particle_.size(); ++u)
-      x[u] = (1.0 - theta) * p.pressure[unknown_particle_[u]] - hydro_[unknown_particle_[u]];
-    if (x.size() > 0) {
-      const auto r = solver_->solve(A_, b_, x);
-      report.ppe_iterations = r.iterations;
-      report.ppe_residual = r.residual;
-    }
+    solve_pressure(p, dt, report);
     auto t3 = clock::now();
-    timings_.ppe_solve += seconds(t2, t3);
-    // The increment dP: solved on the unknowns, Dirichlet P_s - theta P^n on the surface (so
-    // that P^(n+1) = theta P^n + dP = P_s there). With theta = 0, dP is P^(n+1).
-    increment_.assign(n, 0.0);
-    for (std::size_t i = 0; i < n; ++i)
-      if (surface_[i]) increment_[i] = surface_pressure_[i] - theta * p.pressure[i];
-    for (std::size_t u = 0; u < unknown_particle_.size(); ++u)
-      increment_[unknown_particle_[u]] = x[u] + hydro_[unknown_particle_[u]];
-    for (std::size_t i = 0; i < n; ++i)
-      p.pressure[i] = unknown_of_[i] >= 0 ? theta * p.pressure[i] + increment_[i]
-                                          : (surface_[i] ? surface_pressure_[i] : 0.0);
-
-    // 3. Corrector and 4. move.
-    // No tension: water does not hold a negative (gauge) pressure; the clumps that one pulls
-    // together at a front are what diverges (docs/method.md, section 4). Without a free surface
-    // (a closed or periodic box) the pressure's level is pinned arbitrarily: nothing to clamp.
-    if (s_.negative_pressure == IsphSettings<Dim>::NegativePressure::clamped &&
-        report.surface_particles > 0)
-      for (std::size_t i = 0; i < n; ++i)
-        if (p.type[i] == ParticleType::fluid && p.pressure[i] < 0.0) {
-          increment_[i] -= p.pressure[i];
-          p.pressure[i] = 0.0;
-        }
-    const std::span<const double> P(increment_);
-    if (mirrored_walls()) {
-      extrapolate_wall_pressure(p, p.pressure, 1.0);
-      extrapolate_wall_pressure(p, increment_, 1.0 - theta);
-    }
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      if (p.type[i] != ParticleType::fluid) continue;
-      const Vec<Dim> grad_p = pressure_gradient(p, i, P, 1.0 - theta, s_.pressure_gradient);
-      p.velocity[i] = vstar_[i] - dt * k_[i] / s_.rho0 * grad_p;
-    }
-    if (contact_) {
-      contact_->find_contacts(p, list_, pairs_);
-      contact_->remove_inward(p.velocity);
-    }
-    if (s_.shifting) shift_open_water(p);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (p.type[i] != ParticleType::fluid) continue;
-      // Pore velocity v_D / eps; at x* already moved by v*.
-      const Vec<Dim> v_move =
-          s_.midpoint_time ? Vec<Dim>(0.5 * (velocity_old_[i] + p.velocity[i])) : p.velocity[i];
-      const Vec<Dim> v = s_.project_at_predicted ? Vec<Dim>(v_move - vstar_[i]) : v_move;
-      p.position[i] += dt * v / move_eps_[i];
-      search_.box().wrap(p.position[i]);
-    }
-    if (remesher_ && ++steps_ % remesh_interval_ == 0) remesher_->remesh(p, &visc_prev_);
+    clamp_tension(p, report);
+    correct(p, dt);
+    move(p, dt);
     timings_.update += seconds(t3, clock::now());
     return report;
   }
@@ -542,6 +378,200 @@ private:
   using clock = std::chrono::steady_clock;
   static double seconds(clock::time_point a, clock::time_point b) {
     return std::chrono::duration<double>(b - a).count();
+  }
+
+  // 1. Predictor for the Darcy velocity v* and the corrector's factor k (docs/method.md,
+  // section 5), and the move's pore-velocity divisor.
+  void predict(ParticleStore<Dim>& p, double dt) {
+    const std::size_t n = p.size();
+    // v* (docs/method.md, section 5):
+    //    v* = v + dt (eps/Cr) [g/eps + nu_E lap v - a v* - b |v| v*],  nu_E = nu / eps,
+    //    drag implicit (divide by 1 + D, D = dt (eps/Cr)(a + b|v|)) or explicit (at v).
+    //    Boundary particles are fixed (v = 0).
+    std::vector<double> nu(n, s_.nu);
+    if (s_.smagorinsky) {
+      const auto L = gradient_correction(list_, pairs_, volume_);
+      const auto nu_t =
+          smagorinsky_viscosity(list_, pairs_, volume_, std::span<const Vec<Dim>>(p.velocity), L,
+                                s_.smagorinsky_cs * s_.dx);
+      for (std::size_t i = 0; i < n; ++i)
+        if (p.type[i] == ParticleType::fluid) nu[i] += nu_t[i];
+    }
+    vstar_.assign(n, Vec<Dim>::Zero());
+    k_.assign(n, 1.0);
+    const bool midpoint = s_.midpoint_time;
+    const double theta = s_.pressure_theta;
+    if (midpoint) velocity_old_ = p.velocity;
+    if (theta > 0.0) correction_ = gradient_correction(list_, pairs_, volume_);
+    const std::span<const double> P_old(p.pressure);
+    auto viscous = [&](std::int64_t i) {
+      const std::vector<Vec<Dim>>& v = p.velocity;
+      Vec<Dim> visc = Vec<Dim>::Zero();
+      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
+        const auto j = list_.index[k];
+        // The artificial part damps the water's own particle-scale modes; against a wall it
+        // would be a friction nu_a / nu times the water's (310 in the porous dam break at
+        // 5 mm; docs/method.md, section 14).
+        const double nu_ij =
+            0.5 * (nu[i] + nu[j]) + (p.type[j] == ParticleType::fluid ? s_.artificial_nu : 0.0);
+        visc -= volume_[j] * nu_ij * s_.laplacian_scale * laplacian_weight(pairs_, k, eta2_) *
+                (v[i] - v[j]);
+      }
+      return visc;
+    };
+    // Body force: at x^n, or (midpoint scheme) at the step's middle, x^n + dt v^n / 2.
+    force_.assign(n, s_.gravity);
+    grad_p_old_.assign(n, Vec<Dim>::Zero());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      if (p.type[i] != ParticleType::fluid) continue;
+      if (body_force_) {
+        Vec<Dim> x = p.position[i];
+        if (midpoint) {
+          x += 0.5 * dt * p.velocity[i] / (s_.pore_velocity_advection ? coef_[i].eps : 1.0);
+          search_.box().wrap(x);
+        }
+        force_[i] += body_force_(x);
+      }
+      if (theta > 0.0)
+        grad_p_old_[i] =
+            pressure_gradient(p, i, P_old, 1.0, IsphSettings<Dim>::PressureGradient::corrected);
+    }
+    // Midpoint scheme: the viscous force at t^(n+1/2), extrapolated along each particle's path
+    // from this step's and the last step's (Adams-Bashforth 2 for variable steps); Lagrangian,
+    // so no new geometry. Forward (this step's) where there is no last one.
+    const bool extrapolate = midpoint && visc_prev_.size() == n && dt_prev_ > 0.0;
+    visc_now_.assign(n, Vec<Dim>::Zero());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      if (p.type[i] != ParticleType::fluid) continue;
+      visc_now_[i] = viscous(i);
+      const Vec<Dim> visc =
+          extrapolate
+              ? Vec<Dim>(visc_now_[i] + 0.5 * dt / dt_prev_ * (visc_now_[i] - visc_prev_[i]))
+              : visc_now_[i];
+      const auto& c = coef_[i];
+      const Vec<Dim>& v = p.velocity[i];
+      const double drag = (c.eps / c.cr) * (c.a + c.b * v.norm());
+      const Vec<Dim> accel = (force_[i] + visc) / c.cr; // (eps/Cr)(g/eps + (nu/eps) lap v)
+      double d = 0.0;
+      if (s_.implicit_drag) {
+        d = dt * drag;
+        vstar_[i] = (v + dt * accel) / (1.0 + d);
+      } else {
+        vstar_[i] = v + dt * (accel - drag * v);
+      }
+      // The corrector's pressure term carries the same factor: v = v* - dt k grad P / rho.
+      k_[i] = 1.0 / (c.cr * (1.0 + d));
+      vstar_[i] -= theta * dt * k_[i] / s_.rho0 * grad_p_old_[i];
+    }
+    if (midpoint) {
+      visc_prev_.swap(visc_now_);
+      dt_prev_ = dt;
+    }
+    // Pore-velocity divisor of the move, from the porosity at x^n (1: Darcy-velocity advection).
+    move_eps_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      move_eps_[i] = s_.pore_velocity_advection ? coef_[i].eps : 1.0;
+  }
+
+  // Projection at the predicted positions: the corrected velocity is made divergence-free
+  // where the particles will be, not where they were, so the pressure acts in the step whose
+  // motion calls for it (one step late otherwise: an O(dt) error in a vortex).
+  void move_to_predicted(ParticleStore<Dim>& p, double dt) {
+    const std::size_t n = p.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.type[i] != ParticleType::fluid) continue;
+      p.position[i] += dt * vstar_[i] / move_eps_[i];
+      search_.box().wrap(p.position[i]);
+    }
+    update_geometry(p);
+  }
+
+  // 2. The pressure Poisson equation, assembled and solved; P^(n+1) and the increment dP.
+  void solve_pressure(ParticleStore<Dim>& p, double dt, StepReport& report) {
+    const std::size_t n = p.size();
+    const double theta = s_.pressure_theta;
+    auto t1 = clock::now();
+    if (s_.pressure_gradient == IsphSettings<Dim>::PressureGradient::corrected ||
+        s_.corrected_divergence)
+      correction_ = gradient_correction(list_, pairs_, volume_);
+    assemble_ppe(p, dt, report);
+    auto t2 = clock::now();
+    timings_.ppe_assembly += seconds(t1, t2);
+    // Warm start: the increment is about (1 - theta) P^n.
+    Eigen::VectorXd x(unknown_particle_.size());
+    for (std::size_t u = 0; u < unknown_particle_.size(); ++u)
+      x[u] = (1.0 - theta) * p.pressure[unknown_particle_[u]] - hydro_[unknown_particle_[u]];
+    if (x.size() > 0) {
+      const auto r = solver_->solve(A_, b_, x);
+      report.ppe_iterations = r.iterations;
+      report.ppe_residual = r.residual;
+    }
+    auto t3 = clock::now();
+    timings_.ppe_solve += seconds(t2, t3);
+    // The increment dP: solved on the unknowns, Dirichlet P_s - theta P^n on the surface (so
+    // that P^(n+1) = theta P^n + dP = P_s there). With theta = 0, dP is P^(n+1).
+    increment_.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (surface_[i]) increment_[i] = surface_pressure_[i] - theta * p.pressure[i];
+    for (std::size_t u = 0; u < unknown_particle_.size(); ++u)
+      increment_[unknown_particle_[u]] = x[u] + hydro_[unknown_particle_[u]];
+    for (std::size_t i = 0; i < n; ++i)
+      p.pressure[i] = unknown_of_[i] >= 0 ? theta * p.pressure[i] + increment_[i]
+                                          : (surface_[i] ? surface_pressure_[i] : 0.0);
+  }
+
+  // No tension (negative_pressure = clamped).
+  void clamp_tension(ParticleStore<Dim>& p, const StepReport& report) {
+    const std::size_t n = p.size();
+    // No tension: water does not hold a negative (gauge) pressure; the clumps that one pulls
+    // together at a front are what diverges (docs/method.md, section 4). Without a free surface
+    // (a closed or periodic box) the pressure's level is pinned arbitrarily: nothing to clamp.
+    if (s_.negative_pressure == IsphSettings<Dim>::NegativePressure::clamped &&
+        report.surface_particles > 0)
+      for (std::size_t i = 0; i < n; ++i)
+        if (p.type[i] == ParticleType::fluid && p.pressure[i] < 0.0) {
+          increment_[i] -= p.pressure[i];
+          p.pressure[i] = 0.0;
+        }
+  }
+
+  // 3. Corrector: v = v* - dt k grad(dP) / rho, then the wall contact.
+  void correct(ParticleStore<Dim>& p, double dt) {
+    const std::size_t n = p.size();
+    const double theta = s_.pressure_theta;
+    const std::span<const double> P(increment_);
+    if (mirrored_walls()) {
+      extrapolate_wall_pressure(p, p.pressure, 1.0);
+      extrapolate_wall_pressure(p, increment_, 1.0 - theta);
+    }
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      if (p.type[i] != ParticleType::fluid) continue;
+      const Vec<Dim> grad_p = pressure_gradient(p, i, P, 1.0 - theta, s_.pressure_gradient);
+      p.velocity[i] = vstar_[i] - dt * k_[i] / s_.rho0 * grad_p;
+    }
+    if (contact_) {
+      contact_->find_contacts(p, list_, pairs_);
+      contact_->remove_inward(p.velocity);
+    }
+  }
+
+  // 4. Shifting and the move (x^(n+1) = x^n + dt v / eps), then the remeshing.
+  void move(ParticleStore<Dim>& p, double dt) {
+    const std::size_t n = p.size();
+    if (s_.shifting) shift_open_water(p);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.type[i] != ParticleType::fluid) continue;
+      // Pore velocity v_D / eps; at x* already moved by v*.
+      const Vec<Dim> v_move =
+          s_.midpoint_time ? Vec<Dim>(0.5 * (velocity_old_[i] + p.velocity[i])) : p.velocity[i];
+      const Vec<Dim> v = s_.project_at_predicted ? Vec<Dim>(v_move - vstar_[i]) : v_move;
+      p.position[i] += dt * v / move_eps_[i];
+      search_.box().wrap(p.position[i]);
+    }
+    if (remesher_ && ++steps_ % remesh_interval_ == 0) remesher_->remesh(p, &visc_prev_);
   }
 
   // Unknowns: non-surface fluid particles, and boundary particles with a fluid neighbor.
