@@ -101,10 +101,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
                                                                    : Detection::number_density;
   s.lattice_divergence = seep::lattice_position_divergence(kernel, scene.dx);
   s.surface_divergence = scene.surface_divergence_fraction * s.lattice_divergence;
-  s.wall_faces.lo = to_vec<Dim>(scene.domain_lo);
-  s.wall_faces.hi = to_vec<Dim>(scene.domain_hi);
-  for (int d = 0; d < Dim; ++d)
-    s.wall_faces.walled[d] = {has_wall_face(scene, d, false), has_wall_face(scene, d, true)};
+  s.wall_faces = wall_faces<Dim>(scene);
   s.surface_min_neighbors =
       scene.surface_neighbor_fraction * seep::lattice_neighbor_count(kernel, scene.dx);
   s.dx = scene.dx;

@@ -108,9 +108,7 @@ RunResult run_case(const seep::Scene& scene, double L) {
   const auto& p = sim.particles();
   const double dx = scene.dx, g = std::abs(scene.gravity.at(1));
   const seep::Vec<2> probe(scene.probes.at(0).position[0], scene.probes.at(0).position[1]);
-  std::array<std::array<bool, 2>, 2> walled{};
-  for (int d = 0; d < 2; ++d)
-    walled[d] = {seep::has_wall_face(scene, d, false), seep::has_wall_face(scene, d, true)};
+  const auto walls = seep::wall_faces<2>(scene);
   auto volume = [&] {
     const auto& surface = sim.stepper().free_surface();
     const auto& list = sim.stepper().neighbors();
@@ -134,11 +132,7 @@ RunResult run_case(const seep::Scene& scene, double L) {
       const double from_left = x[0] - scene.domain_lo[0];
       if (from_left < dx) at_wall = std::max(at_wall, x[1]);
       if (from_left >= 2 * dx && from_left < 4 * dx) beside = std::max(beside, x[1]);
-      bool in = false;
-      for (int d = 0; d < 2; ++d)
-        in = in || (walled[d][0] && x[d] < scene.domain_lo[d]) ||
-             (walled[d][1] && x[d] > scene.domain_hi[d]);
-      in_walls += in;
+      in_walls += walls.beyond(x);
     }
     out.in_walls_max = std::max(out.in_walls_max, in_walls);
     if (t * std::sqrt(2 * g / L) <= 5.0 && at_wall > -1e300 && beside > -1e300)

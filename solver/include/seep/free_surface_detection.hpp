@@ -10,7 +10,6 @@
 #include <Eigen/Eigenvalues>
 
 #include <array>
-
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -21,7 +20,6 @@ namespace seep {
 
 /// What a surface test reads: the neighbors and pair kernel data of the step's geometry, the
 /// particles' types, number densities n_i and density targets (n_i / n_0 of a full support).
-/// Walls are counted as filled throughout: a wall stands in for water.
 template <int Dim> struct SurfaceGeometry {
   const ParticleStore<Dim>& particles;
   const NeighborList& list;
@@ -33,28 +31,37 @@ template <int Dim> struct SurfaceGeometry {
   const Kernel<Dim>& kernel;
 };
 
-/// The domain's walled faces, for tests that mirror the water across them.
-template <int Dim> struct WallFaces {
-  Vec<Dim> lo = Vec<Dim>::Zero(), hi = Vec<Dim>::Zero();
-  std::array<std::array<bool, 2>, Dim> walled{}; // [d][0]: the lower face, [d][1]: the upper
-};
-
 /// Water mirrored across the walled faces of the domain: where a support reaches a face, the
 /// images of the water stand in for the face's wall particles, so that a wall counts as filled
-/// only where it stands in for water (not above a water line).
+/// only where it stands in for water (not above a water line). Solid bodies inside the domain
+/// are not mirrored: their particles count as they are.
 template <int Dim> class WallMirror {
 public:
   WallMirror(WallFaces<Dim> faces, double reach) : f_(faces), reach_(reach) {}
 
-  /// Whether x lies in a walled face's wall (beyond the face).
-  bool in_face_wall(const Vec<Dim>& x) const {
-    for (int d = 0; d < Dim; ++d)
-      if ((f_.walled[d][0] && x[d] < f_.lo[d]) || (f_.walled[d][1] && x[d] > f_.hi[d])) return true;
-    return false;
+  /// Visits i's support with the walled faces mirrored: pair(k) for each neighbor entry that
+  /// counts (a face's wall particles are left out where the water is mirrored instead), and
+  /// image(j, r, d) for each image of i itself and of its water neighbors j within the reach
+  /// (r = x_i - image, d = |r|).
+  template <class Pair, class Image>
+  void visit(const ParticleStore<Dim>& p, const NeighborList& list, std::int64_t i, Pair&& pair,
+             Image&& image) const {
+    const Near n = near(p.position[i]);
+    if (n.count > 0)
+      images(n, p.position[i], p.position[i], [&](auto& r, double d) { image(i, r, d); });
+    for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+      const auto j = list.index[k];
+      const bool water = p.type[j] == ParticleType::fluid;
+      if (n.count > 0 && !water && f_.beyond(p.position[j])) continue; // mirrored instead
+      pair(k);
+      if (water && n.count > 0)
+        images(n, p.position[i], p.position[j], [&](auto& r, double d) { image(j, r, d); });
+    }
   }
 
-  /// The walled faces within the reach of x (their wall particles may be, and the images of
-  /// water beside x): (direction, the face's coordinate).
+private:
+  // The walled faces within the reach of x (their wall particles may be, and the images of
+  // water beside x): (direction, the face's coordinate).
   struct Near {
     std::array<std::pair<int, double>, 2 * Dim> face{};
     int count = 0;
@@ -69,8 +76,8 @@ public:
     return n;
   }
 
-  /// Calls f(r) for each image of x_j (across one near face, or two at a corner) within the
-  /// reach of x_i, r = x_i - image.
+  // Calls f(r, d) for each image of x_j (across one near face, or several at a corner) within
+  // the reach of x_i, r = x_i - image, d = |r|.
   template <class F>
   void images(const Near& n, const Vec<Dim>& xi, const Vec<Dim>& xj, F&& f) const {
     for (int set = 1; set < (1 << n.count); ++set) {
@@ -83,7 +90,6 @@ public:
     }
   }
 
-private:
   WallFaces<Dim> f_;
   double reach_;
 };
@@ -126,24 +132,14 @@ public:
       : threshold_(threshold), mirror_(mirror) {}
   void detect(const SurfaceGeometry<Dim>& g, std::vector<std::uint8_t>& open) const override {
     const auto n = static_cast<std::int64_t>(g.particles.size());
-    const auto& x = g.particles.position;
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
       if (g.particles.type[i] != ParticleType::fluid) continue;
-      const auto near = mirror_.near(x[i]);
       double div_r = 0.0;
-      auto add_images = [&](const Vec<Dim>& xj) {
-        mirror_.images(near, x[i], xj,
-                       [&](const Vec<Dim>&, double d) { div_r -= d * g.kernel.derivative(d); });
-      };
-      if (near.count > 0) add_images(x[i]);
-      for (std::int64_t k = g.list.begin(i); k < g.list.end(i); ++k) {
-        const auto j = g.list.index[k];
-        const bool water = g.particles.type[j] == ParticleType::fluid;
-        if (near.count > 0 && !water && mirror_.in_face_wall(x[j])) continue; // mirrored instead
-        div_r -= g.pairs.r[k].dot(g.pairs.grad_w[k]);
-        if (water && near.count > 0) add_images(x[j]);
-      }
+      mirror_.visit(
+          g.particles, g.list, i,
+          [&](std::int64_t k) { div_r -= g.pairs.r[k].dot(g.pairs.grad_w[k]); },
+          [&](std::int64_t, const Vec<Dim>&, double d) { div_r -= d * g.kernel.derivative(d); });
       open[i] = div_r / (g.target[i] * g.n0) < threshold_;
     }
   }

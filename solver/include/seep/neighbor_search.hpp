@@ -42,6 +42,19 @@ template <int Dim> struct PeriodicBox {
   }
 };
 
+/// The domain's walled faces (the faces with a wall lattice beyond them).
+template <int Dim> struct WallFaces {
+  Vec<Dim> lo = Vec<Dim>::Zero(), hi = Vec<Dim>::Zero();
+  std::array<std::array<bool, 2>, Dim> walled{}; // [d][0]: the lower face, [d][1]: the upper
+
+  /// Whether x lies beyond a walled face (in or past its wall).
+  bool beyond(const Vec<Dim>& x) const {
+    for (int d = 0; d < Dim; ++d)
+      if ((walled[d][0] && x[d] < lo[d]) || (walled[d][1] && x[d] > hi[d])) return true;
+    return false;
+  }
+};
+
 /// Neighbors of particle i are index[offset[i] .. offset[i+1]), i itself excluded, all j with
 /// |x_i - x_j| < radius.
 struct NeighborList {

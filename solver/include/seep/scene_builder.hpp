@@ -125,6 +125,17 @@ inline bool has_wall_face(const Scene& s, int d, bool upper) {
   return std::find(s.wall_faces.begin(), s.wall_faces.end(), face) != s.wall_faces.end();
 }
 
+/// The scene's domain and which of its faces are walls.
+template <int Dim> WallFaces<Dim> wall_faces(const Scene& s) {
+  WallFaces<Dim> f;
+  for (int d = 0; d < Dim; ++d) {
+    f.lo[d] = s.domain_lo.at(d);
+    f.hi[d] = s.domain_hi.at(d);
+    f.walled[d] = {has_wall_face(s, d, false), has_wall_face(s, d, true)};
+  }
+  return f;
+}
+
 /// Number of boundary layers that completes the kernel support of fluid at the wall.
 inline int wall_layer_count(const Scene& s) {
   return s.wall_layers > 0 ? s.wall_layers : static_cast<int>(std::ceil(2.0 * s.h_over_dx));

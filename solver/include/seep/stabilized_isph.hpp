@@ -120,7 +120,8 @@ public:
                                         : 1.0),
                 box),
         solver_(std::move(solver)), porosity_(std::move(porosity)),
-        eta2_(0.01 * kernel.h() * kernel.h()), g_static_(settings.gravity) {
+        eta2_(0.01 * kernel.h() * kernel.h()), mirror_(settings.wall_faces, kernel.support()),
+        g_static_(settings.gravity) {
     for (int d = 0; d < Dim; ++d)
       if (search_.box().periodic[d]) g_static_[d] = 0.0;
     if (settings.wall_contact == IsphSettings<Dim>::WallContactRule::no_penetration)
@@ -131,8 +132,8 @@ public:
       surface_test_ = std::make_unique<NumberDensityTest<Dim>>(settings.beta);
       break;
     case Test::position_divergence:
-      surface_test_ = std::make_unique<PositionDivergenceTest<Dim>>(
-          settings.surface_divergence, WallMirror<Dim>(settings.wall_faces, kernel.support()));
+      surface_test_ =
+          std::make_unique<PositionDivergenceTest<Dim>>(settings.surface_divergence, mirror_);
       break;
     case Test::scan_region:
       surface_test_ = std::make_unique<ScanRegionTest<Dim>>(settings.lattice_divergence);
@@ -243,25 +244,17 @@ public:
     grad_c_.clear();
     if (s_.surface_half_spacing || s_.shifting) {
       grad_c_.assign(n, Vec<Dim>::Zero());
-      const WallMirror<Dim> mirror(s_.wall_faces, kernel_.support());
 #pragma omp parallel for schedule(static)
-      for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-        if (p.type[i] != ParticleType::fluid) continue;
-        const auto near = mirror.near(p.position[i]);
-        auto add_images = [&](std::int64_t j) {
-          mirror.images(near, p.position[i], p.position[j], [&](const Vec<Dim>& r, double d) {
-            grad_c_[i] += r * (kernel_.derivative(d) / (d * lattice_[j] * s_.n0));
-          });
-        };
-        if (near.count > 0) add_images(i);
-        for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
-          const auto j = list_.index[k];
-          const bool water = p.type[j] == ParticleType::fluid;
-          if (near.count > 0 && !water && mirror.in_face_wall(p.position[j])) continue;
-          grad_c_[i] += pairs_.grad_w[k] / (lattice_[j] * s_.n0);
-          if (water && near.count > 0) add_images(j);
-        }
-      }
+      for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
+        if (p.type[i] == ParticleType::fluid)
+          mirror_.visit(
+              p, list_, i,
+              [&](std::int64_t k) {
+                grad_c_[i] += pairs_.grad_w[k] / (lattice_[list_.index[k]] * s_.n0);
+              },
+              [&](std::int64_t j, const Vec<Dim>& r, double d) {
+                grad_c_[i] += r * (kernel_.derivative(d) / (d * lattice_[j] * s_.n0));
+              });
     }
     timings_.neighbors += seconds(t0, t1);
     timings_.kernel_pairs += seconds(t1, clock::now());
@@ -917,6 +910,7 @@ private:
   std::unique_ptr<PpeSolver> solver_;
   PorosityField<Dim> porosity_;
   double eta2_;
+  WallMirror<Dim> mirror_; // the water mirrored across walled faces (surface test, grad C)
   std::optional<WallContact<Dim>> contact_;
   std::unique_ptr<FreeSurfaceTest<Dim>> surface_test_;
   Vec<Dim> g_static_; // gravity along the non-periodic directions: its hydrostatic part
