@@ -19,6 +19,7 @@
 // 1 - exp(-(gamma - 2 nu k^2) T).
 #include "../common/case_options.hpp"
 #include "../common/case_records.hpp"
+#include "../common/convergence.hpp"
 #include "../common/number_text.hpp"
 #include "../common/stepping.hpp"
 #include "seep/scene.hpp"
@@ -39,20 +40,6 @@ namespace {
 using seep::MetricRecord;
 using seep::verification::number_text;
 
-// Least-squares slope and intercept of y against x.
-std::pair<double, double> line_fit(const std::vector<double>& x, const std::vector<double>& y) {
-  const double n = static_cast<double>(x.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    sx += x[k];
-    sy += y[k];
-    sxx += x[k] * x[k];
-    sxy += x[k] * y[k];
-  }
-  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  return {slope, (sy - slope * sx) / n};
-}
-
 struct Oscillation {
   std::optional<double> period; // none: fewer than three zero crossings
   std::optional<double> decay;  // gamma, 1/s; none: fewer than two extrema
@@ -69,7 +56,7 @@ Oscillation measure_oscillation(const std::vector<double>& t, const std::vector<
     }
   Oscillation o;
   o.crossings = static_cast<int>(crossing.size());
-  if (crossing.size() >= 3) o.period = 2.0 * line_fit(index, crossing).first;
+  if (crossing.size() >= 3) o.period = 2.0 * seep::verification::line_fit(index, crossing).first;
   // Extrema: from t = 0 (where y starts at 0) to the first crossing, then between crossings.
   std::vector<double> at, log_amp;
   std::size_t from = 1;
@@ -89,7 +76,7 @@ Oscillation measure_oscillation(const std::vector<double>& t, const std::vector<
     while (from < y.size() && t[from] < crossing[c])
       ++from;
   }
-  if (at.size() >= 2) o.decay = -line_fit(at, log_amp).first;
+  if (at.size() >= 2) o.decay = -seep::verification::line_fit(at, log_amp).first;
   return o;
 }
 
