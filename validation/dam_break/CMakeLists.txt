@@ -9,7 +9,8 @@ target_link_libraries(dam_break_case PRIVATE seep seep_warnings CLI11::CLI11)
 set(dam_break_data ${CMAKE_CURRENT_SOURCE_DIR}/data)
 set(dam_break_fronts --front-reference ${dam_break_data}/koshizuka_oka_1996.csv
     ${dam_break_data}/martin_moyce_1952_a1125.csv ${dam_break_data}/martin_moyce_1952_a225.csv)
-set(dam_break_impact --pressure-reference ${dam_break_data}/buchner_2002_P1.csv)
+set(dam_break_impact --pressure-reference ${dam_break_data}/buchner_2002_P1.csv
+    --pressure-simulated ${dam_break_data}/marrone_2011_P1.csv ${dam_break_data}/decourcy_2024_P4.csv)
 add_test(NAME validation.dam_break_2d.quick
          COMMAND dam_break_case ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.toml --dx 0.0073
                  ${dam_break_fronts} --case dam_break_2d

@@ -21,7 +21,9 @@
 // first probe is the wall sensor; recorded are the first impact (the first time P exceeds 0.1
 // rho g H; tolerance 0.1 in T), the peak within 1 of T after it, the plateau (mean over T = 3.3
 // to 5.0, where the measured run-up drains slowly; tolerance 10%), the RMS of the difference over
-// the measured series, and the noise (window 0.1 sqrt(H/g); tolerance dx/(2H)).
+// the measured series, and the noise (window 0.1 sqrt(H/g); tolerance dx/(2H)). Each
+// --pressure-simulated series (a published simulation at the same sensor) gets the plateau's
+// relative difference and the RMS over its times, recorded.
 //
 // The impact's targets and the noise are judged at --judge-dx only (default: the finest --dx),
 // the "at the finest resolution"; at the other spacings they are recorded. The walls,
@@ -194,6 +196,9 @@ int main(int argc, char** argv) {
   app.add_option("--dx", dxs, "Particle spacings (>= 3 for observed orders)");
   app.add_option("--front-reference", front_paths, "Measured fronts (T,Z), dry bed");
   app.add_option("--pressure-reference", pressure_path, "Measured wall pressure (T,P)");
+  std::vector<std::string> simulated_paths;
+  app.add_option("--pressure-simulated", simulated_paths,
+                 "Published simulations' pressure at the same sensor (T,P), recorded");
   app.add_flag("--noise-recorded", noise_recorded, "Record the noise without judging it");
   app.add_option("--judge-dx", judge_dx, "Spacing whose impact and noise figures are judged");
   seep::verification::add_case_options(app, opt);
@@ -210,6 +215,9 @@ int main(int argc, char** argv) {
       fronts.push_back(read_series(f));
     std::optional<Series> sensor;
     if (!pressure_path.empty()) sensor = read_series(pressure_path);
+    std::vector<Series> simulated;
+    for (const auto& f : simulated_paths)
+      simulated.push_back(read_series(f));
     if (dxs.empty()) dxs.push_back(base.dx);
     const double judged_dx = judge_dx.value_or(*std::min_element(dxs.begin(), dxs.end()));
     const double L = base.fluid[0].hi.at(0) - base.fluid[0].lo.at(0);
@@ -308,12 +316,22 @@ int main(int argc, char** argv) {
         records.add_metric(r, "plateau_pressure_rel_error",
                            std::abs(plateau / plateau_measured - 1.0), target(0.1));
         append("plateau " + number_text(plateau) + " vs " + number_text(plateau_measured));
-        double s = 0;
-        for (std::size_t k = 0; k < sensor->x.size(); ++k) {
-          const double e = interpolate(T, P, sensor->x[k]) - sensor->y[k];
-          s += e * e;
+        auto rms_against = [&](const Series& ref) {
+          double s = 0;
+          for (std::size_t k = 0; k < ref.x.size(); ++k) {
+            const double e = interpolate(T, P, ref.x[k]) - ref.y[k];
+            s += e * e;
+          }
+          return std::sqrt(s / ref.x.size());
+        };
+        records.add_metric(r, "pressure_rms_rel", rms_against(*sensor), std::nullopt);
+        // Other models at the same sensor: where the measured plateau lies among them.
+        for (const auto& m : simulated) {
+          const double theirs = mean_over(m.x, m.y, 3.3, 5.0);
+          records.add_metric(r, "plateau_vs_" + m.name, plateau / theirs - 1.0, std::nullopt);
+          append("plateau " + number_text(plateau) + " vs " + number_text(theirs));
+          records.add_metric(r, "pressure_rms_vs_" + m.name, rms_against(m), std::nullopt);
         }
-        records.add_metric(r, "pressure_rms_rel", std::sqrt(s / sensor->x.size()), std::nullopt);
       }
       records.add_metric(r, "particle_steps_per_s",
                          res.run.wall_seconds > 0
