@@ -131,7 +131,9 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.normal_wall_flux = scene.wall_flux == "normal";
   s.project_at_predicted = scene.projection_positions == "predicted";
   s.corrected_divergence = scene.velocity_divergence == "corrected";
-  s.surface_half_spacing = scene.surface_pressure == "half_spacing";
+  s.surface_pressure = scene.surface_pressure == "half_spacing"
+                           ? IsphSettings<Dim>::SurfacePressureCondition::half_spacing
+                           : IsphSettings<Dim>::SurfacePressureCondition::zero;
   s.midpoint_time = scene.time_scheme == "midpoint";
   s.pressure_theta = s.midpoint_time ? 0.5 : 0.0;
   s.pore_velocity_advection = scene.mound_advection == "pore";

@@ -10,6 +10,8 @@
 #include "seep/porous_media.hpp"
 #include "seep/ppe_solvers.hpp"
 #include "seep/sph_operators.hpp"
+#include "seep/surface_pressure.hpp"
+#include "seep/tension_rule.hpp"
 #include "seep/wall_contact.hpp"
 
 #include <Eigen/SparseCore>
@@ -70,7 +72,8 @@ template <int Dim> struct IsphSettings {
   // (WallContact), or nothing is done (none: the projection alone holds it off).
   enum class WallContactRule { none, no_penetration };
   WallContactRule wall_contact = WallContactRule::none;
-  // Negative pressures kept (allowed), or set to 0 after each solve (clamped: no tension).
+  // Negative pressures kept (allowed), or set to 0 after each solve (clamped: no tension;
+  // tension_rule.hpp).
   enum class NegativePressure { allowed, clamped };
   NegativePressure negative_pressure = NegativePressure::allowed;
   // Wall rows' flux along the domain face's normal only (solid bodies, corners: r_ij).
@@ -90,11 +93,11 @@ template <int Dim> struct IsphSettings {
   // scene default), or with the pore velocity v_D/eps at number density eps_W n_0 (true;
   // docs/method.md, section 10).
   bool pore_velocity_advection = false;
-  // Free-surface Dirichlet value: 0 (the paper's), or rho (-g.n) s/2, the hydrostatic pressure
-  // over the half spacing s/2 between a surface particle and the water's edge (docs/method.md,
-  // section 3): P = 0 on the top row puts the hydraulic surface s/2 below the water's edge, an
-  // O(dx) offset of every pressure beneath it.
-  bool surface_half_spacing = false;
+  // Free-surface Dirichlet value (surface_pressure.hpp): 0 (the paper's), or rho (-g.n) s/2,
+  // the hydrostatic pressure over the half spacing s/2 between a surface particle and the
+  // water's edge (docs/method.md, section 3).
+  enum class SurfacePressureCondition { zero, half_spacing };
+  SurfacePressureCondition surface_pressure = SurfacePressureCondition::zero;
 };
 
 /// Seconds spent in each part of the step, accumulated over the run.
@@ -139,6 +142,14 @@ public:
       surface_test_ = std::make_unique<ScanRegionTest<Dim>>(settings.lattice_divergence);
       break;
     }
+    if (settings.surface_pressure == IsphSettings<Dim>::SurfacePressureCondition::half_spacing)
+      surface_condition_ = std::make_unique<HalfSpacingSurfacePressure<Dim>>();
+    else
+      surface_condition_ = std::make_unique<ZeroSurfacePressure<Dim>>();
+    if (settings.negative_pressure == IsphSettings<Dim>::NegativePressure::clamped)
+      tension_ = std::make_unique<ClampTension<Dim>>();
+    else
+      tension_ = std::make_unique<AllowTension<Dim>>();
   }
 
   /// Neighbors, pair kernel data, densities and free-surface flags at the current positions.
@@ -242,7 +253,7 @@ public:
     // pointed into the water at the rows beneath, so the shifting moved a still lattice
     // (0.64 m/s at H/20 in 6 s; verification/free_surface).
     grad_c_.clear();
-    if (s_.surface_half_spacing || s_.shifting) {
+    if (surface_condition_->needs_normal() || s_.shifting) {
       grad_c_.assign(n, Vec<Dim>::Zero());
 #pragma omp parallel for schedule(static)
       for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
@@ -270,7 +281,7 @@ public:
     StepReport report;
     solve_pressure(p, dt, report);
     auto t3 = clock::now();
-    clamp_tension(p, report);
+    apply_tension_rule(p, report);
     correct(p, dt);
     move(p, dt);
     timings_.update += seconds(t3, clock::now());
@@ -515,19 +526,9 @@ private:
                                           : (surface_[i] ? surface_pressure_[i] : 0.0);
   }
 
-  // No tension (negative_pressure = clamped).
-  void clamp_tension(ParticleStore<Dim>& p, const StepReport& report) {
-    const std::size_t n = p.size();
-    // No tension: water does not hold a negative (gauge) pressure; the clumps that one pulls
-    // together at a front are what diverges (docs/method.md, section 4). Without a free surface
-    // (a closed or periodic box) the pressure's level is pinned arbitrarily: nothing to clamp.
-    if (s_.negative_pressure == IsphSettings<Dim>::NegativePressure::clamped &&
-        report.surface_particles > 0)
-      for (std::size_t i = 0; i < n; ++i)
-        if (p.type[i] == ParticleType::fluid && p.pressure[i] < 0.0) {
-          increment_[i] -= p.pressure[i];
-          p.pressure[i] = 0.0;
-        }
+  // The tension rule (tension_rule.hpp) on P^(n+1) and dP.
+  void apply_tension_rule(ParticleStore<Dim>& p, const StepReport& report) {
+    tension_->apply(p, increment_, report.surface_particles > 0);
   }
 
   // 3. Corrector: v = v* - dt k grad(dP) / rho, then the wall contact.
@@ -618,7 +619,9 @@ private:
       hydro_[i] = s_.rho0 * g_s.dot(p.position[i]);
       vdyn_[i] = is_fluid(i) ? Vec<Dim>(vstar_[i] - dt * k_[i] * g_s) : vstar_[i];
     }
-    compute_surface_pressure(p);
+    surface_condition_->compute(
+        {surface_, n_, target_, lattice_, grad_c_, s_.n0, s_.dx, s_.rho0, s_.gravity},
+        surface_pressure_);
     const double v0 = 1.0 / s_.n0;
     const std::span<const Vec<Dim>> vstar(vdyn_);
     auto pair_weight = [&](std::int64_t i, std::int64_t j, double w, double& volume) {
@@ -828,24 +831,6 @@ private:
     return arm;
   }
 
-  // P_s = rho max(0, -g.n) s/2 at each surface particle (surface_half_spacing), n = -grad C /
-  // |grad C| the outward normal (C_i = sum_j V_j W_ij, walls counted as filled), s the local
-  // lattice spacing; 0 elsewhere. Splash (n_i < 0.6 n_0) has no edge to measure from: P_s = 0.
-  void compute_surface_pressure(const ParticleStore<Dim>& p) {
-    const std::size_t n = p.size();
-    surface_pressure_.assign(n, 0.0);
-    if (!s_.surface_half_spacing) return;
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      if (!surface_[i] || n_[i] < 0.6 * target_[i] * s_.n0) continue;
-      const Vec<Dim>& grad_c = grad_c_[i];
-      if (grad_c.norm() == 0.0) continue;
-      const double spacing = s_.dx * std::pow(lattice_[i], -1.0 / Dim);
-      const double g_in = s_.gravity.dot(grad_c.normalized()); // -g.n
-      surface_pressure_[i] = s_.rho0 * std::max(0.0, g_in) * 0.5 * spacing;
-    }
-  }
-
   bool in_pore_lattice(std::int64_t i) const {
     return lattice_[i] < 1.0 - 1e-9;
   }
@@ -913,6 +898,8 @@ private:
   WallMirror<Dim> mirror_; // the water mirrored across walled faces (surface test, grad C)
   std::optional<WallContact<Dim>> contact_;
   std::unique_ptr<FreeSurfaceTest<Dim>> surface_test_;
+  std::unique_ptr<SurfacePressure<Dim>> surface_condition_;
+  std::unique_ptr<TensionRule<Dim>> tension_;
   Vec<Dim> g_static_; // gravity along the non-periodic directions: its hydrostatic part
   std::function<Vec<Dim>(const Vec<Dim>&)> body_force_;
 
