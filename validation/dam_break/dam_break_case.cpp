@@ -22,8 +22,8 @@
 // rho g H; tolerance 0.1 in T), the peak within 1 of T after it, the plateau (mean over T = 3.3
 // to 5.0, where the measured run-up drains slowly; tolerance 10%), the RMS of the difference over
 // the measured series, and the noise (window 0.1 sqrt(H/g); tolerance dx/(2H)). Each
-// --pressure-simulated series (a published simulation at the same sensor) gets the plateau's
-// relative difference and the RMS over its times, recorded.
+// --pressure-simulated series (a published simulation at the same sensor) gets the first
+// impact's difference, the plateau's relative difference and the RMS over its times, recorded.
 //
 // The impact's targets and the noise are judged at --judge-dx only (default: the finest --dx),
 // the "at the finest resolution"; at the other spacings they are recorded. The walls,
@@ -327,6 +327,11 @@ int main(int argc, char** argv) {
         records.add_metric(r, "pressure_rms_rel", rms_against(*sensor), std::nullopt);
         // Other models at the same sensor: where the measured plateau lies among them.
         for (const auto& m : simulated) {
+          const auto their_impact = first_above(m.x, m.y);
+          records.add_metric(r, "impact_time_vs_" + m.name,
+                             impact && their_impact ? *impact - *their_impact : 0.0, std::nullopt);
+          append("T_impact " + number_text(impact.value_or(-1)) + " vs " +
+                 number_text(their_impact.value_or(-1)));
           const double theirs = mean_over(m.x, m.y, 3.3, 5.0);
           records.add_metric(r, "plateau_vs_" + m.name, plateau / theirs - 1.0, std::nullopt);
           append("plateau " + number_text(plateau) + " vs " + number_text(theirs));
