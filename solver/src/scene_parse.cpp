@@ -768,6 +768,7 @@ private:
     s.velocity_divergence = value(solver, "solver.velocity_divergence").as_string()->get();
     s.surface_pressure = value(solver, "solver.surface_pressure").as_string()->get();
     s.laplacian_normalisation = value(solver, "solver.laplacian_normalisation").as_string()->get();
+    s.density_relaxation_step = value(solver, "solver.density_relaxation_step").as_string()->get();
     s.mound_advection = value(solver, "solver.mound_advection").as_string()->get();
     s.time_scheme = value(solver, "solver.time_scheme").as_string()->get();
     s.remeshing = value(solver, "solver.remeshing").as_string()->get();

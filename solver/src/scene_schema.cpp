@@ -438,6 +438,14 @@ std::vector<SchemaKey> make_keys() {
                     "hydrostatic pressure of the half particle spacing s/2 between a surface "
                     "particle and the water's edge (n the outward normal): removes the O(dx) "
                     "offset of every pressure below the surface (docs/method.md, section 3)."),
+      key("solver.density_relaxation_step", string, "-")
+          .defaults("\"nominal\"")
+          .choices({"step", "nominal"})
+          .describe("Time step in the alpha density term's 1/dt^2: the step's own (\"step\": "
+                    "Asai et al.'s form; its pressure grows as 1/dt^2 when a fast particle "
+                    "shortens the step) or the nominal step, the stable dt at the velocity scale "
+                    "(\"nominal\": the term's pressure does not depend on dt; docs/method.md, "
+                    "section 4)."),
       key("solver.laplacian_normalisation", string, "-")
           .defaults("\"none\"")
           .choices({"none", "lattice"})
@@ -706,7 +714,8 @@ PresetKeys steady_keys(const PresetKeys& changes = {}) {
                      {"solver.wall_contact", "\"none\""},
                      {"solver.negative_pressure", "\"allowed\""},
                      {"solver.surface_detection", "\"number_density\""},
-                     {"solver.artificial_viscosity", "0"}};
+                     {"solver.artificial_viscosity", "0"},
+                     {"solver.density_relaxation_step", "\"step\""}};
   for (const auto& change : changes) {
     auto at = std::find_if(keys.begin(), keys.end(),
                            [&](const auto& k) { return k.first == change.first; });

@@ -165,6 +165,14 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
                      " s with the artificial viscosity (nu = " + std::to_string(viscosity_) +
                      " m2/s)");
 
+  if (scene.density_relaxation_step == "nominal") {
+    // The stable dt at the velocity scale (stable_dt's limits without the flow's own speed).
+    double dt = scene.cfl * h / velocity_scale_;
+    if (viscosity_ > 0) dt = std::min(dt, scene.viscous_number * h * h / viscosity_);
+    if (s.gravity.norm() > 0)
+      dt = std::min(dt, scene.force_number * std::sqrt(h / s.gravity.norm()));
+    s.density_relaxation_dt = scene.dt ? *scene.dt : dt;
+  }
   stepper_ = std::make_unique<StabilizedIsph<Dim>>(
       s, kernel, periodic_box<Dim>(scene),
       make_ppe_solver(scene.ppe_backend, scene.ppe_tolerance, scene.ppe_max_iterations),

@@ -193,8 +193,8 @@ seep_stability_sweep(stability_kernel_width_dam_break.full nightly 1800 ${kernel
                      --expect h_over_dx=1.3:unstable --set discretisation.dx=0.00584)
 
 # The schemes (solver.scheme) on the dry dam break to T = 8, past the impact on the right wall:
-# the robust set (the default) runs within every tolerance at L/20 (noise 0.0057 against
-# 0.0125) and at L/40 (0.0030 against 0.0063; nightly); the paper's literal settings and the
+# the robust set (the default) runs within every tolerance at L/20 (noise 0.0032 against
+# 0.0125) and at L/40 (0.0020 against 0.0063; nightly); the paper's literal settings and the
 # former defaults (steady) diverge (docs/method.md, section 4).
 set(scheme_dam_break ${PROJECT_SOURCE_DIR}/scenes/dam_break_2d.toml --study dam_break
     --sweep solver.scheme=robust,paper,steady

@@ -152,6 +152,7 @@ struct Scene {
   std::string velocity_divergence = "plain";            // plain | corrected (PPE source)
   std::string surface_pressure = "zero";                // zero | half_spacing (rho g.n dx/2)
   std::string laplacian_normalisation = "none";         // none | lattice (Morris weights / m2)
+  std::string density_relaxation_step = "nominal";      // step | nominal
   std::string mound_advection = "darcy";                // darcy (v_D) | pore (v_D / eps)
   std::string time_scheme = "euler"; // euler (the paper's) | midpoint (2nd order)
   std::string remeshing = "none";    // none | lattice (flows filling a periodic box)

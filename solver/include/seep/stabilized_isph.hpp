@@ -32,7 +32,10 @@ template <int Dim> struct IsphSettings {
   double artificial_nu = 0.0; // nu_a = C h U: between water particles only
   Vec<Dim> gravity = Vec<Dim>::Zero();
   double alpha = 0.01; // density-invariance relaxation
-  double beta = 0.95;  // free surface: n_i / n_0 < beta
+  // The step in the alpha term's 1/dt^2: > 0, this fixed (nominal) step, so that the term's
+  // pressure does not grow as 1/dt^2 when a fast particle shortens the step; 0: the step's own.
+  double density_relaxation_dt = 0.0;
+  double beta = 0.95; // free surface: n_i / n_0 < beta
   // Free-surface test (free_surface_detection.hpp): the number density (n_i / n_0 < beta, the
   // paper's), the divergence of position below surface_divergence (Lee et al. 2008; Lind et al.
   // 2012: 1.5 of 2 in 2D), or Marrone et al.'s (2010) eigenvalue and scan-region test.
@@ -698,7 +701,8 @@ private:
         }
         const bool masked = (at_jump_[i] && !s_.alpha_at_jumps) || near_surface;
         const double alpha = masked ? 0.0 : s_.alpha;
-        rhs = -(s_.rho0 / dt * div + alpha * deficit / (dt * dt));
+        const double tau = s_.density_relaxation_dt > 0 ? s_.density_relaxation_dt : dt;
+        rhs = -(s_.rho0 / dt * div + alpha * deficit / (dt * tau));
       }
       row.emplace_back(u, u, diag);
       b_[u] = rhs + known;
