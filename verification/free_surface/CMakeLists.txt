@@ -21,3 +21,21 @@ add_test(NAME verification.standing_wave_2d.first_mode
          COMMAND standing_wave_case ${standing_wave} --resolutions 10 20 40 80 --order-recorded)
 set_tests_properties(verification.standing_wave_2d.fine verification.standing_wave_2d.first_mode
                      PROPERTIES LABELS "verification;nightly" TIMEOUT 3600 PROCESSORS 2)
+
+# A solitary wave on a flat bed (a / H = 0.1, Grimshaw's third-order start, crest 10 H from the
+# left wall), measured over 10 depths after 6 of settling: amplitude within 2 % and speed within
+# 1 % of sqrt(g (H + a)), judged at the finest resolution of the nightly run. Measured (one
+# thread): H/20 A / a 1.015..1.033 after settling, speed -1.44 %; H/40 A / a 0.978..1.004, speed
+# -1.19 % (1506 s): both targets open (docs/method.md, section 4), so the quick run records them.
+add_executable(solitary_wave_case solitary_wave_case.cpp)
+target_link_libraries(solitary_wave_case PRIVATE seep seep_warnings CLI11::CLI11)
+set(solitary_wave ${PROJECT_SOURCE_DIR}/scenes/solitary_wave_2d.toml --case solitary_wave_2d
+    --results ${SEEP_RESULTS_DIR})
+add_test(NAME verification.solitary_wave_2d COMMAND solitary_wave_case ${solitary_wave}
+                                                    --resolutions 10 14 20 --targets-recorded)
+set_tests_properties(verification.solitary_wave_2d PROPERTIES LABELS "verification;quick"
+                     TIMEOUT 900 PROCESSORS 2)
+add_test(NAME verification.solitary_wave_2d.fine COMMAND solitary_wave_case ${solitary_wave}
+                                                         --resolutions 10 20 40)
+set_tests_properties(verification.solitary_wave_2d.fine PROPERTIES LABELS "verification;nightly"
+                     TIMEOUT 3600 PROCESSORS 2)
