@@ -287,7 +287,8 @@ std::vector<SchemaKey> make_keys() {
                     "defaults (shifting = \"none\", alpha_near_surface = \"off\", "
                     "surface_neighbor_fraction = 0, wall_flux = \"radial\", wall_contact = "
                     "\"none\", negative_pressure = \"allowed\", surface_detection = "
-                    "\"number_density\", artificial_viscosity = 0): they hold steady seepage but "
+                    "\"number_density\", artificial_viscosity = 0, density_relaxation_step = "
+                    "\"step\"): they hold steady seepage but "
                     "a standing wave diverges under them. \"paper\": Goda & Asai's literal "
                     "settings, steady's with pressure_gradient = \"symmetric\" and "
                     "alpha_near_surface = \"on\" (docs/method.md, section 4)."),
@@ -732,12 +733,12 @@ const std::vector<SchemePreset> presets = {
      "the defaults: for free-surface flow from still water to the dam break and its wall impact "
      "(docs/method.md, section 4): fickian shifting, normal wall flux, wall contact, no tension, "
      "the position-divergence surface test with the neighbor count, the density term where "
-     "surface water is compressed, artificial viscosity C = 0.02",
+     "surface water is compressed and at the nominal step, artificial viscosity C = 0.02",
      {}},
     {"steady",
      "the former defaults, under which the steady seepage cases were first validated: no "
      "shifting, radial wall flux, tension allowed, the number-density surface test, no "
-     "artificial viscosity",
+     "artificial viscosity, the density term at the step's own dt",
      steady_keys()},
     {"paper",
      "Goda & Asai's literal settings: symmetric gradient, the density term everywhere, the rest "
