@@ -5,6 +5,7 @@
 #include "seep/free_surface_detection.hpp"
 #include "seep/kernels.hpp"
 #include "seep/lattice_remeshing.hpp"
+#include "seep/near_surface_density.hpp"
 #include "seep/neighbor_search.hpp"
 #include "seep/particles.hpp"
 #include "seep/porous_media.hpp"
@@ -59,9 +60,9 @@ template <int Dim> struct IsphSettings {
   double shifting_coefficient = 0.5; // D = coefficient * h^2
   bool implicit_drag = true;         // drag at the new velocity (stable for any a dt)
   bool alpha_at_jumps = false;       // density term also where the support crosses an eps jump
-  // Density term on water with a free-surface particle in its support: none, only where the
-  // water is denser than its target (a cut-off support reads low, so an excess is real), or
-  // both ways (the paper's literal form).
+  // Density term on water with a free-surface particle in its support (near_surface_density.hpp):
+  // none, only where the water is denser than its target (a cut-off support reads low, so an
+  // excess is real), or both ways (the paper's literal form).
   enum class NearSurface { off, compression, on };
   NearSurface alpha_near_surface = NearSurface::off;
   // Wall and dummy particles' pressure: PPE unknowns whose rows carry the projection's flux
@@ -149,6 +150,13 @@ public:
       surface_condition_ = std::make_unique<HalfSpacingSurfacePressure<Dim>>();
     else
       surface_condition_ = std::make_unique<ZeroSurfacePressure<Dim>>();
+    using NearSurface = typename IsphSettings<Dim>::NearSurface;
+    if (settings.alpha_near_surface == NearSurface::on)
+      near_surface_ = std::make_unique<FullDensityTermNearSurface>();
+    else if (settings.alpha_near_surface == NearSurface::compression)
+      near_surface_ = std::make_unique<CompressionNearSurface>();
+    else
+      near_surface_ = std::make_unique<NoDensityTermNearSurface>();
     if (settings.negative_pressure == IsphSettings<Dim>::NegativePressure::clamped)
       tension_ = std::make_unique<ClampTension<Dim>>();
     else
@@ -684,25 +692,19 @@ private:
       if (fluid_row) {
         const double div = div_[i];
         // At a porosity jump the alpha term fed a growing flow in still water (docs/method.md,
-        // section 10): there only the divergence condition holds the water.
-        // Next to the free surface the support is cut off, so n_i < n_0 there without any
-        // expansion: the alpha term pulled that band up every step and stirred still water
-        // (docs/method.md, section 3). There, too, only the divergence condition holds.
-        // A compressed particle there is compressed at least as much as it reads.
-        using NearSurface = typename IsphSettings<Dim>::NearSurface;
-        bool near_surface = false;
-        if (s_.alpha_near_surface != NearSurface::on)
+        // section 10): there only the divergence condition holds the water. Next to the free
+        // surface the near-surface rule (near_surface_density.hpp) decides.
+        std::optional<double> deficit = target_[i] * s_.rho0 - p.density[i];
+        if (near_surface_->reads_surface()) {
+          bool near_surface = false;
           for (std::int64_t k = list_.begin(i); k < list_.end(i) && !near_surface; ++k)
             near_surface = surface_[list_.index[k]] != 0;
-        double deficit = target_[i] * s_.rho0 - p.density[i];
-        if (near_surface && s_.alpha_near_surface == NearSurface::compression) {
-          deficit = std::min(deficit, 0.0);
-          near_surface = false;
+          if (near_surface) deficit = near_surface_->deficit(*deficit);
         }
-        const bool masked = (at_jump_[i] && !s_.alpha_at_jumps) || near_surface;
+        const bool masked = (at_jump_[i] && !s_.alpha_at_jumps) || !deficit;
         const double alpha = masked ? 0.0 : s_.alpha;
         const double tau = s_.density_relaxation_dt > 0 ? s_.density_relaxation_dt : dt;
-        rhs = -(s_.rho0 / dt * div + alpha * deficit / (dt * tau));
+        rhs = -(s_.rho0 / dt * div + alpha * deficit.value_or(0.0) / (dt * tau));
       }
       row.emplace_back(u, u, diag);
       b_[u] = rhs + known;
@@ -904,6 +906,7 @@ private:
   std::unique_ptr<FreeSurfaceTest<Dim>> surface_test_;
   std::unique_ptr<SurfacePressure<Dim>> surface_condition_;
   std::unique_ptr<TensionRule<Dim>> tension_;
+  std::unique_ptr<NearSurfaceDensity> near_surface_;
   Vec<Dim> g_static_; // gravity along the non-periodic directions: its hydrostatic part
   std::function<Vec<Dim>(const Vec<Dim>&)> body_force_;
 
