@@ -442,11 +442,11 @@ std::vector<SchemaKey> make_keys() {
       key("solver.density_relaxation_step", string, "-")
           .defaults("\"nominal\"")
           .choices({"step", "nominal"})
-          .describe("Time step in the alpha density term's 1/dt^2: the step's own (\"step\": "
-                    "Asai et al.'s form; its pressure grows as 1/dt^2 when a fast particle "
-                    "shortens the step) or the nominal step, the stable dt at the velocity scale "
-                    "(\"nominal\": the term's pressure does not depend on dt; docs/method.md, "
-                    "section 4)."),
+          .describe("The alpha density term's 1/dt^2: the step's own (\"step\": Asai et al.'s "
+                    "form; its pressure grows as 1/dt^2 when a fast particle shortens the step) "
+                    "or 1/(dt dt_n), dt_n the stable dt at the velocity scale (\"nominal\": the "
+                    "density error relaxes at one rate in time, the pressure grows as 1/dt "
+                    "only; docs/method.md, section 4)."),
       key("solver.laplacian_normalisation", string, "-")
           .defaults("\"none\"")
           .choices({"none", "lattice"})

@@ -33,8 +33,9 @@ template <int Dim> struct IsphSettings {
   double artificial_nu = 0.0; // nu_a = C h U: between water particles only
   Vec<Dim> gravity = Vec<Dim>::Zero();
   double alpha = 0.01; // density-invariance relaxation
-  // The step in the alpha term's 1/dt^2: > 0, this fixed (nominal) step, so that the term's
-  // pressure does not grow as 1/dt^2 when a fast particle shortens the step; 0: the step's own.
+  // > 0: the alpha term's 1/dt^2 becomes 1/(dt dt_n), dt_n this nominal step: the density error
+  // relaxes at one rate in time, and the term's pressure grows as 1/dt, not 1/dt^2, when a fast
+  // particle shortens the step. 0: the step's own (Asai et al.'s 1/dt^2).
   double density_relaxation_dt = 0.0;
   double beta = 0.95; // free surface: n_i / n_0 < beta
   // Free-surface test (free_surface_detection.hpp): the number density (n_i / n_0 < beta, the
