@@ -165,14 +165,13 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
                      " s with the artificial viscosity (nu = " + std::to_string(viscosity_) +
                      " m2/s)");
 
-  if (scene.density_relaxation_step == "nominal") {
-    // The stable dt at the velocity scale (stable_dt's limits without the flow's own speed).
-    double dt = scene.cfl * h / velocity_scale_;
-    if (viscosity_ > 0) dt = std::min(dt, scene.viscous_number * h * h / viscosity_);
-    if (s.gravity.norm() > 0)
-      dt = std::min(dt, scene.force_number * std::sqrt(h / s.gravity.norm()));
-    s.density_relaxation_dt = scene.dt ? *scene.dt : dt;
-  }
+  nominal_dt_ = scene.cfl * h / velocity_scale_;
+  if (viscosity_ > 0)
+    nominal_dt_ = std::min(nominal_dt_, scene.viscous_number * h * h / viscosity_);
+  if (s.gravity.norm() > 0)
+    nominal_dt_ = std::min(nominal_dt_, scene.force_number * std::sqrt(h / s.gravity.norm()));
+  if (scene.density_relaxation_step == "nominal")
+    s.density_relaxation_dt = scene.dt ? *scene.dt : nominal_dt_;
   stepper_ = std::make_unique<StabilizedIsph<Dim>>(
       s, kernel, periodic_box<Dim>(scene),
       make_ppe_solver(scene.ppe_backend, scene.ppe_tolerance, scene.ppe_max_iterations),
@@ -213,12 +212,10 @@ template <int Dim> double Simulation<Dim>::stable_dt() const {
       const auto& c = coef[i];
       drag_rate = std::max(drag_rate, c.eps / c.cr * (c.a + 2.0 * c.b * v));
     }
-  double dt = scene_.cfl * h / std::max(umax, velocity_scale_);
+  // The nominal step, shortened where the flow is faster than its velocity scale.
+  double dt = umax > velocity_scale_ ? std::min(nominal_dt_, scene_.cfl * h / umax) : nominal_dt_;
   // Explicit drag is stable for dt (eps/Cr)(a + 2 b |v|) < 2: keep to half of that.
   if (scene_.drag_treatment == "explicit" && drag_rate > 0) dt = std::min(dt, 1.0 / drag_rate);
-  if (viscosity_ > 0) dt = std::min(dt, scene_.viscous_number * h * h / viscosity_);
-  const double g = to_vec<Dim>(scene_.gravity).norm();
-  if (g > 0) dt = std::min(dt, scene_.force_number * std::sqrt(h / g));
   return dt;
 }
 

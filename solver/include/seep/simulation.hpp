@@ -105,6 +105,7 @@ private:
   double n0_ = 0.0;
   double velocity_scale_ = 0.0;
   double viscosity_ = 0.0;
+  double nominal_dt_ = 0.0; // the stable dt at the velocity scale: its CFL, viscous, force limits
   ParticleStore<Dim> particles_;
   std::unique_ptr<StabilizedIsph<Dim>> stepper_;
   std::function<Vec<Dim>(const Vec<Dim>&, double)> body_force_;
