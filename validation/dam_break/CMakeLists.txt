@@ -25,7 +25,7 @@ set_tests_properties(validation.dam_break_2d PROPERTIES LABELS "validation;night
                      TIMEOUT 3600 PROCESSORS 2)
 add_test(NAME validation.dam_break_impact_2d.quick
          COMMAND dam_break_case ${PROJECT_SOURCE_DIR}/scenes/dam_break_impact_2d.toml --dx 0.03
-                 ${dam_break_impact} --judge-dx 0.0075 --noise-recorded
+                 ${dam_break_impact} --judge-dx 0.0075
                  --case dam_break_impact_2d --results ${SEEP_RESULTS_DIR})
 set_tests_properties(validation.dam_break_impact_2d.quick PROPERTIES LABELS "validation;quick"
                      TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)

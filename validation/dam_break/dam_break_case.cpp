@@ -21,7 +21,9 @@
 // first probe is the wall sensor; recorded are the first impact (the first time P exceeds 0.1
 // rho g H; tolerance 0.1 in T), the peak within 1 of T after it, the plateau (mean over T = 3.3
 // to 5.0, where the measured run-up drains slowly; tolerance 10%), the RMS of the difference over
-// the measured series, and the noise (window 0.1 sqrt(H/g); tolerance dx/(2H)). Each
+// the measured series, and the noise (window 0.1 sqrt(H/g); tolerance dx/(2H)) over the plateau's
+// T = 3.3-5.0 (judged: there the filter passes the scheme's noise, not the impacts' rise) and over
+// the whole series (recorded: pressure_noise_series_rel). Each
 // --pressure-simulated series (a published simulation at the same sensor) gets the first
 // impact's difference, the plateau's relative difference and the RMS over its times, recorded.
 //
@@ -249,14 +251,25 @@ int main(int argc, char** argv) {
                          dry ? std::optional<double>(0.01) : std::nullopt);
       const double T_scale = dry ? std::sqrt(2 * g / L) : std::sqrt(g / H);
       const double window = 0.1 * (dry ? std::sqrt(L / g) : std::sqrt(H / g));
-      const double noise =
-          seep::verification::high_frequency_rms(res.t, res.probe, window) / rho_g_H;
+      // The impact: judged over the plateau (T = 3.3-5.0), where the flow at the sensor varies
+      // slowly, so that what the filter passes is the scheme's; over the whole series it also
+      // passes the impacts' physical rise (the measured series itself scores 0.026 there,
+      // Marrone et al.'s 0.019, the tolerance at H/80 being 0.0063), recorded beside it.
+      const double noise = (dry ? seep::verification::high_frequency_rms(res.t, res.probe, window)
+                                : seep::verification::high_frequency_rms(
+                                      res.t, res.probe, window, 1, 3.3 / T_scale, 5.0 / T_scale)) /
+                           rho_g_H;
       records.add_metric(r, "pressure_noise_rel", noise,
                          noise_recorded ? std::nullopt : target(dx / (2 * H)));
       if (noise_recorded)
         records.last().message += (records.last().message.empty() ? "" : "; ") +
                                   std::string("tolerance dx/(2H) = ") + number_text(dx / (2 * H)) +
                                   ", recorded: open target";
+      if (!dry)
+        records.add_metric(r, "pressure_noise_series_rel",
+                           seep::verification::high_frequency_rms(res.t, res.probe, window) /
+                               rho_g_H,
+                           std::nullopt);
       if (dry) {
         records.add_metric(r, "wall_film_height_dx", res.film_max, 2.0);
         for (const auto& m : fronts)
