@@ -1,8 +1,10 @@
 // One stabilized ISPH step of the hydrostatic tank (scenes/hydrostatic_2d.toml, hydrostatic_3d
 // for 3D) at a given particle count, for each PPE backend: particle-steps per second, and where
 // the step's time goes (neighbor search, pair kernels, PPE assembly, PPE solve, the rest) from
-// the stepper's own timings. A second benchmark times the PPE solve alone, cold (from zero), on
-// the matrix of that tank: still water flatters warm starts, dynamic flows sit nearer this.
+// the stepper's own timings. The same for the dam break (scenes/dam_break_2d.toml) from
+// T = t sqrt(2g/L) = 0.5 on, where the moving free surface changes the matrix every step, for
+// the multigrid backends and Jacobi. A third benchmark times the PPE solve alone, cold (from
+// zero), on the tank's matrix: still water flatters warm starts, dynamic flows sit nearer this.
 #include "seep/scene.hpp"
 #include "seep/simulation.hpp"
 
@@ -18,6 +20,7 @@
 namespace {
 
 const std::vector<std::string> backends = seep::ppe_backend_names();
+const std::vector<std::string> dam_break_backends{"amg_cg", "amg_cg_fresh", "cg_jacobi"};
 
 // The tank's water fills lo..hi of its scene: choose dx for about n water particles.
 template <int Dim> seep::Scene tank(long n, const std::string& backend) {
@@ -32,16 +35,28 @@ template <int Dim> seep::Scene tank(long n, const std::string& backend) {
                                  "ppe.backend=" + backend, "output.interval=0"});
 }
 
-template <int Dim> void isph_step(benchmark::State& state) {
-  const auto& backend = backends[static_cast<std::size_t>(state.range(1))];
-  seep::Simulation<Dim> sim(tank<Dim>(state.range(0), backend));
-  const double dt = sim.stable_dt();
-  for (int k = 0; k < 2; ++k)
-    sim.advance(dt); // warm start and caches as in a running simulation
+// The dam break's column holds about n water particles.
+seep::Scene dam_break(long n, const std::string& backend) {
+  const std::string path = std::string(SEEP_SOURCE_DIR) + "/scenes/dam_break_2d.toml";
+  const seep::Scene base = seep::load_scene(path);
+  const double area =
+      (base.fluid[0].hi[0] - base.fluid[0].lo[0]) * (base.fluid[0].hi[1] - base.fluid[0].lo[1]);
+  const double dx = std::sqrt(area / static_cast<double>(n));
+  return seep::load_scene(path, {"discretisation.dx=" + std::to_string(dx),
+                                 "ppe.backend=" + backend, "output.interval=0"});
+}
+
+// Steps timed with their breakdown; `step` advances the simulation by one step.
+template <int Dim, class Step>
+void time_steps(benchmark::State& state, seep::Simulation<Dim>& sim, const std::string& backend,
+                Step step) {
   const seep::StepTimings before = sim.stepper().timings();
-  long iterations = 0;
-  for (auto _ : state)
-    iterations += sim.advance(dt).ppe_iterations;
+  long iterations = 0, setups = 0;
+  for (auto _ : state) {
+    const seep::StepReport r = step();
+    iterations += r.ppe_iterations;
+    setups += r.ppe_setup;
+  }
   const seep::StepTimings& after = sim.stepper().timings();
   const double steps = static_cast<double>(state.iterations());
   const auto fluid = static_cast<double>(sim.particles().count(seep::ParticleType::fluid));
@@ -50,11 +65,35 @@ template <int Dim> void isph_step(benchmark::State& state) {
   state.counters["particle_steps_per_s"] =
       benchmark::Counter(fluid * steps, benchmark::Counter::kIsRate);
   state.counters["ppe_iterations"] = static_cast<double>(iterations) / steps;
+  state.counters["ppe_setups_per_step"] = static_cast<double>(setups) / steps;
   state.counters["neighbors_ms"] = 1e3 * (after.neighbors - before.neighbors) / steps;
   state.counters["kernel_pairs_ms"] = 1e3 * (after.kernel_pairs - before.kernel_pairs) / steps;
   state.counters["assembly_ms"] = 1e3 * (after.ppe_assembly - before.ppe_assembly) / steps;
   state.counters["solve_ms"] = 1e3 * (after.ppe_solve - before.ppe_solve) / steps;
   state.counters["update_ms"] = 1e3 * (after.update - before.update) / steps;
+}
+
+template <int Dim> void isph_step(benchmark::State& state) {
+  const auto& backend = backends[static_cast<std::size_t>(state.range(1))];
+  seep::Simulation<Dim> sim(tank<Dim>(state.range(0), backend));
+  const double dt = sim.stable_dt();
+  for (int k = 0; k < 2; ++k)
+    sim.advance(dt); // warm start and caches as in a running simulation
+  time_steps(state, sim, backend, [&] { return sim.advance(dt); });
+}
+
+void dam_break_step(benchmark::State& state) {
+  const std::string backend = dam_break_backends[static_cast<std::size_t>(state.range(1))];
+  const seep::Scene scene = dam_break(state.range(0), backend);
+  seep::Simulation<2> sim(scene);
+  const double L = scene.fluid[0].hi[0] - scene.fluid[0].lo[0];
+  const double t_start = 0.5 * std::sqrt(L / (2.0 * std::abs(scene.gravity[1])));
+  for (double t = 0.0; t < t_start;) {
+    const double dt = sim.stable_dt();
+    sim.advance(dt);
+    t += dt;
+  }
+  time_steps(state, sim, backend, [&] { return sim.advance(sim.stable_dt()); });
 }
 
 template <int Dim> void ppe_solve_cold(benchmark::State& state) {
@@ -83,12 +122,18 @@ void sizes_2d(benchmark::internal::Benchmark* b) {
     for (long k = 0; k < static_cast<long>(backends.size()); ++k)
       b->Args({n, k});
 }
+void sizes_dam_break(benchmark::internal::Benchmark* b) {
+  for (long n : {10'000L, 40'000L})
+    for (long k = 0; k < static_cast<long>(dam_break_backends.size()); ++k)
+      b->Args({n, k});
+}
 void sizes_3d(benchmark::internal::Benchmark* b) {
   for (long k = 0; k < static_cast<long>(backends.size()); ++k)
     b->Args({40'000L, k});
 }
 
 BENCHMARK(isph_step<2>)->Apply(sizes_2d)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(dam_break_step)->Apply(sizes_dam_break)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(isph_step<3>)->Apply(sizes_3d)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(ppe_solve_cold<2>)->Apply(sizes_2d)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -19,7 +19,7 @@ namespace {
 using hdf5::Checker;
 using hdf5::Handle;
 
-constexpr std::int64_t format_version = 2; // 2: the level zones' trims
+constexpr std::int64_t format_version = 3; // 2: the level zones' trims; 3: the PPE's state
 constexpr const char* version_attribute = "seepsph_checkpoint_version";
 
 // Every field of a checkpoint with its name in the file; C is Checkpoint or const Checkpoint.
@@ -53,6 +53,14 @@ template <class C, class Visitor> void visit_fields(C& c, Visitor&& v) {
   v("dt_previous", c.dt_previous);
   v("stepper_steps", c.stepper_steps);
   v("coefficients", c.coefficients);
+  v("ppe_setup_starts", c.ppe_setup_starts);
+  v("ppe_setup_indices", c.ppe_setup_indices);
+  v("ppe_setup_values", c.ppe_setup_values);
+  v("ppe_setup_particles", c.ppe_setup_particles);
+  v("ppe_setup_same_layout", c.ppe_setup_same_layout);
+  v("ppe_fresh_iterations", c.ppe_fresh_iterations);
+  v("ppe_excess_iterations", c.ppe_excess_iterations);
+  v("ppe_setup_due", c.ppe_setup_due);
   v("zone_start_levels", c.zone_start_levels);
   v("zone_level_offsets", c.zone_level_offsets);
   v("zone_level_trims", c.zone_level_trims);
@@ -97,6 +105,9 @@ struct FieldWriter {
   }
   void operator()(const char* name, const std::vector<std::int8_t>& v) const {
     array(name, H5T_STD_I8LE, H5T_NATIVE_INT8, v.size(), v.data());
+  }
+  void operator()(const char* name, const std::vector<std::int64_t>& v) const {
+    array(name, H5T_STD_I64LE, H5T_NATIVE_INT64, v.size(), v.data());
   }
   // Rows of any length: concatenated, with the lengths beside them.
   void operator()(const char* name, const std::vector<std::vector<double>>& rows) const {
@@ -145,6 +156,9 @@ struct FieldReader {
   }
   void operator()(const char* name, std::vector<std::int8_t>& v) const {
     v = array<std::int8_t>(name, H5T_NATIVE_INT8);
+  }
+  void operator()(const char* name, std::vector<std::int64_t>& v) const {
+    v = array<std::int64_t>(name, H5T_NATIVE_INT64);
   }
   void operator()(const char* name, std::vector<std::vector<double>>& rows) const {
     const auto values = array<double>(name, H5T_NATIVE_DOUBLE);

@@ -482,11 +482,13 @@ std::vector<SchemaKey> make_keys() {
 
       key("ppe.backend", string, "-")
           .defaults("\"amg_cg\"")
-          .choices({"cholmod", "cg_jacobi", "cg_ichol", "amg_cg"})
+          .choices({"cholmod", "cg_jacobi", "cg_ichol", "amg_cg", "amg_cg_fresh"})
           .describe("Direct Cholesky (CHOLMOD), or conjugate gradients with a Jacobi, "
                     "incomplete-Cholesky or algebraic-multigrid (hypre BoomerAMG, one V-cycle) "
-                    "preconditioner. amg_cg: fastest 2D step at 10k-160k particles and 3-6 "
-                    "iterations at any size (docs/performance.md)."),
+                    "preconditioner. amg_cg: the AMG hierarchy kept across steps, its rows "
+                    "matched by particle, and set up again once the extra iterations it costs "
+                    "exceed a setup's time; amg_cg_fresh: set up on every matrix. amg_cg: "
+                    "fastest 2D step at 10k-160k particles (docs/performance.md)."),
       key("ppe.tolerance", real, "-")
           .defaults("1e-8")
           .range(left_open(0, 1e-2))

@@ -514,12 +514,22 @@ Checkpoint Simulation<Dim>::capture(const LoopState& loop, const RunSummary& sum
   for (const ParticleType type : p.type)
     c.type.push_back(static_cast<std::int8_t>(type));
 
-  const auto carried = stepper_->carried_state();
+  const auto carried = stepper_->carried_state(p.layout);
   c.viscous_previous = flat(carried.viscous_previous);
   c.dt_previous = carried.dt_previous;
   c.stepper_steps = carried.steps;
   for (const PorousCoefficients& k : carried.coefficients)
     c.coefficients.insert(c.coefficients.end(), {k.eps, k.cr, k.a, k.b});
+  const SparseMatrix& A = carried.ppe.setup_matrix;
+  c.ppe_setup_starts.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
+  c.ppe_setup_indices.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+  c.ppe_setup_values.assign(A.valuePtr(), A.valuePtr() + A.nonZeros());
+  c.ppe_setup_particles.assign(carried.ppe.setup_particles.begin(),
+                               carried.ppe.setup_particles.end());
+  c.ppe_setup_same_layout = carried.ppe.same_layout;
+  c.ppe_fresh_iterations = carried.ppe.fresh_iterations;
+  c.ppe_excess_iterations = carried.ppe.excess_iterations;
+  c.ppe_setup_due = carried.ppe.setup_due;
   c.zone_start_levels = levels_control_->start_levels();
   c.zone_level_offsets = levels_control_->offsets();
   c.zone_level_trims = levels_control_->trims();
@@ -590,7 +600,34 @@ void Simulation<Dim>::restore(const Checkpoint& c, LoopState& loop, RunSummary& 
   for (std::size_t i = 0; i + 3 < c.coefficients.size(); i += 4)
     carried.coefficients.push_back(
         {c.coefficients[i], c.coefficients[i + 1], c.coefficients[i + 2], c.coefficients[i + 3]});
-  stepper_->restore(std::move(carried));
+  if (!c.ppe_setup_particles.empty()) {
+    const auto n = static_cast<std::int64_t>(c.ppe_setup_particles.size());
+    const auto& starts = c.ppe_setup_starts;
+    const bool whole = static_cast<std::int64_t>(starts.size()) == n + 1 && starts.front() == 0 &&
+                       std::is_sorted(starts.begin(), starts.end()) &&
+                       starts.back() == static_cast<std::int64_t>(c.ppe_setup_indices.size()) &&
+                       c.ppe_setup_values.size() == c.ppe_setup_indices.size() &&
+                       std::all_of(c.ppe_setup_indices.begin(), c.ppe_setup_indices.end(),
+                                   [&](std::int64_t r) { return r >= 0 && r < n; }) &&
+                       std::all_of(c.ppe_setup_particles.begin(), c.ppe_setup_particles.end(),
+                                   [&](std::int64_t i) {
+                                     return i >= 0 && i < static_cast<std::int64_t>(p.size());
+                                   });
+    if (!whole) refuse("PPE setup matrix (its sizes or indices)");
+    std::vector<Eigen::Triplet<double>> entries;
+    for (std::int64_t col = 0; col < n; ++col)
+      for (std::int64_t q = starts[col]; q < starts[col + 1]; ++q)
+        entries.emplace_back(static_cast<int>(c.ppe_setup_indices[q]), static_cast<int>(col),
+                             c.ppe_setup_values[q]);
+    carried.ppe.setup_matrix.resize(n, n);
+    carried.ppe.setup_matrix.setFromTriplets(entries.begin(), entries.end());
+    carried.ppe.setup_particles.assign(c.ppe_setup_particles.begin(), c.ppe_setup_particles.end());
+    carried.ppe.same_layout = c.ppe_setup_same_layout != 0;
+    carried.ppe.fresh_iterations = static_cast<int>(c.ppe_fresh_iterations);
+    carried.ppe.excess_iterations = static_cast<int>(c.ppe_excess_iterations);
+    carried.ppe.setup_due = c.ppe_setup_due != 0;
+  }
+  stepper_->restore(std::move(carried), p.layout);
   levels_control_->restore_start_levels(c.zone_start_levels);
   levels_control_->restore_offsets(c.zone_level_offsets);
   levels_control_->restore_trims(c.zone_level_trims);

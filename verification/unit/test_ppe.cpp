@@ -240,3 +240,84 @@ TEST(Ppe, NeighborCountFlagsAClumpAsSurface) {
   for (std::size_t i = 0; i < clump; ++i)
     EXPECT_EQ(paper[i], counted[i]) << "tank particle " << i;
 }
+
+namespace {
+
+// The 5-point Laplacian of an m x m grid with Dirichlet edges, on the points not in `dropped`
+// (a dropped point is Dirichlet too), its diagonal scaled by 1 + bump: one step's PPE and the
+// next's, as particles leave and join the unknowns. `particles`: each row's grid point.
+seep::SparseMatrix grid_laplacian(int m, const std::vector<int>& dropped, double bump,
+                                  std::vector<std::int32_t>& particles) {
+  std::vector<int> row(static_cast<std::size_t>(m * m), -1);
+  particles.clear();
+  for (int q = 0; q < m * m; ++q)
+    if (std::find(dropped.begin(), dropped.end(), q) == dropped.end()) {
+      row[q] = static_cast<int>(particles.size());
+      particles.push_back(q);
+    }
+  std::vector<Eigen::Triplet<double>> t;
+  for (int q = 0; q < m * m; ++q) {
+    if (row[q] < 0) continue;
+    const int x = q % m, y = q / m;
+    t.emplace_back(row[q], row[q], 4.0 * (1.0 + bump * std::sin(q)));
+    for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+      const int xn = x + dx, yn = y + dy;
+      if (xn < 0 || yn < 0 || xn >= m || yn >= m || row[yn * m + xn] < 0) continue;
+      t.emplace_back(row[q], row[yn * m + xn], -1.0);
+    }
+  }
+  seep::SparseMatrix A(static_cast<long>(particles.size()), static_cast<long>(particles.size()));
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+} // namespace
+
+TEST(Ppe, AmgHierarchyCarriesOverToTheSameParticlesRows) {
+  auto solver = seep::make_ppe_solver("amg_cg", 1e-8, 200);
+  std::vector<std::int32_t> first, next;
+  const seep::SparseMatrix A1 = grid_laplacian(60, {}, 0.0, first);
+  Eigen::VectorXd b1 = Eigen::VectorXd::Ones(A1.rows()), x;
+  const auto r1 = solver->solve(A1, b1, x, seep::PpeRows{first, 7});
+  EXPECT_TRUE(r1.setup);
+  // Three points leave the unknowns, the values change by 1%: set up on A1, still a solve to
+  // the tolerance, and the old hierarchy still a multigrid preconditioner (a quarter of
+  // Jacobi's iterations at most; 9 against 200 when written).
+  const seep::SparseMatrix A2 = grid_laplacian(60, {100, 1830, 1831}, 0.01, next);
+  const Eigen::VectorXd b2 = Eigen::VectorXd::Ones(A2.rows());
+  x.setZero(A2.rows());
+  const auto r2 = solver->solve(A2, b2, x, seep::PpeRows{next, 7});
+  EXPECT_FALSE(r2.setup);
+  EXPECT_LT((A2 * x - b2).norm(), 1e-7 * b2.norm());
+  Eigen::VectorXd xj = Eigen::VectorXd::Zero(A2.rows());
+  const int jacobi = seep::make_ppe_solver("cg_jacobi", 1e-8, 2000)->solve(A2, b2, xj).iterations;
+  EXPECT_LE(4 * r2.iterations, jacobi);
+  // Another numbering (particles erased in between): rows must not be matched by index.
+  x.setZero(A2.rows());
+  EXPECT_TRUE(solver->solve(A2, b2, x, seep::PpeRows{next, 8}).setup);
+  // No particles named: nothing carried over.
+  x.setZero(A2.rows());
+  EXPECT_TRUE(solver->solve(A2, b2, x).setup);
+}
+
+TEST(Ppe, ReusedAmgHierarchyKeepsTheRunOnTheFreshSolution) {
+  // The still tank over 30 steps: the hierarchy set up a few times only, every solve to its
+  // tolerance (a miss throws), and the pressures those of the hierarchy set up every step to
+  // the solver's own accuracy (1e-8 residual: 1e-5 in P, as the backends agree above).
+  auto run = [](const std::string& backend, int& setups) {
+    seep::Simulation<2> sim(small_tank(backend));
+    const double dt = sim.stable_dt();
+    setups = 0;
+    for (int k = 0; k < 30; ++k)
+      setups += sim.advance(dt).ppe_setup;
+    const auto& p = sim.particles();
+    return Eigen::VectorXd(
+        Eigen::Map<const Eigen::VectorXd>(p.pressure.data(), static_cast<long>(p.size())));
+  };
+  int reused_setups = 0, fresh_setups = 0;
+  const Eigen::VectorXd reused = run("amg_cg", reused_setups);
+  const Eigen::VectorXd fresh = run("amg_cg_fresh", fresh_setups);
+  EXPECT_EQ(fresh_setups, 30);
+  EXPECT_LT(reused_setups, 10);
+  EXPECT_LT((reused - fresh).norm(), 1e-5 * fresh.norm());
+}

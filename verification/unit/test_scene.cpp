@@ -982,7 +982,7 @@ TEST(SceneSchema, AllowedTextFollowsRanges) {
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("solver", "beta")), "in (0, 1)");
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("time", "max_steps")), ">= 1");
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("ppe", "backend")),
-            "one of \"cholmod\", \"cg_jacobi\", \"cg_ichol\", \"amg_cg\"");
+            "one of \"cholmod\", \"cg_jacobi\", \"cg_ichol\", \"amg_cg\", \"amg_cg_fresh\"");
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("output", "head_datum")), "");
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("porous", "porosity")), "in (0, 1]");
   EXPECT_EQ(seep::schema_allowed_text(*seep::find_schema_key("porous", "alpha_c")), ">= 0");

@@ -28,6 +28,9 @@ template <int Dim> struct ParticleStore {
   std::vector<double> mass;
   std::vector<double> porosity; // eps, 1 in open water
   std::vector<ParticleType> type;
+  // Names the numbering: changes whenever an index stops naming the same particle (erase), so
+  // that what is kept per particle across steps (the PPE's AMG hierarchy) is not mismatched.
+  std::uint64_t layout = 0;
 
   std::size_t size() const { return position.size(); }
 
@@ -72,6 +75,7 @@ template <int Dim> struct ParticleStore {
     mass.resize(m);
     porosity.resize(m);
     type.resize(m);
+    if (m < drop.size()) ++layout;
   }
 
   std::size_t count(ParticleType t) const {

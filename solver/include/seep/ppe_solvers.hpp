@@ -1,11 +1,14 @@
 // Linear solver backends for the pressure Poisson equation A p = b (A symmetric positive
-// definite): SuiteSparse CHOLMOD (direct) and Eigen's conjugate gradients with Jacobi or
-// incomplete-Cholesky preconditioning, warm-started from the caller's x.
+// definite): SuiteSparse CHOLMOD (direct) and conjugate gradients with Jacobi, incomplete-
+// Cholesky (Eigen) or algebraic-multigrid (hypre BoomerAMG) preconditioning, warm-started from
+// the caller's x.
 #pragma once
 
 #include <Eigen/SparseCore>
 
+#include <cstdint>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,6 +26,29 @@ public:
 struct PpeSolveReport {
   int iterations = 0;    // 0 for the direct backend
   double residual = 0.0; // ||A x - b|| / ||b||
+  bool setup = true;     // the preconditioner (or factorisation) was set up for this matrix
+};
+
+/// The particle of each row of A, so that a backend can carry work done on one step's matrix
+/// (the AMG hierarchy) over to the same particles' rows in the next. `layout` names the
+/// particle numbering (ParticleStore::layout): rows are matched only within one. Empty: no
+/// carry-over.
+struct PpeRows {
+  std::span<const std::int32_t> particle;
+  std::uint64_t layout = 0;
+};
+
+/// What a backend carries from one solve to the next, for checkpoints (amg_cg: the matrix its
+/// hierarchy was set up on, the particles of its rows, and whether the next solve sets up
+/// anew): restored on the same particles, the next solve is the one the uninterrupted run makes.
+/// Empty (no rows) for the backends that carry nothing.
+struct PpeCarriedState {
+  SparseMatrix setup_matrix;
+  std::vector<std::int32_t> setup_particles;
+  bool same_layout = false;  // set up on the particle numbering of the capture
+  int fresh_iterations = 0;  // iterations of the solve right after the setup
+  int excess_iterations = 0; // iterations beyond that one's, summed over the solves since
+  bool setup_due = false;
 };
 
 class PpeSolver {
@@ -30,12 +56,21 @@ public:
   virtual ~PpeSolver() = default;
   /// Solves A x = b; x holds the initial guess on entry. Throws PpeError when the relative
   /// residual misses the tolerance.
-  virtual PpeSolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b,
-                               Eigen::VectorXd& x) = 0;
+  virtual PpeSolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                               PpeRows rows) = 0;
+  /// A system on its own (nothing carried over from or to another).
+  PpeSolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    return solve(A, b, x, PpeRows{});
+  }
   virtual std::string name() const = 0;
+  /// The carried state, `layout` the particle numbering now (ParticleStore::layout).
+  virtual PpeCarriedState carried_state(std::uint64_t /*layout*/) const { return {}; }
+  virtual void restore(const PpeCarriedState& /*state*/, std::uint64_t /*layout*/) {}
 };
 
-/// backend: cholmod | cg_jacobi | cg_ichol | amg_cg (hypre BoomerAMG-preconditioned CG).
+/// backend: cholmod | cg_jacobi | cg_ichol | amg_cg (hypre BoomerAMG-preconditioned CG, the
+/// hierarchy kept across steps while it serves) | amg_cg_fresh (the hierarchy set up on every
+/// matrix).
 /// tolerance: relative residual.
 std::unique_ptr<PpeSolver> make_ppe_solver(const std::string& backend, double tolerance,
                                            int max_iterations);

@@ -159,7 +159,7 @@ struct Scene {
   int remesh_interval = 5;           // steps between remeshes
 
   // [ppe]
-  std::string ppe_backend = "amg_cg"; // cholmod | cg_jacobi | cg_ichol | amg_cg (fastest 2D)
+  std::string ppe_backend = "amg_cg"; // cholmod | cg_jacobi | cg_ichol | amg_cg | amg_cg_fresh
   double ppe_tolerance = 1e-8;        // relative residual for iterative backends
   int ppe_max_iterations = 5000;
 

@@ -115,6 +115,7 @@ struct StepReport {
   int ppe_unknowns = 0;
   int ppe_iterations = 0;
   double ppe_residual = 0.0;
+  bool ppe_setup = false; // the PPE's preconditioner was set up in this step
   int surface_particles = 0;
 };
 
@@ -372,22 +373,25 @@ public:
   }
 
   /// What one step hands to the next beside the particles, for checkpoints: the midpoint
-  /// scheme's last viscous term and dt, the remeshing count, and the porous coefficients of the
-  /// last geometry update (read by the explicit-drag dt limit before the next step).
+  /// scheme's last viscous term and dt, the remeshing count, the porous coefficients of the
+  /// last geometry update (read by the explicit-drag dt limit before the next step), and the
+  /// PPE backend's carried state. `layout`: the particles' numbering (ParticleStore::layout).
   struct CarriedState {
     std::vector<Vec<Dim>> viscous_previous;
     double dt_previous = 0.0;
     long steps = 0;
     std::vector<PorousCoefficients> coefficients;
+    PpeCarriedState ppe;
   };
-  CarriedState carried_state() const {
-    return {visc_prev_, dt_prev_, steps_, coef_};
+  CarriedState carried_state(std::uint64_t layout) const {
+    return {visc_prev_, dt_prev_, steps_, coef_, solver_->carried_state(layout)};
   }
-  void restore(CarriedState state) {
+  void restore(CarriedState state, std::uint64_t layout) {
     visc_prev_ = std::move(state.viscous_previous);
     dt_prev_ = state.dt_previous;
     steps_ = state.steps;
     coef_ = std::move(state.coefficients);
+    solver_->restore(state.ppe, layout);
   }
 
 private:
@@ -520,9 +524,10 @@ private:
     for (std::size_t u = 0; u < unknown_particle_.size(); ++u)
       x[u] = (1.0 - theta) * p.pressure[unknown_particle_[u]] - hydro_[unknown_particle_[u]];
     if (x.size() > 0) {
-      const auto r = solver_->solve(A_, b_, x);
+      const auto r = solver_->solve(A_, b_, x, PpeRows{unknown_particle_, p.layout});
       report.ppe_iterations = r.iterations;
       report.ppe_residual = r.residual;
+      report.ppe_setup = r.setup;
     }
     auto t3 = clock::now();
     timings_.ppe_solve += seconds(t2, t3);
