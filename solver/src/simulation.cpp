@@ -106,7 +106,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
       scene.surface_neighbor_fraction * seep::lattice_neighbor_count(kernel, scene.dx);
   s.dx = scene.dx;
   s.n0 = n0_;
-  using Gradient = typename IsphSettings<Dim>::PressureGradient;
+  using Gradient = typename IsphSettings<Dim>::PressureGradientForm;
   s.pressure_gradient = scene.pressure_gradient == "symmetric"    ? Gradient::symmetric
                         : scene.pressure_gradient == "difference" ? Gradient::difference
                                                                   : Gradient::corrected;
@@ -120,8 +120,8 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.alpha_near_surface = scene.alpha_near_surface == "on"            ? NearSurface::on
                          : scene.alpha_near_surface == "compression" ? NearSurface::compression
                                                                      : NearSurface::off;
-  s.wall_pressure = scene.wall_pressure == "mirrored" ? IsphSettings<Dim>::WallPressure::mirrored
-                                                      : IsphSettings<Dim>::WallPressure::flux_rows;
+  using WallModel = typename IsphSettings<Dim>::WallPressureModel;
+  s.wall_pressure = scene.wall_pressure == "mirrored" ? WallModel::mirrored : WallModel::flux_rows;
   s.wall_contact = scene.wall_contact == "no_penetration"
                        ? IsphSettings<Dim>::WallContactRule::no_penetration
                        : IsphSettings<Dim>::WallContactRule::none;

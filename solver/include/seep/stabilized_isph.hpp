@@ -10,10 +10,12 @@
 #include "seep/particles.hpp"
 #include "seep/porous_media.hpp"
 #include "seep/ppe_solvers.hpp"
+#include "seep/pressure_gradient.hpp"
 #include "seep/sph_operators.hpp"
 #include "seep/surface_pressure.hpp"
 #include "seep/tension_rule.hpp"
 #include "seep/wall_contact.hpp"
+#include "seep/wall_pressure.hpp"
 
 #include <Eigen/SparseCore>
 
@@ -50,11 +52,12 @@ template <int Dim> struct IsphSettings {
   double surface_min_neighbors = 0.0; // ... or fewer neighbors in the support than this
   double dx = 0.01;
   double n0 = 1.0; // lattice number density
-  // grad P in the corrector: the difference form with the kernel-gradient correction (exact
-  // for linear fields), the paper's symmetric form (eq. 12: conserves momentum, and a positive
-  // pressure repels particles from each other), or the plain difference form.
-  enum class PressureGradient { corrected, symmetric, difference };
-  PressureGradient pressure_gradient = PressureGradient::corrected;
+  // grad P in the corrector (pressure_gradient.hpp): the difference form with the kernel-
+  // gradient correction (exact for linear fields), the paper's symmetric form (eq. 12:
+  // conserves momentum, and a positive pressure repels particles from each other), or the
+  // plain difference form.
+  enum class PressureGradientForm { corrected, symmetric, difference };
+  PressureGradientForm pressure_gradient = PressureGradientForm::corrected;
   bool smagorinsky = false;
   double smagorinsky_cs = 0.12;
   bool shifting = false;             // Fickian shifting (Lind et al. 2012)
@@ -66,13 +69,13 @@ template <int Dim> struct IsphSettings {
   // excess is real), or both ways (the paper's literal form).
   enum class NearSurface { off, compression, on };
   NearSurface alpha_near_surface = NearSurface::off;
-  // Wall and dummy particles' pressure: PPE unknowns whose rows carry the projection's flux
-  // condition (flux_rows), or the water's own pressure mirrored onto them, P_w = P_i +
-  // rho g.(x_w - x_i) as seen from each water particle i (mirrored: dP/dn = rho g.n; the no-
-  // penetration enters the water rows' divergence with the wall at rest; docs/method.md,
-  // section 4).
-  enum class WallPressure { flux_rows, mirrored };
-  WallPressure wall_pressure = WallPressure::flux_rows;
+  // Wall and dummy particles' pressure (wall_pressure.hpp): PPE unknowns whose rows carry the
+  // projection's flux condition (flux_rows), or the water's own pressure mirrored onto them,
+  // P_w = P_i + rho g.(x_w - x_i) as seen from each water particle i (mirrored: dP/dn = rho
+  // g.n; the no-penetration enters the water rows' divergence with the wall at rest;
+  // docs/method.md, section 4).
+  enum class WallPressureModel { flux_rows, mirrored };
+  WallPressureModel wall_pressure = WallPressureModel::flux_rows;
   // Water closer to a wall than the first lattice row loses its velocity into the wall
   // (WallContact), or nothing is done (none: the projection alone holds it off).
   enum class WallContactRule { none, no_penetration };
@@ -81,7 +84,8 @@ template <int Dim> struct IsphSettings {
   // tension_rule.hpp).
   enum class NegativePressure { allowed, clamped };
   NegativePressure negative_pressure = NegativePressure::allowed;
-  // Wall rows' flux along the domain face's normal only (solid bodies, corners: r_ij).
+  // Wall rows' flux along the domain face's normal only (FluxRowWallPressure; solid bodies,
+  // corners: r_ij).
   bool normal_wall_flux = false;
   bool project_at_predicted = false; // PPE and corrector at x* = x + dt v*/eps, not at x
   bool corrected_divergence = false; // PPE source div v* with the kernel-gradient correction
@@ -128,10 +132,7 @@ public:
                                         : 1.0),
                 box),
         solver_(std::move(solver)), porosity_(std::move(porosity)),
-        eta2_(0.01 * kernel.h() * kernel.h()), mirror_(settings.wall_faces, kernel.support()),
-        g_static_(settings.gravity) {
-    for (int d = 0; d < Dim; ++d)
-      if (search_.box().periodic[d]) g_static_[d] = 0.0;
+        eta2_(0.01 * kernel.h() * kernel.h()), mirror_(settings.wall_faces, kernel.support()) {
     if (settings.wall_contact == IsphSettings<Dim>::WallContactRule::no_penetration)
       contact_.emplace(settings.dx);
     using Test = typename IsphSettings<Dim>::SurfaceDetection;
@@ -162,6 +163,20 @@ public:
       tension_ = std::make_unique<ClampTension<Dim>>();
     else
       tension_ = std::make_unique<AllowTension<Dim>>();
+    Vec<Dim> g_static = settings.gravity; // along the non-periodic directions: hydrostatic
+    for (int d = 0; d < Dim; ++d)
+      if (search_.box().periodic[d]) g_static[d] = 0.0;
+    if (settings.wall_pressure == IsphSettings<Dim>::WallPressureModel::mirrored)
+      walls_ = std::make_unique<MirroredWallPressure<Dim>>(settings.rho0, g_static);
+    else
+      walls_ = std::make_unique<FluxRowWallPressure<Dim>>(search_.box(), settings.normal_wall_flux);
+    using Form = typename IsphSettings<Dim>::PressureGradientForm;
+    if (settings.pressure_gradient == Form::symmetric)
+      gradient_ = std::make_unique<SymmetricGradient<Dim>>();
+    else if (settings.pressure_gradient == Form::difference)
+      gradient_ = std::make_unique<DifferenceGradient<Dim>>();
+    else
+      gradient_ = std::make_unique<CorrectedGradient<Dim>>();
   }
 
   /// Neighbors, pair kernel data, densities and free-surface flags at the current positions.
@@ -438,6 +453,7 @@ private:
     // Body force: at x^n, or (midpoint scheme) at the step's middle, x^n + dt v^n / 2.
     force_.assign(n, s_.gravity);
     grad_p_old_.assign(n, Vec<Dim>::Zero());
+    const GradientState<Dim> state = gradient_state(p);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
@@ -449,9 +465,7 @@ private:
         }
         force_[i] += body_force_(x);
       }
-      if (theta > 0.0)
-        grad_p_old_[i] =
-            pressure_gradient(p, i, P_old, 1.0, IsphSettings<Dim>::PressureGradient::corrected);
+      if (theta > 0.0) grad_p_old_[i] = predictor_gradient_.at(state, i, P_old, 1.0);
     }
     // Midpoint scheme: the viscous force at t^(n+1/2), extrapolated along each particle's path
     // from this step's and the last step's (Adams-Bashforth 2 for variable steps); Lagrangian,
@@ -509,8 +523,7 @@ private:
     const std::size_t n = p.size();
     const double theta = s_.pressure_theta;
     auto t1 = clock::now();
-    if (s_.pressure_gradient == IsphSettings<Dim>::PressureGradient::corrected ||
-        s_.corrected_divergence)
+    if (gradient_->needs_correction() || s_.corrected_divergence)
       correction_ = gradient_correction(list_, pairs_, volume_);
     assemble_ppe(p, dt, report);
     auto t2 = clock::now();
@@ -543,19 +556,18 @@ private:
     tension_->apply(p, increment_, report.surface_particles > 0);
   }
 
-  // 3. Corrector: v = v* - dt k grad(dP) / rho, then the wall contact.
+  // 3. Corrector: v = v* - dt k grad(dP) / rho (pressure_gradient.hpp), then the wall contact.
+  // The wall model (wall_pressure.hpp) first sets the boundary particles' P and dP.
   void correct(ParticleStore<Dim>& p, double dt) {
     const std::size_t n = p.size();
     const double theta = s_.pressure_theta;
     const std::span<const double> P(increment_);
-    if (mirrored_walls()) {
-      extrapolate_wall_pressure(p, p.pressure, 1.0);
-      extrapolate_wall_pressure(p, increment_, 1.0 - theta);
-    }
+    walls_->set_boundary_pressures(p, increment_, list_, pairs_, theta);
+    const GradientState<Dim> state = gradient_state(p);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
-      const Vec<Dim> grad_p = pressure_gradient(p, i, P, 1.0 - theta, s_.pressure_gradient);
+      const Vec<Dim> grad_p = gradient_->at(state, i, P, 1.0 - theta);
       p.velocity[i] = vstar_[i] - dt * k_[i] / s_.rho0 * grad_p;
     }
     if (contact_) {
@@ -580,18 +592,16 @@ private:
     if (remesher_ && ++steps_ % remesh_interval_ == 0) remesher_->remesh(p, &visc_prev_);
   }
 
-  // Unknowns: non-surface fluid particles, and boundary particles with a fluid neighbor.
-  // Rows discretise div(k grad P) with k = 1/(Cr (1 + D)) the corrector's factor; pair weights
-  // c_ij = V_ij k_ij w_ij (w_ij the Morris weight) are symmetric: V_ij the mean target volume
-  // 1/(eps_W n_0) of the pair (1/n_0 for wall pairs), k_ij the harmonic mean (k of the water
-  // particle for wall pairs). In open water c_ij = w_ij / n_0.
+  // Unknowns: non-surface fluid particles, and (FluxRowWallPressure) boundary particles with a
+  // fluid neighbor. Rows discretise div(k grad P) with k = 1/(Cr (1 + D)) the corrector's
+  // factor; pair weights c_ij = V_ij k_ij w_ij (w_ij the Morris weight) are symmetric: V_ij the
+  // mean target volume 1/(eps_W n_0) of the pair (1/n_0 for wall pairs), k_ij the harmonic mean
+  // (k of the water particle for wall pairs). In open water c_ij = w_ij / n_0.
   //   fluid i:    sum_j c_ij (P'_i - P'_j)
   //                 = -[rho/dt div v*'_i + alpha (eps_W,i rho - <rho_bar_i>)/dt^2]
-  //               over fluid and boundary neighbors j (surface neighbors: P'_j known);
-  //   boundary i: sum_j c_ij (P'_i - P'_j) = rho/dt sum_j V_ij w_ij (v*'_j - v_i) . r_ij over
-  //               fluid neighbors j: the projection's Neumann condition
-  //               k dP/dn = rho/dt (v* - v_w).n (rho g.n in still water), which extrapolates
-  //               pressure into the wall.
+  //               over fluid and boundary unknowns j (surface neighbors: P'_j known);
+  //   boundary i: sum_j c_ij (P'_i - P'_j) = the wall model's source (WallPressure::row_source)
+  //               over fluid neighbors j.
   // No boundary-boundary couplings, so A is a weighted graph Laplacian plus Dirichlet terms:
   // symmetric positive definite whenever each connected part touches the free surface.
   void assemble_ppe(const ParticleStore<Dim>& p, double dt, StepReport& report) {
@@ -599,11 +609,12 @@ private:
     unknown_of_.assign(n, -1);
     unknown_particle_.clear();
     auto is_fluid = [&](std::size_t i) { return p.type[i] == ParticleType::fluid; };
+    const bool wall_unknowns = walls_->boundary_unknowns();
     for (std::size_t i = 0; i < n; ++i) {
       bool unknown = false;
       if (is_fluid(i))
         unknown = !surface_[i];
-      else if (!mirrored_walls())
+      else if (wall_unknowns)
         for (std::int64_t k = list_.begin(i); k < list_.end(i) && !unknown; ++k)
           unknown = is_fluid(list_.index[k]);
       if (unknown) {
@@ -636,28 +647,25 @@ private:
         surface_pressure_);
     const double v0 = 1.0 / s_.n0;
     const std::span<const Vec<Dim>> vstar(vdyn_);
-    auto pair_weight = [&](std::int64_t i, std::int64_t j, double w, double& volume) {
-      if (!is_fluid(i) || !is_fluid(j)) {
-        volume = v0;
-        return v0 * w * (is_fluid(i) ? k_[i] : k_[j]);
-      }
-      volume = 0.5 * v0 * (1.0 / lattice_[i] + 1.0 / lattice_[j]);
+    auto pair_weight = [&](std::int64_t i, std::int64_t j, double w) {
+      if (!is_fluid(i) || !is_fluid(j)) return v0 * w * (is_fluid(i) ? k_[i] : k_[j]);
+      const double volume = 0.5 * v0 * (1.0 / lattice_[i] + 1.0 / lattice_[j]);
       return volume * w * 2.0 * k_[i] * k_[j] / (k_[i] + k_[j]);
     };
     div_.assign(n, 0.0);
+    const bool wall_divergence = walls_->divergence_counts_walls();
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (!is_fluid(i)) continue;
-      // Divergence over water neighbors only: the wall's flux condition is the boundary rows'
-      // job; counting it here as well would double the wall's push. Mirrored walls: the wall
-      // particles at rest are counted, the no-penetration condition.
+      // Wall neighbors as the wall model says (wall_pressure.hpp): left out where the boundary
+      // rows carry the wall's flux, counted at rest where the walls are mirrored.
       // Corrected: trace(L_i sum_j V_j grad W_ij (v*_j - v*_i)^T), exact for linear fields on
       // any arrangement; the plain sum reads a strained lattice's anisotropy as divergence.
       double div = 0.0;
       Mat<Dim> grad = Mat<Dim>::Zero();
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        if (!is_fluid(j) && !mirrored_walls()) continue;
+        if (!is_fluid(j) && !wall_divergence) continue;
         if (s_.corrected_divergence)
           grad += volume_[j] * pairs_.grad_w[k] * (vstar[j] - vstar[i]).transpose();
         else
@@ -665,6 +673,8 @@ private:
       }
       div_[i] = s_.corrected_divergence ? (correction_[i] * grad).trace() : div;
     }
+    const WallRow<Dim> wall_row{p,       list_, pairs_, vstar, eta2_, s_.laplacian_scale,
+                                s_.rho0, dt,    v0};
     std::vector<std::vector<Eigen::Triplet<double>>> local(nu);
     b_.resize(nu);
 #pragma omp parallel for schedule(static)
@@ -672,18 +682,14 @@ private:
       const std::int64_t i = unknown_particle_[u];
       const bool fluid_row = is_fluid(i);
       double diag = 0.0, rhs = 0.0, known = 0.0;
-      const int face = fluid_row ? -1 : flux_face(p.position[i]);
       auto& row = local[u];
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        // Mirrored walls: P'_w = P'_i, so the pair adds nothing to the Laplacian of P'.
-        if (!is_fluid(j) && (!fluid_row || mirrored_walls())) continue;
-        double volume = v0;
+        // Water rows couple to the wall unknowns; where there are none (mirrored walls,
+        // P'_w = P'_i) the pair adds nothing to the Laplacian of P'.
+        if (!is_fluid(j) && (!fluid_row || !wall_unknowns)) continue;
         const double morris = s_.laplacian_scale * laplacian_weight(pairs_, k, eta2_);
-        const double w = pair_weight(i, j, morris, volume);
-        if (!fluid_row)
-          rhs += s_.rho0 / dt * volume * morris *
-                 (vstar[j] - p.velocity[i]).dot(flux_arm(face, pairs_.r[k]));
+        const double w = pair_weight(i, j, morris);
         diag += w;
         if (unknown_of_[j] >= 0)
           row.emplace_back(u, unknown_of_[j], -w);
@@ -706,6 +712,8 @@ private:
         const double alpha = masked ? 0.0 : s_.alpha;
         const double tau = s_.density_relaxation_dt > 0 ? s_.density_relaxation_dt : dt;
         rhs = -(s_.rho0 / dt * div + alpha * deficit.value_or(0.0) / (dt * tau));
+      } else {
+        rhs = walls_->row_source(wall_row, i);
       }
       row.emplace_back(u, u, diag);
       b_[u] = rhs + known;
@@ -758,84 +766,9 @@ private:
     }
   }
 
-  bool mirrored_walls() const {
-    return s_.wall_pressure == IsphSettings<Dim>::WallPressure::mirrored;
-  }
-
-  // grad P_i of the pressure field P (difference form, kernel-gradient corrected, or the
-  // paper's symmetric form). With mirrored walls a wall neighbor's pressure is P_i plus the
-  // hydrostatic difference, hydrostatic * rho g_s.(x_j - x_i) (hydrostatic: the share of
-  // rho g_s.x that P carries; 1 - theta for the increment).
-  Vec<Dim> pressure_gradient(const ParticleStore<Dim>& p, std::int64_t i, std::span<const double> P,
-                             double hydrostatic,
-                             typename IsphSettings<Dim>::PressureGradient form) const {
-    using Form = typename IsphSettings<Dim>::PressureGradient;
-    const bool symmetric = form == Form::symmetric;
-    const Mat<Dim>* L = form == Form::corrected ? &correction_[i] : nullptr;
-    if (!mirrored_walls())
-      return symmetric ? gradient_symmetric(i, list_, pairs_, p.mass, p.density, P)
-                       : gradient_difference(i, list_, pairs_, volume_, P, L);
-    const double rho_i = p.density[i], a_i = P[i] / (rho_i * rho_i);
-    Vec<Dim> g = Vec<Dim>::Zero();
-    for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
-      const auto j = list_.index[k];
-      const bool fluid = p.type[j] == ParticleType::fluid;
-      // r_ij = x_i - x_j, so x_j - x_i = -r_ij. A surface particle has no pressure row to hold
-      // it off the wall: it sees the wall's pressure extrapolated from the water around.
-      const double P_j =
-          fluid || surface_[i] ? P[j] : P[i] - hydrostatic * s_.rho0 * g_static_.dot(pairs_.r[k]);
-      if (!symmetric)
-        g += volume_[j] * (P_j - P[i]) * pairs_.grad_w[k];
-      else
-        g += p.mass[j] * (P_j / (fluid ? p.density[j] * p.density[j] : rho_i * rho_i) + a_i) *
-             pairs_.grad_w[k];
-    }
-    if (symmetric) return rho_i * g;
-    return L ? Vec<Dim>(*L * g) : g;
-  }
-
-  // Wall and dummy particles' pressure for output and the wall's sensors: the kernel-weighted
-  // mean of the water's mirrored pressures, sum_j W_wj (P_j + rho g_s.(x_w - x_j)) / sum_j W_wj
-  // (Adami et al. 2012 for a wall at rest); 0 without water in the support.
-  void extrapolate_wall_pressure(const ParticleStore<Dim>& p, std::vector<double>& P,
-                                 double hydrostatic) const {
-    const std::int64_t n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) {
-      if (p.type[i] == ParticleType::fluid) continue;
-      double sum = 0.0, weight = 0.0;
-      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
-        const auto j = list_.index[k];
-        if (p.type[j] != ParticleType::fluid) continue;
-        sum += pairs_.w[k] * (P[j] + hydrostatic * s_.rho0 * g_static_.dot(pairs_.r[k]));
-        weight += pairs_.w[k];
-      }
-      P[i] = weight > 0.0 ? sum / weight : 0.0;
-    }
-  }
-
-  // The direction whose domain face a wall particle at x lies across, with normal_wall_flux;
-  // -1 without it, or for a corner or a solid body inside the domain (they keep r_ij).
-  int flux_face(const Vec<Dim>& x) const {
-    if (!s_.normal_wall_flux) return -1;
-    const auto& box = search_.box();
-    int outside = 0, face = -1;
-    for (int d = 0; d < Dim; ++d)
-      if (x[d] < box.lo[d] || x[d] > box.hi[d]) {
-        ++outside;
-        face = d;
-      }
-    return outside == 1 ? face : -1;
-  }
-  // The arm r_ij of a wall row's flux term: across a face (flux_face), its projection on the
-  // face's normal. Over water on one side only (a front's tip, the water line) the full r_ij
-  // reads the velocity along the wall as flux into it, and its pressure held the water against
-  // the wall.
-  static Vec<Dim> flux_arm(int face, const Vec<Dim>& r) {
-    if (face < 0) return r;
-    Vec<Dim> arm = Vec<Dim>::Zero();
-    arm[face] = r[face];
-    return arm;
+  // What the gradient forms read at the current geometry.
+  GradientState<Dim> gradient_state(const ParticleStore<Dim>& p) const {
+    return {p, list_, pairs_, volume_, correction_, surface_, *walls_};
   }
 
   bool in_pore_lattice(std::int64_t i) const {
@@ -908,7 +841,10 @@ private:
   std::unique_ptr<SurfacePressure<Dim>> surface_condition_;
   std::unique_ptr<TensionRule<Dim>> tension_;
   std::unique_ptr<NearSurfaceDensity> near_surface_;
-  Vec<Dim> g_static_; // gravity along the non-periodic directions: its hydrostatic part
+  std::unique_ptr<WallPressure<Dim>> walls_;
+  std::unique_ptr<PressureGradient<Dim>> gradient_;
+  // The predictor's share theta of grad P^n takes the corrected form whatever the corrector's.
+  CorrectedGradient<Dim> predictor_gradient_;
   std::function<Vec<Dim>(const Vec<Dim>&)> body_force_;
 
   NeighborList list_;
