@@ -112,7 +112,8 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
                                                                   : Gradient::corrected;
   s.smagorinsky = scene.eddy_viscosity == "smagorinsky";
   s.smagorinsky_cs = scene.smagorinsky_cs;
-  s.shifting = scene.shifting == "fickian";
+  s.shifting = scene.shifting == "fickian" ? IsphSettings<Dim>::ShiftingRule::fickian
+                                           : IsphSettings<Dim>::ShiftingRule::none;
   s.shifting_coefficient = scene.shifting_coefficient;
   s.implicit_drag = scene.drag_treatment == "implicit";
   s.alpha_at_jumps = scene.alpha_at_porosity_jumps == "on";

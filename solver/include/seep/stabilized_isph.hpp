@@ -7,6 +7,7 @@
 #include "seep/lattice_remeshing.hpp"
 #include "seep/near_surface_density.hpp"
 #include "seep/neighbor_search.hpp"
+#include "seep/particle_shifting.hpp"
 #include "seep/particles.hpp"
 #include "seep/porous_media.hpp"
 #include "seep/ppe_solvers.hpp"
@@ -60,7 +61,10 @@ template <int Dim> struct IsphSettings {
   PressureGradientForm pressure_gradient = PressureGradientForm::corrected;
   bool smagorinsky = false;
   double smagorinsky_cs = 0.12;
-  bool shifting = false;             // Fickian shifting (Lind et al. 2012)
+  // Particle shifting after the move (particle_shifting.hpp): none, or Fickian (Lind et al.
+  // 2012; the surface band along the surface only).
+  enum class ShiftingRule { none, fickian };
+  ShiftingRule shifting = ShiftingRule::none;
   double shifting_coefficient = 0.5; // D = coefficient * h^2
   bool implicit_drag = true;         // drag at the new velocity (stable for any a dt)
   bool alpha_at_jumps = false;       // density term also where the support crosses an eps jump
@@ -178,6 +182,10 @@ public:
       gradient_ = std::make_unique<DifferenceGradient<Dim>>();
     else
       gradient_ = std::make_unique<CorrectedGradient<Dim>>();
+    if (settings.shifting == IsphSettings<Dim>::ShiftingRule::fickian)
+      shifting_ = std::make_unique<FickianShifting<Dim>>(settings.shifting_coefficient);
+    else
+      shifting_ = std::make_unique<NoShifting<Dim>>();
   }
 
   /// Neighbors, pair kernel data, densities and free-surface flags at the current positions.
@@ -281,7 +289,7 @@ public:
     // pointed into the water at the rows beneath, so the shifting moved a still lattice
     // (0.64 m/s at H/20 in 6 s; verification/free_surface).
     grad_c_.clear();
-    if (surface_condition_->needs_normal() || s_.shifting) {
+    if (surface_condition_->needs_normal() || shifting_->needs_grad_c()) {
       grad_c_.assign(n, Vec<Dim>::Zero());
 #pragma omp parallel for schedule(static)
       for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
@@ -581,10 +589,12 @@ private:
     }
   }
 
-  // 4. Shifting and the move (x^(n+1) = x^n + dt v / eps), then the remeshing.
+  // 4. Shifting (particle_shifting.hpp) and the move (x^(n+1) = x^n + dt v / eps), then the
+  // remeshing.
   void move(ParticleStore<Dim>& p, double dt) {
     const std::size_t n = p.size();
-    if (s_.shifting) shift_open_water(p);
+    shifting_->shift(p, {list_, pairs_, surface_, grad_c_, n_, lattice_, s_.n0, s_.dx, kernel_.h(),
+                         contact_ ? &*contact_ : nullptr});
     for (std::size_t i = 0; i < n; ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
       // Pore velocity v_D / eps; at x* already moved by v*.
@@ -776,64 +786,6 @@ private:
     return {p, list_, pairs_, volume_, correction_, surface_, *walls_};
   }
 
-  bool in_pore_lattice(std::int64_t i) const {
-    return lattice_[i] < 1.0 - 1e-9;
-  }
-
-  // Fickian shifting (Lind et al. 2012): dr_i = -D grad C_i, C_i = sum_j V_j W_ij, D = c h^2,
-  // capped at 0.2 dx. At the free surface and next to it (a surface particle among the
-  // neighbors) only the tangential part, dr - (dr.n) n: there grad C points out of the water
-  // (the truncated support), and its normal part would pull particles off the surface. The
-  // normal n = -grad C / |grad C| at a surface particle, the W-weighted mean of the surface
-  // neighbors' normals next to it. Sparse splash (n_i < 0.6 n_0) has no normal to speak of and
-  // is not shifted. *Why the surface band is shifted at all:* left out, it is where the
-  // particles clump and disorder grows in a moving free-surface flow (docs/method.md, section 5,
-  // item 6).
-  void shift_open_water(ParticleStore<Dim>& p) {
-    const double D = s_.shifting_coefficient * kernel_.h() * kernel_.h();
-    const double cap = 0.2 * s_.dx;
-    const std::size_t n = p.size();
-    const std::vector<Vec<Dim>>& grad_c = grad_c_;
-    std::vector<Vec<Dim>> normal(n, Vec<Dim>::Zero());
-    for (std::size_t i = 0; i < n; ++i)
-      if (surface_[i] && grad_c[i].norm() > 0) normal[i] = -grad_c[i].normalized();
-    std::vector<Vec<Dim>> dr(n, Vec<Dim>::Zero());
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      // Not in or near pore-water lattices: there the particles are sparser on purpose. Open
-      // water's kernel-averaged porosity is 1 only to rounding (a sum of normalised weights),
-      // so the test allows for it: a strict < 1 had switched shifting off everywhere.
-      if (p.type[i] != ParticleType::fluid || in_pore_lattice(i)) continue;
-      bool skip = false, near = surface_[i], wall = false;
-      Vec<Dim> nrm = normal[i];
-      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
-        const auto j = list_.index[k];
-        skip |= in_pore_lattice(j);
-        wall |= p.type[j] != ParticleType::fluid;
-        if (surface_[j]) {
-          near = true;
-          if (!surface_[i]) nrm += pairs_.w[k] * normal[j];
-        }
-      }
-      // Where the surface meets a wall, the wall above the water line skews -grad C off the
-      // surface normal, and the tangential shift of that skewed normal moved still water
-      // (0.006 -> 0.013 m/s in a still tank): there the surface band is not shifted.
-      if (skip || (near && wall)) continue;
-      Vec<Dim> d = -D * grad_c[i];
-      if (near) {
-        if (n_[i] < 0.6 * s_.n0 || nrm.norm() == 0) continue;
-        nrm.normalize();
-        d -= d.dot(nrm) * nrm;
-      }
-      const double len = d.norm();
-      if (len > cap) d *= cap / len;
-      dr[i] = d;
-    }
-    if (contact_) contact_->remove_inward(dr);
-    for (std::size_t i = 0; i < n; ++i)
-      p.position[i] += dr[i];
-  }
-
   IsphSettings<Dim> s_;
   Kernel<Dim> kernel_;
   CellListSearch<Dim> search_;
@@ -848,6 +800,7 @@ private:
   std::unique_ptr<NearSurfaceDensity> near_surface_;
   std::unique_ptr<WallPressure<Dim>> walls_;
   std::unique_ptr<PressureGradient<Dim>> gradient_;
+  std::unique_ptr<ParticleShifting<Dim>> shifting_;
   // The predictor's share theta of grad P^n takes the corrected form whatever the corrector's.
   CorrectedGradient<Dim> predictor_gradient_;
   std::function<Vec<Dim>(const Vec<Dim>&)> body_force_;
