@@ -49,16 +49,14 @@ PressureSample neighbor_sample(const GradientState<Dim>& s, std::int64_t i, std:
   return s.walls.seen({P[i], p.density[i]}, at_j, s.pairs.r[k], hydrostatic, s.surface[i]);
 }
 
-/// sum_j V_j (P_j - P_i) grad W_ij.
+/// sum_j V_j (P_j - P_i) grad W_ij (sph_operators.hpp), the wall model's P_j at boundary
+/// neighbors.
 template <int Dim>
 Vec<Dim> difference_sum(const GradientState<Dim>& s, std::int64_t i, std::span<const double> P,
                         double hydrostatic) {
-  Vec<Dim> g = Vec<Dim>::Zero();
-  for (std::int64_t k = s.list.begin(i); k < s.list.end(i); ++k) {
-    const double P_j = neighbor_sample(s, i, k, P, hydrostatic).pressure;
-    g += s.volume[s.list.index[k]] * (P_j - P[i]) * s.pairs.grad_w[k];
-  }
-  return g;
+  return difference_gradient_sum(i, s.list, s.pairs, s.volume, P[i], [&](std::int64_t k) {
+    return neighbor_sample(s, i, k, P, hydrostatic).pressure;
+  });
 }
 
 /// L_i sum_j V_j (P_j - P_i) grad W_ij, L_i the kernel-gradient correction (Bonet & Lok 1999):
@@ -79,14 +77,9 @@ public:
   Vec<Dim> at(const GradientState<Dim>& s, std::int64_t i, std::span<const double> P,
               double hydrostatic) const override {
     const auto& p = s.particles;
-    const double rho_i = p.density[i], a_i = P[i] / (rho_i * rho_i);
-    Vec<Dim> g = Vec<Dim>::Zero();
-    for (std::int64_t k = s.list.begin(i); k < s.list.end(i); ++k) {
-      const PressureSample at_j = neighbor_sample(s, i, k, P, hydrostatic);
-      g += p.mass[s.list.index[k]] * (at_j.pressure / (at_j.density * at_j.density) + a_i) *
-           s.pairs.grad_w[k];
-    }
-    return rho_i * g;
+    return symmetric_gradient_sum(
+        i, s.list, s.pairs, p.mass, P[i], p.density[i],
+        [&](std::int64_t k) { return neighbor_sample(s, i, k, P, hydrostatic); });
   }
 };
 

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace seep {
@@ -86,17 +87,41 @@ std::vector<Mat<Dim>> gradient_correction(const NeighborList& list, const PairDa
   return L;
 }
 
+/// The difference gradient's sum, sum_j V_j (f_j - f_i) grad W_ij, with f_j = f_of(k) the value
+/// pair k reads (the stepper's wall model stands in for a boundary neighbor's).
+template <int Dim, class NeighborValue>
+Vec<Dim> difference_gradient_sum(std::int64_t i, const NeighborList& list,
+                                 const PairData<Dim>& pairs, std::span<const double> volume,
+                                 double f_i, NeighborValue f_of) {
+  Vec<Dim> g = Vec<Dim>::Zero();
+  for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
+    g += volume[list.index[k]] * (f_of(k) - f_i) * pairs.grad_w[k];
+  return g;
+}
+
 /// Difference gradient sum_j V_j (f_j - f_i) grad W_ij, corrected by L_i when given.
 template <int Dim>
 Vec<Dim> gradient_difference(std::int64_t i, const NeighborList& list, const PairData<Dim>& pairs,
                              std::span<const double> volume, std::span<const double> f,
                              const Mat<Dim>* L = nullptr) {
-  Vec<Dim> g = Vec<Dim>::Zero();
-  for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
-    const auto j = list.index[k];
-    g += volume[j] * (f[j] - f[i]) * pairs.grad_w[k];
-  }
+  const Vec<Dim> g = difference_gradient_sum(i, list, pairs, volume, f[i],
+                                             [&](std::int64_t k) { return f[list.index[k]]; });
   return L ? Vec<Dim>(*L * g) : g;
+}
+
+/// The symmetric gradient rho_i sum_j m_j (f_i/rho_i^2 + f_j/rho_j^2) grad W_ij with
+/// (f_j, rho_j) = sample_of(k) what pair k reads (as in difference_gradient_sum).
+template <int Dim, class NeighborSample>
+Vec<Dim> symmetric_gradient_sum(std::int64_t i, const NeighborList& list,
+                                const PairData<Dim>& pairs, std::span<const double> mass,
+                                double f_i, double rho_i, NeighborSample sample_of) {
+  Vec<Dim> g = Vec<Dim>::Zero();
+  const double ai = f_i / (rho_i * rho_i);
+  for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+    const auto [f_j, rho_j] = sample_of(k);
+    g += mass[list.index[k]] * (ai + f_j / (rho_j * rho_j)) * pairs.grad_w[k];
+  }
+  return rho_i * g;
 }
 
 /// Symmetric gradient rho_i sum_j m_j (f_i/rho_i^2 + f_j/rho_j^2) grad W_ij (paper eq. 12).
@@ -104,13 +129,10 @@ template <int Dim>
 Vec<Dim> gradient_symmetric(std::int64_t i, const NeighborList& list, const PairData<Dim>& pairs,
                             std::span<const double> mass, std::span<const double> rho,
                             std::span<const double> f) {
-  Vec<Dim> g = Vec<Dim>::Zero();
-  const double ai = f[i] / (rho[i] * rho[i]);
-  for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+  return symmetric_gradient_sum(i, list, pairs, mass, f[i], rho[i], [&](std::int64_t k) {
     const auto j = list.index[k];
-    g += mass[j] * (ai + f[j] / (rho[j] * rho[j])) * pairs.grad_w[k];
-  }
-  return rho[i] * g;
+    return std::pair{f[j], rho[j]};
+  });
 }
 
 /// Divergence sum_j V_j (v_j - v_i) . grad W_ij, i.e. (1/rho_i) sum_j m_j v_ji . grad W_ij
