@@ -60,7 +60,6 @@ template <class C, class Visitor> void visit_fields(C& c, Visitor&& v) {
   v("ppe_setup_same_layout", c.ppe_setup_same_layout);
   v("ppe_fresh_iterations", c.ppe_fresh_iterations);
   v("ppe_excess_iterations", c.ppe_excess_iterations);
-  v("ppe_setup_due", c.ppe_setup_due);
   v("zone_start_levels", c.zone_start_levels);
   v("zone_level_offsets", c.zone_level_offsets);
   v("zone_level_trims", c.zone_level_trims);

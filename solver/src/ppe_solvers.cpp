@@ -328,7 +328,7 @@ public:
   double match(const SparseMatrix& A, PpeRows rows) {
     const auto n = static_cast<std::size_t>(A.rows());
     setup_row_.assign(n, -1);
-    inv_diag_.resize(A.rows());
+    inv_diag_ = A.diagonal().cwiseInverse();
     std::size_t matched = 0;
     for (std::size_t u = 0; u < n; ++u) {
       if (rows.layout == layout_ && u < rows.particle.size()) {
@@ -336,8 +336,6 @@ public:
         if (i < row_of_particle_.size()) setup_row_[u] = row_of_particle_[i];
       }
       matched += setup_row_[u] >= 0;
-      inv_diag_[static_cast<Eigen::Index>(u)] =
-          1.0 / A.coeff(static_cast<Eigen::Index>(u), static_cast<Eigen::Index>(u));
     }
     return n > 0 ? static_cast<double>(matched) / static_cast<double>(n) : 1.0;
   }
@@ -405,8 +403,8 @@ public:
   PpeSolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                        PpeRows rows) override {
     if (A.rows() == 0) return {};
-    const bool reused =
-        hierarchy_ && !rows.particle.empty() && !setup_due_ && hierarchy_->match(A, rows) >= 0.9;
+    const bool reused = hierarchy_ && !rows.particle.empty() &&
+                        excess_iterations_ <= kSetupIterations && hierarchy_->match(A, rows) >= 0.9;
     if (!reused) {
       hierarchy_.reset(); // the old hierarchy freed before the new one is built
       hierarchy_ = std::make_unique<AmgHierarchy>(A, rows);
@@ -421,7 +419,6 @@ public:
       excess_iterations_ = 0;
     }
     excess_iterations_ += std::max(report.iterations - fresh_iterations_, 0);
-    setup_due_ = excess_iterations_ > kSetupIterations;
     if (cg_.info() != Eigen::Success || !std::isfinite(report.residual) ||
         report.residual > 10.0 * tolerance_)
       throw PpeError(describe_failure(name(), A, report.iterations, report.residual, tolerance_));
@@ -430,12 +427,8 @@ public:
   std::string name() const override { return "amg_cg"; }
   PpeCarriedState carried_state(std::uint64_t layout) const override {
     if (!hierarchy_) return {};
-    return {hierarchy_->setup_matrix(),
-            hierarchy_->setup_particles(),
-            hierarchy_->layout() == layout,
-            fresh_iterations_,
-            excess_iterations_,
-            setup_due_};
+    return {hierarchy_->setup_matrix(), hierarchy_->setup_particles(),
+            hierarchy_->layout() == layout, fresh_iterations_, excess_iterations_};
   }
   void restore(const PpeCarriedState& state, std::uint64_t layout) override {
     hierarchy_.reset();
@@ -447,7 +440,6 @@ public:
         state.setup_matrix, PpeRows{state.setup_particles, state.same_layout ? layout : other});
     fresh_iterations_ = state.fresh_iterations;
     excess_iterations_ = state.excess_iterations;
-    setup_due_ = state.setup_due;
   }
 
 private:
@@ -456,8 +448,7 @@ private:
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, AmgPreconditioner> cg_;
   std::unique_ptr<AmgHierarchy> hierarchy_;
   static constexpr int kSetupIterations = 5;
-  int fresh_iterations_ = 1, excess_iterations_ = 0;
-  bool setup_due_ = false;
+  int fresh_iterations_ = 1, excess_iterations_ = 0; // set up again past kSetupIterations
 };
 
 } // namespace

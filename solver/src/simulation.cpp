@@ -530,7 +530,6 @@ Checkpoint Simulation<Dim>::capture(const LoopState& loop, const RunSummary& sum
   c.ppe_setup_same_layout = carried.ppe.same_layout;
   c.ppe_fresh_iterations = carried.ppe.fresh_iterations;
   c.ppe_excess_iterations = carried.ppe.excess_iterations;
-  c.ppe_setup_due = carried.ppe.setup_due;
   c.zone_start_levels = levels_control_->start_levels();
   c.zone_level_offsets = levels_control_->offsets();
   c.zone_level_trims = levels_control_->trims();
@@ -626,7 +625,6 @@ void Simulation<Dim>::restore(const Checkpoint& c, LoopState& loop, RunSummary& 
     carried.ppe.same_layout = c.ppe_setup_same_layout != 0;
     carried.ppe.fresh_iterations = static_cast<int>(c.ppe_fresh_iterations);
     carried.ppe.excess_iterations = static_cast<int>(c.ppe_excess_iterations);
-    carried.ppe.setup_due = c.ppe_setup_due != 0;
   }
   stepper_->restore(std::move(carried), p.layout);
   levels_control_->restore_start_levels(c.zone_start_levels);

@@ -42,7 +42,6 @@ struct Checkpoint {
   std::vector<std::int64_t> ppe_setup_starts, ppe_setup_indices, ppe_setup_particles;
   std::vector<double> ppe_setup_values;
   std::int64_t ppe_setup_same_layout = 0, ppe_fresh_iterations = 0, ppe_excess_iterations = 0;
-  std::int64_t ppe_setup_due = 0;
 
   // Level zones: the levels at t = 0, from which their targets ramp, the surface and hydraulic
   // zones' filtered offsets and the sensor zones' trims (0 for the others).

@@ -39,8 +39,8 @@ struct PpeRows {
 };
 
 /// What a backend carries from one solve to the next, for checkpoints (amg_cg: the matrix its
-/// hierarchy was set up on, the particles of its rows, and whether the next solve sets up
-/// anew): restored on the same particles, the next solve is the one the uninterrupted run makes.
+/// hierarchy was set up on, the particles of its rows, and the iterations that decide the next
+/// setup): restored on the same particles, the next solve is the one the uninterrupted run makes.
 /// Empty (no rows) for the backends that carry nothing.
 struct PpeCarriedState {
   SparseMatrix setup_matrix;
@@ -48,7 +48,6 @@ struct PpeCarriedState {
   bool same_layout = false;  // set up on the particle numbering of the capture
   int fresh_iterations = 0;  // iterations of the solve right after the setup
   int excess_iterations = 0; // iterations beyond that one's, summed over the solves since
-  bool setup_due = false;
 };
 
 class PpeSolver {
