@@ -756,6 +756,7 @@ private:
     s.artificial_viscosity = real_of(value(solver, "solver.artificial_viscosity"));
     s.shifting = value(solver, "solver.shifting").as_string()->get();
     s.shifting_coefficient = real_of(value(solver, "solver.shifting_coefficient"));
+    s.shifting_velocity = value(solver, "solver.shifting_velocity").as_string()->get();
     s.porosity_profile = value(solver, "solver.porosity_profile").as_string()->get();
     s.drag_treatment = value(solver, "solver.drag_treatment").as_string()->get();
     s.alpha_at_porosity_jumps = value(solver, "solver.alpha_at_porosity_jumps").as_string()->get();

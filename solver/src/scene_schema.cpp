@@ -358,6 +358,12 @@ std::vector<SchemaKey> make_keys() {
           .defaults("0.5")
           .range(closed(0, 10))
           .describe("Shifting diffusion coefficient D = shifting_coefficient * h^2."),
+      key("solver.shifting_velocity", string, "-")
+          .defaults("\"kept\"")
+          .choices({"kept", "taylor"})
+          .describe("Velocity of a shifted particle: kept, or brought to its new position by "
+                    "v + dr . grad v (\"taylor\", Lind et al. 2012), grad v the corrected "
+                    "gradient over its water neighbors (docs/method.md, section 5)."),
       key("solver.porosity_profile", string, "-")
           .defaults("\"smoothed_resistance\"")
           .choices({"sharp", "smoothed", "smoothed_resistance"})

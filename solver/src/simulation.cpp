@@ -115,6 +115,9 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.shifting = scene.shifting == "fickian" ? IsphSettings<Dim>::ShiftingRule::fickian
                                            : IsphSettings<Dim>::ShiftingRule::none;
   s.shifting_coefficient = scene.shifting_coefficient;
+  s.shifting_velocity = scene.shifting_velocity == "taylor"
+                            ? IsphSettings<Dim>::ShiftedVelocity::taylor
+                            : IsphSettings<Dim>::ShiftedVelocity::kept;
   s.implicit_drag = scene.drag_treatment == "implicit";
   s.alpha_at_jumps = scene.alpha_at_porosity_jumps == "on";
   using NearSurface = typename IsphSettings<Dim>::NearSurface;

@@ -1,6 +1,7 @@
 // Fickian shifting next to the free surface: tangential only (Lind et al. 2012), so a particle
 // of the row below the surface displaced along it is moved back, and none leaves the surface.
 #include "seep/neighbor_search.hpp"
+#include "seep/particle_shifting.hpp"
 #include "seep/simulation.hpp"
 #include "small_tank_scene.hpp"
 
@@ -105,6 +106,63 @@ TEST(Shifting, CubicLatticeIsUnstableAtH12AndStableAtH13) {
   EXPECT_LT(lattice_disturbance_growth<2>(1.2, steps), 1.0);
   EXPECT_GT(lattice_disturbance_growth<3>(1.2, steps), 1.01);
   EXPECT_LT(lattice_disturbance_growth<3>(1.3, steps), 1.0);
+}
+
+// A shifted particle's velocity under ShiftedVelocity::taylor is the field's at its new
+// position, exactly for a linear field (the corrected gradient is exact there), on a lattice
+// disordered by 20% of dx; under ::kept it stays the old position's, off by |grad v| |dr|.
+TEST(Shifting, TaylorVelocityIsTheLinearFieldAtTheShiftedPosition) {
+  using Shift = seep::FickianShifting<2>;
+  const double dx = 0.01, h = 1.2 * dx;
+  const int cells = 16;
+  const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, h);
+  const seep::PeriodicBox<2> box; // not periodic: the checked particles lie inside
+  seep::Mat<2> A;
+  A << 0.3, -1.1, 0.7, -0.3; // d v_e / d x_d = A(e, d); trace 0
+  const seep::Vec<2> b(0.2, -0.05);
+  auto field = [&](const seep::Vec<2>& x) { return seep::Vec<2>(b + A * x); };
+  auto run = [&](Shift::ShiftedVelocity rule, double& worst, double& moved) {
+    seep::ParticleStore<2> p;
+    std::mt19937 gen(7);
+    std::uniform_real_distribution<double> jitter(-0.2 * dx, 0.2 * dx);
+    for (int a = 0; a < cells; ++a)
+      for (int c = 0; c < cells; ++c)
+        p.add(seep::Vec<2>((a + 0.5) * dx + jitter(gen), (c + 0.5) * dx + jitter(gen)),
+              seep::ParticleType::fluid, 1.0);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p.velocity[i] = field(p.position[i]);
+    seep::CellListSearch<2> search(kernel.support(), box);
+    const seep::NeighborList list = search.build(p.position);
+    seep::PairData<2> pairs;
+    pairs.compute(list, p.position, box, kernel);
+    const std::vector<double> n = seep::number_density(list, pairs, kernel);
+    const double n0 = n[cells / 2 * cells + cells / 2];
+    std::vector<double> volume(p.size()), lattice(p.size(), 1.0);
+    std::vector<seep::Vec<2>> grad_c(p.size(), seep::Vec<2>::Zero());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      volume[i] = 1.0 / n[i];
+      for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
+        grad_c[i] += pairs.grad_w[k] / n0;
+    }
+    const std::vector<std::uint8_t> surface(p.size(), 0);
+    const auto before = p.position;
+    Shift(0.5, rule).shift(p,
+                           {list, pairs, volume, surface, grad_c, n, lattice, n0, dx, h, nullptr});
+    worst = moved = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const seep::Vec<2> at = before[i];
+      if (std::min(at.minCoeff(), cells * dx - at.maxCoeff()) < 2 * h + dx) continue;
+      worst = std::max(worst, (p.velocity[i] - field(p.position[i])).norm());
+      moved = std::max(moved, (p.position[i] - at).norm());
+    }
+  };
+  double taylor = 0, kept = 0, moved = 0;
+  run(Shift::ShiftedVelocity::taylor, taylor, moved);
+  EXPECT_GT(moved, 0.02 * dx); // the disorder is shifted
+  EXPECT_LT(taylor, 1e-12);
+  run(Shift::ShiftedVelocity::kept, kept, moved);
+  // Kept, the error is |A dr| >= sigma_min(A) |dr| = 0.54 |dr| at the largest shift.
+  EXPECT_GT(kept, 0.5 * moved);
 }
 
 } // namespace

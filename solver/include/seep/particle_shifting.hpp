@@ -13,13 +13,14 @@
 
 namespace seep {
 
-/// What a shifting rule reads: the step's neighbors and pair data, the surface flags, grad C
-/// (the concentration gradient, walls mirrored; built when needs_grad_c), the number
-/// densities n_i, the lattice shares (eps_W in pore-water lattices, else 1), n_0, the lattice
-/// spacing dx, the kernel's h and the wall contact (null without one).
+/// What a shifting rule reads: the step's neighbors and pair data, the particle volumes V_j,
+/// the surface flags, grad C (the concentration gradient, walls mirrored; built when
+/// needs_grad_c), the number densities n_i, the lattice shares (eps_W in pore-water lattices,
+/// else 1), n_0, the lattice spacing dx, the kernel's h and the wall contact (null without one).
 template <int Dim> struct ShiftingState {
   const NeighborList& list;
   const PairData<Dim>& pairs;
+  std::span<const double> volume;
   std::span<const std::uint8_t> surface;
   std::span<const Vec<Dim>> grad_c;
   std::span<const double> number_density; // n_i
@@ -53,10 +54,18 @@ public:
 /// is not shifted. *Why the surface band is shifted at all:* left out, it is where the
 /// particles clump and disorder grows in a moving free-surface flow (docs/method.md, section 5,
 /// item 6).
+///
+/// The shifted particle's velocity is kept (`ShiftedVelocity::kept`), or brought to its new
+/// position by the Taylor expansion v_i + dr_i . grad v_i (`ShiftedVelocity::taylor`, as Lind et
+/// al. 2012 and Xu et al. 2009 do), grad v_i the corrected gradient over the water neighbors
+/// (a wall's velocity is the viscous term's no-slip value, not the flow's). Kept, the shift
+/// moves the velocity field against the particles wherever it is not uniform.
 template <int Dim> class FickianShifting final : public ParticleShifting<Dim> {
 public:
+  enum class ShiftedVelocity { kept, taylor };
   /// coefficient: c in D = c h^2.
-  explicit FickianShifting(double coefficient) : coefficient_(coefficient) {}
+  FickianShifting(double coefficient, ShiftedVelocity velocity)
+      : coefficient_(coefficient), velocity_(velocity) {}
 
   void shift(ParticleStore<Dim>& p, const ShiftingState<Dim>& s) const override {
     const double D = coefficient_ * s.h * s.h;
@@ -100,6 +109,7 @@ public:
       dr[i] = d;
     }
     if (s.contact) s.contact->remove_inward(dr);
+    if (velocity_ == ShiftedVelocity::taylor) taylor_velocity(p, s, dr);
     for (std::size_t i = 0; i < n; ++i)
       p.position[i] += dr[i];
   }
@@ -108,7 +118,27 @@ public:
   }
 
 private:
+  // v_i += (grad v_i)^T dr_i, every gradient from the unshifted velocities.
+  void taylor_velocity(ParticleStore<Dim>& p, const ShiftingState<Dim>& s,
+                       const std::vector<Vec<Dim>>& dr) const {
+    const std::size_t n = p.size();
+    auto water = [&](std::int64_t j) { return p.type[j] == ParticleType::fluid; };
+    const std::span<const Vec<Dim>> v(p.velocity);
+    std::vector<Vec<Dim>> dv(n, Vec<Dim>::Zero());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      if (!water(i) || dr[i].squaredNorm() == 0) continue;
+      const Mat<Dim> grad = gradient_correction_at(i, s.list, s.pairs, s.volume, water) *
+                            velocity_gradient_sum(i, s.list, s.pairs, s.volume, v, water);
+      dv[i] = grad.transpose() * dr[i];
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      p.velocity[i] += dv[i];
+    if (s.contact) s.contact->remove_inward(p.velocity);
+  }
+
   double coefficient_;
+  ShiftedVelocity velocity_;
 };
 
 } // namespace seep

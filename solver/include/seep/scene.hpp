@@ -140,6 +140,7 @@ struct Scene {
   double artificial_viscosity = 0.02; // C of nu_a = C h U (U: the velocity scale); 0 the paper's
   std::string shifting = "fickian";   // none | fickian (Lind et al. 2012)
   double shifting_coefficient = 0.5;  // D = coefficient * h^2 (dimensionless prefactor)
+  std::string shifting_velocity = "kept"; // kept | taylor (v + dr . grad v after the shift)
   std::string porosity_profile = "smoothed_resistance"; // sharp | smoothed | smoothed_resistance
   std::string drag_treatment = "implicit";              // implicit | explicit
   std::string alpha_at_porosity_jumps = "off";          // off | on (the paper's literal form)

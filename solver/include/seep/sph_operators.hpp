@@ -72,18 +72,26 @@ std::vector<double> number_density(const NeighborList& list, const PairData<Dim>
 /// Kernel-gradient correction matrices L_i = [sum_j V_j grad W_ij (x_j - x_i)^T]^{-1}, which
 /// make the difference gradient exact for linear fields (Bonet & Lok 1999). Where the moment
 /// matrix is near singular (isolated particles) L_i = I, the uncorrected operator.
+/// L_i over the neighbors that `counts(j)` admits (all by default).
+template <int Dim, class Admit = decltype([](std::int64_t) { return true; })>
+Mat<Dim> gradient_correction_at(std::int64_t i, const NeighborList& list,
+                                const PairData<Dim>& pairs, std::span<const double> volume,
+                                Admit counts = {}) {
+  Mat<Dim> m = Mat<Dim>::Zero();
+  for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
+    if (counts(list.index[k]))
+      m -= volume[list.index[k]] * pairs.grad_w[k] * pairs.r[k].transpose();
+  const double det = m.determinant();
+  return (std::abs(det) > 1e-3) ? Mat<Dim>(m.inverse()) : Mat<Dim>::Identity();
+}
+
 template <int Dim>
 std::vector<Mat<Dim>> gradient_correction(const NeighborList& list, const PairData<Dim>& pairs,
                                           std::span<const double> volume) {
   std::vector<Mat<Dim>> L(list.size());
 #pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
-    Mat<Dim> m = Mat<Dim>::Zero();
-    for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
-      m -= volume[list.index[k]] * pairs.grad_w[k] * pairs.r[k].transpose();
-    const double det = m.determinant();
-    L[i] = (std::abs(det) > 1e-3) ? Mat<Dim>(m.inverse()) : Mat<Dim>::Identity();
-  }
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i)
+    L[i] = gradient_correction_at(i, list, pairs, volume);
   return L;
 }
 
@@ -182,6 +190,21 @@ Vec<Dim> laplacian(std::int64_t i, const NeighborList& list, const PairData<Dim>
 
 /// Smagorinsky eddy viscosity nu_T = (Cs dx)^2 |S|, |S| = sqrt(2 S:S), with the strain rate S
 /// from the corrected velocity gradient (exact for linear velocity fields).
+/// The velocity gradient's difference sum G(d, e) = sum_j V_j dW_ij/dx_d (v_j - v_i)_e over
+/// the neighbors that `counts(j)` admits (all by default); L_i G is d v_e / d x_d, exact for
+/// linear fields when L_i is taken over the same neighbors.
+template <int Dim, class Admit = decltype([](std::int64_t) { return true; })>
+Mat<Dim> velocity_gradient_sum(std::int64_t i, const NeighborList& list, const PairData<Dim>& pairs,
+                               std::span<const double> volume, std::span<const Vec<Dim>> v,
+                               Admit counts = {}) {
+  Mat<Dim> g = Mat<Dim>::Zero();
+  for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
+    const auto j = list.index[k];
+    if (counts(j)) g += volume[j] * pairs.grad_w[k] * (v[j] - v[i]).transpose();
+  }
+  return g;
+}
+
 template <int Dim>
 std::vector<double> smagorinsky_viscosity(const NeighborList& list, const PairData<Dim>& pairs,
                                           std::span<const double> volume,
@@ -190,12 +213,7 @@ std::vector<double> smagorinsky_viscosity(const NeighborList& list, const PairDa
   std::vector<double> nu_t(list.size());
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
-    Mat<Dim> grad = Mat<Dim>::Zero(); // grad(d, e) = d v_e / d x_d
-    for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
-      const auto j = list.index[k];
-      grad += volume[j] * pairs.grad_w[k] * (v[j] - v[i]).transpose();
-    }
-    grad = L[i] * grad;
+    const Mat<Dim> grad = L[i] * velocity_gradient_sum(i, list, pairs, volume, v);
     const Mat<Dim> strain = 0.5 * (grad + grad.transpose());
     nu_t[i] = length * length * std::sqrt(2.0 * strain.squaredNorm());
   }
@@ -209,12 +227,7 @@ template <int Dim>
 double divergence_corrected(std::int64_t i, const NeighborList& list, const PairData<Dim>& pairs,
                             std::span<const double> volume, std::span<const Vec<Dim>> v,
                             const Mat<Dim>& L) {
-  Mat<Dim> g = Mat<Dim>::Zero(); // g(d, e) = sum_j V_j dW/dx_d (v_j - v_i)_e
-  for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
-    const auto j = list.index[k];
-    g += volume[j] * pairs.grad_w[k] * (v[j] - v[i]).transpose();
-  }
-  return (L * g).trace();
+  return (L * velocity_gradient_sum(i, list, pairs, volume, v)).trace();
 }
 
 /// Unknowns of the quadratic least-squares fit: Dim gradient and Dim (Dim + 1) / 2 Hessian

@@ -66,8 +66,11 @@ template <int Dim> struct IsphSettings {
   enum class ShiftingRule { none, fickian };
   ShiftingRule shifting = ShiftingRule::none;
   double shifting_coefficient = 0.5; // D = coefficient * h^2
-  bool implicit_drag = true;         // drag at the new velocity (stable for any a dt)
-  bool alpha_at_jumps = false;       // density term also where the support crosses an eps jump
+  // The shifted particle's velocity: kept, or Taylor-expanded to its new position.
+  using ShiftedVelocity = typename FickianShifting<Dim>::ShiftedVelocity;
+  ShiftedVelocity shifting_velocity = ShiftedVelocity::kept;
+  bool implicit_drag = true;   // drag at the new velocity (stable for any a dt)
+  bool alpha_at_jumps = false; // density term also where the support crosses an eps jump
   // Density term on water with a free-surface particle in its support (near_surface_density.hpp):
   // none, only where the water is denser than its target (a cut-off support reads low, so an
   // excess is real), or both ways (the paper's literal form).
@@ -183,7 +186,8 @@ public:
     else
       gradient_ = std::make_unique<CorrectedGradient<Dim>>();
     if (settings.shifting == IsphSettings<Dim>::ShiftingRule::fickian)
-      shifting_ = std::make_unique<FickianShifting<Dim>>(settings.shifting_coefficient);
+      shifting_ = std::make_unique<FickianShifting<Dim>>(settings.shifting_coefficient,
+                                                         settings.shifting_velocity);
     else
       shifting_ = std::make_unique<NoShifting<Dim>>();
   }
@@ -593,8 +597,8 @@ private:
   // remeshing.
   void move(ParticleStore<Dim>& p, double dt) {
     const std::size_t n = p.size();
-    shifting_->shift(p, {list_, pairs_, surface_, grad_c_, n_, lattice_, s_.n0, s_.dx, kernel_.h(),
-                         contact_ ? &*contact_ : nullptr});
+    shifting_->shift(p, {list_, pairs_, volume_, surface_, grad_c_, n_, lattice_, s_.n0, s_.dx,
+                         kernel_.h(), contact_ ? &*contact_ : nullptr});
     for (std::size_t i = 0; i < n; ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
       // Pore velocity v_D / eps; at x* already moved by v*.
