@@ -46,6 +46,11 @@ def kind(metric, tolerance=None, comparison="<="):
     return "other"
 
 
+def is_cost(metric):
+    """A cost figure (wall time, throughput, memory, steps, iterations)."""
+    return bool(_COST_NAME.search(str(metric)))
+
+
 def is_error(metric, tolerance=None, comparison="<="):
     return kind(metric, tolerance, comparison) == "error"
 

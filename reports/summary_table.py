@@ -1,9 +1,11 @@
 """Summary of a results folder's metric records: the newest record per
 (suite, case, variant, metric), judged, as a fixed-width table on stdout and optionally as
-Markdown and CSV.
+Markdown and CSV. With --cases stdout holds one line per case instead (case_verdicts.py:
+verdict, headline figure against its tolerance, wall time), the failures with their messages
+above them, and the paths of the Markdown and CSV tables last.
 
 Usage: /usr/bin/python3 reports/summary_table.py RESULTS_DIR [--expect CASE ...]
-                        [--markdown [OUT.md]] [--csv [OUT.csv]]
+                        [--markdown [OUT.md]] [--csv [OUT.csv]] [--cases]
 
 Exit status: 0 nothing failed, diverged or missing; 1 otherwise; 2 metrics.jsonl missing or
 malformed.
@@ -15,6 +17,7 @@ import sys
 import pandas as pd
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import case_verdicts  # noqa: E402
 from metric_records import latest, read_records, sweep_cases, verdict  # noqa: E402
 
 COLUMNS = ["case", "variant", "metric", "value", "tolerance", "verdict", "wall_s", "message"]
@@ -138,6 +141,8 @@ def main(argv=None):
                    help="write a Markdown table (default RESULTS_DIR/summary.md)")
     p.add_argument("--csv", nargs="?", const="", metavar="OUT.csv",
                    help="write a CSV table (default RESULTS_DIR/summary.csv)")
+    p.add_argument("--cases", action="store_true",
+                   help="print one line per case (and the failures) instead of every record")
     args = p.parse_args(argv)
 
     path = os.path.join(args.results_dir, "metrics.jsonl")
@@ -152,18 +157,30 @@ def main(argv=None):
 
     table, superseded = build_table(records, args.expect)
     total = totals(table, superseded)
-    print(format_text(table))
+    if args.cases:
+        failures = case_verdicts.format_failures(table)
+        if failures:
+            print("\n".join(["Failures:", *failures, ""]))
+        print("\n".join(case_verdicts.format_cases(case_verdicts.case_rows(table))))
+    else:
+        print(format_text(table))
     print(total)
+    written = []
     try:
         if args.markdown is not None:
             out = args.markdown or os.path.join(args.results_dir, "summary.md")
             with open(out, "w", encoding="utf-8") as f:
                 f.write(format_markdown(table, total))
+            written.append(out)
         if args.csv is not None:
-            write_csv(table, args.csv or os.path.join(args.results_dir, "summary.csv"))
+            out = args.csv or os.path.join(args.results_dir, "summary.csv")
+            write_csv(table, out)
+            written.append(out)
     except OSError as e:
         print(f"summary_table: error: cannot write output: {e}", file=sys.stderr)
         return 2
+    if args.cases and written:
+        print("every record: " + ", ".join(written))
     return 1 if table["verdict"].isin(BAD).any() else 0
 
 
