@@ -31,10 +31,15 @@
 // the "at the finest resolution"; at the other spacings they are recorded. The walls,
 // the volume and the film are judged at every spacing. --noise-recorded records the noise
 // without judging it anywhere (the quick tier: the target is open, docs/surface-stability.md).
+//
+// --runs DIR writes a run file per spacing, DIR/<case>_dx<dx>.h5 (HDF5 + XDMF), with --snapshots
+// instants evenly spread over [0, t_end], each taken at the first step that reaches it (the steps
+// are not changed to land on them).
 #include "../../verification/common/case_options.hpp"
 #include "../../verification/common/case_records.hpp"
 #include "../../verification/common/convergence.hpp"
 #include "../../verification/common/number_text.hpp"
+#include "../../verification/common/snapshot_file.hpp"
 #include "../../verification/common/stepping.hpp"
 #include "../../verification/stability/probe_noise.hpp"
 #include "seep/probes.hpp"
@@ -48,6 +53,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -105,10 +111,22 @@ struct RunResult {
   double film_max = 0.0; // largest film height over dx while the column collapses
 };
 
-RunResult run_case(const seep::Scene& scene, double L) {
+// run_file: where the snapshots go (none: not written); snapshots: how many instants.
+RunResult run_case(const seep::Scene& scene, double L,
+                   const std::optional<std::filesystem::path>& run_file, int snapshots) {
   RunResult out;
   const auto start = std::chrono::steady_clock::now();
   seep::Simulation<2> sim(scene);
+  std::optional<seep::verification::SnapshotFile<2>> file;
+  if (run_file) file.emplace(*run_file, sim);
+  int taken = 0;
+  auto take_snapshot = [&](double now) {
+    const double due = snapshots > 1 ? scene.t_end * taken / (snapshots - 1) : scene.t_end;
+    if (file && taken < snapshots && now >= due * (1 - 1e-12)) {
+      file->write(out.run.steps, now);
+      ++taken;
+    }
+  };
   const auto& p = sim.particles();
   const double dx = scene.dx, g = std::abs(scene.gravity.at(1));
   const seep::Vec<2> probe(scene.probes.at(0).position[0], scene.probes.at(0).position[1]);
@@ -153,15 +171,18 @@ RunResult run_case(const seep::Scene& scene, double L) {
   const double volume0 = volume();
   double t = 0;
   observe(t);
+  take_snapshot(t);
   seep::verification::timed_run(run, t, start, [&] {
     seep::verification::advance_to(sim, scene.t_end, t, run, [&](double now) {
       // The densities and flags are those of the step's geometry (its start): the volume of
       // the state the step began from.
       out.volume_change_max = std::max(out.volume_change_max, std::abs(volume() / volume0 - 1));
       observe(now);
+      take_snapshot(now);
     });
   });
   run.timings = sim.stepper().timings();
+  if (file) file->finish(run);
   return out;
 }
 
@@ -194,6 +215,8 @@ int main(int argc, char** argv) {
   std::vector<double> dxs;
   bool noise_recorded = false;
   std::optional<double> judge_dx;
+  std::string runs_dir;
+  int snapshots = 4;
   app.add_option("scene", scene_path, "Scene file")->required();
   app.add_option("--dx", dxs, "Particle spacings (>= 3 for observed orders)");
   app.add_option("--front-reference", front_paths, "Measured fronts (T,Z), dry bed");
@@ -203,6 +226,9 @@ int main(int argc, char** argv) {
                  "Published simulations' pressure at the same sensor (T,P), recorded");
   app.add_flag("--noise-recorded", noise_recorded, "Record the noise without judging it");
   app.add_option("--judge-dx", judge_dx, "Spacing whose impact and noise figures are judged");
+  app.add_option("--runs", runs_dir, "Folder for the HDF5 run files (none if empty)");
+  app.add_option("--snapshots", snapshots, "Instants in each run file, over [0, t_end]")
+      ->check(CLI::PositiveNumber);
   seep::verification::add_case_options(app, opt);
   CLI11_PARSE(app, argc, argv);
 
@@ -233,7 +259,10 @@ int main(int argc, char** argv) {
       auto set = opt.overrides;
       set.push_back("discretisation.dx=" + number_text(dx, 17));
       const seep::Scene scene = seep::load_scene(scene_path, set);
-      RunResult res = run_case(scene, L);
+      std::optional<std::filesystem::path> run_file;
+      if (!runs_dir.empty())
+        run_file = std::filesystem::path(runs_dir) / (opt.label + "_dx" + number_text(dx) + ".h5");
+      RunResult res = run_case(scene, L, run_file, snapshots);
       const bool judged = std::abs(dx - judged_dx) <= 1e-9 * judged_dx;
       auto target = [&](double tol) { return judged ? std::optional<double>(tol) : std::nullopt; };
       MetricRecord r;

@@ -15,10 +15,12 @@ add_test(NAME validation.kasama
 set_tests_properties(validation.kasama PROPERTIES LABELS "validation;nightly" TIMEOUT 3600
                      PROCESSORS 2)
 # The quick tier's: dh = 145 mm at dx = 2 cm, its levels judged (+0.02 and +1.4 mm), the gauge
-# heads and the piping map recorded (judged at dx <= 1 cm). 1 min.
+# heads and the piping map recorded (judged at dx <= 1 cm). 1 min. Its run file (a snapshot a
+# second, the markers) goes to results/runs/kasama/ for the report's flow pictures.
 add_test(NAME validation.kasama.quick
          COMMAND kasama_case ${kasama_scenes}/kasama_dh145_2d.toml --dx 0.02 --window 3
-                 --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR})
+                 --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR}
+                 --output ${SEEP_RESULTS_DIR}/runs/kasama)
 set_tests_properties(validation.kasama.quick PROPERTIES LABELS "validation;quick" TIMEOUT 900
                      PROCESSORS 2)
 # dh = 145 mm at dx = 1 cm, where the gauge heads are judged (RMS <= 2%, largest <= 5% of dh):

@@ -25,11 +25,14 @@ add_test(NAME validation.porous_dam_break_2d.fine
 set_tests_properties(validation.porous_dam_break_2d.fine PROPERTIES LABELS "validation;nightly"
                      TIMEOUT 7200 PROCESSORS 2)
 # Quick: both laws at dx = 1 cm to t = 1.95 s (recorded; the target is judged at 5 mm), so the
-# main job's report has the case's profiles and a divergence of either run fails the tier.
+# main job's report has the case's profiles and a divergence of either run fails the tier. The run
+# files (the particles at t = 0 and the measured times) go to results/runs/porous_dam_break_2d/
+# for the report's flow pictures.
 add_test(NAME validation.porous_dam_break_2d.quick
          COMMAND porous_dam_break_case ${PROJECT_SOURCE_DIR}/scenes/porous_dam_break_2d.toml
                  --reference ${LIU1999_PROFILES} --dx 0.01 ${LIU1999_LAWS}
-                 --case porous_dam_break_2d --results ${SEEP_RESULTS_DIR})
+                 --case porous_dam_break_2d --results ${SEEP_RESULTS_DIR}
+                 --runs ${SEEP_RESULTS_DIR}/runs/porous_dam_break_2d)
 set_tests_properties(validation.porous_dam_break_2d.quick PROPERTIES LABELS "validation;quick"
                      TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
 # The scene's time.t_end bounds the run; one before the first measured time is refused.

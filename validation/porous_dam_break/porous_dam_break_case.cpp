@@ -27,9 +27,13 @@
 // RMS difference between successive resolutions (recorded), and with three or more resolutions
 // the observed orders of it and of rms_eta (recorded: the RMS against measurements tends to a
 // model and measurement floor, not to zero).
+//
+// --runs DIR writes a run file per variant, DIR/<case>_<law>_<form>_dx<dx>.h5 (HDF5 + XDMF), with
+// the particles at t = 0 and at each measured time.
 #include "../../verification/common/case_records.hpp"
 #include "../../verification/common/convergence.hpp"
 #include "../../verification/common/number_text.hpp"
+#include "../../verification/common/snapshot_file.hpp"
 #include "../../verification/common/stepping.hpp"
 #include "seep/porous_media.hpp"
 #include "seep/scene.hpp"
@@ -42,6 +46,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -172,11 +177,15 @@ struct RunResult {
   std::vector<double> water_change;                    // per time reached
 };
 
-RunResult run_case(const seep::Scene& scene, const std::vector<Profile>& measured) {
+// run_file: where the particles at t = 0 and at the measured times go (none: not written).
+RunResult run_case(const seep::Scene& scene, const std::vector<Profile>& measured,
+                   const std::optional<std::filesystem::path>& run_file) {
   RunResult out;
   out.eta.resize(measured.size());
   const auto start = std::chrono::steady_clock::now();
   seep::Simulation<2> sim(scene);
+  std::optional<seep::verification::SnapshotFile<2>> file;
+  if (run_file) file.emplace(*run_file, sim);
   const Surface surface(sim);
   const double water0 = surface.total_water();
   auto& run = out.run;
@@ -184,6 +193,7 @@ RunResult run_case(const seep::Scene& scene, const std::vector<Profile>& measure
   for (std::size_t i = 0; i < sim.particles().size(); ++i)
     run.fluid_particles += sim.particles().type[i] == seep::ParticleType::fluid;
   double t = 0;
+  if (file) file->write(0, t);
   seep::verification::timed_run(run, t, start, [&] {
     for (std::size_t k = 0; k < measured.size() && run.status == seep::RunStatus::ok; ++k) {
       const double target = measured[k].t;
@@ -195,8 +205,10 @@ RunResult run_case(const seep::Scene& scene, const std::vector<Profile>& measure
         eta.push_back(surface.eta(x));
       out.eta[k] = std::move(eta);
       out.water_change.push_back(surface.total_water() / water0 - 1.0);
+      if (file) file->write(run.steps, t);
     }
   });
+  if (file) file->finish(run);
   return out;
 }
 
@@ -228,6 +240,8 @@ int main(int argc, char** argv) {
   app.add_option("--results", results, "Folder for metrics.jsonl");
   app.add_option("--case", label, "Case name in the records");
   app.add_option("--set", overrides, "Scene overrides key.path=value");
+  std::string runs_dir;
+  app.add_option("--runs", runs_dir, "Folder for the HDF5 run files (none if empty)");
   CLI11_PARSE(app, argc, argv);
 
   seep::verification::CaseRecords records(results);
@@ -288,7 +302,11 @@ int main(int argc, char** argv) {
           block.alpha_c = named->alpha_c;
           block.beta_c = named->beta_c;
         }
-        RunResult res = run_case(scene, measured);
+        std::optional<std::filesystem::path> run_file;
+        if (!runs_dir.empty())
+          run_file = std::filesystem::path(runs_dir) /
+                     (label + "_" + law + "_" + form + "_dx" + number_text(dx) + ".h5");
+        RunResult res = run_case(scene, measured, run_file);
 
         MetricRecord r;
         r.suite = "validation";
