@@ -1,12 +1,13 @@
 """The V&V report: builds DIR/<date>_<commit>/ from metric records, with a self-contained
-index.html (front page with the verdict, accuracy tables, convergence and GCI, accuracy
-versus cost, stability maps, gauges, piping maps, history), every table as Markdown and CSV in tables/,
-every chart as PNG in charts/, report.md, and a copy of the records as metrics.jsonl.
+index.html (front page with the verdict, snapshots of the validation flows, accuracy tables,
+convergence and GCI, accuracy versus cost, stability maps, gauges, piping maps, history),
+every table as Markdown and CSV in tables/, every chart as PNG in charts/, report.md, and a
+copy of the records as metrics.jsonl.
 
 Usage: /usr/bin/python3 reports/report.py RESULTS.jsonl [MORE.jsonl ...] [--out DIR]
            [--expect CASE ...] [--title TEXT] [--tier NAME ...] [--history ROOT]
            [--problem TEXT ...] [--keep-going] [--name NAME] [--benchmarks FOLDER]
-           [--peer FOLDER]
+           [--peer FOLDER] [--runs FOLDER]
 
 Put the records files first: --expect, --tier and --problem take every name that follows.
 Prints the path of index.html. Exit status: 0 report written and nothing failed, diverged
@@ -28,6 +29,7 @@ import benchmark_section  # noqa: E402
 import convergence_section  # noqa: E402
 import peer_section  # noqa: E402
 import cost_section  # noqa: E402
+import flow_section  # noqa: E402
 import frontpage  # noqa: E402
 import gauge_section  # noqa: E402
 import history  # noqa: E402
@@ -149,6 +151,11 @@ def build(args, argv=()):
         sections.append(Section("failures", "What failed", [
             accuracy.failure_table(table, problems)]))
     sections.append(frontpage.overview(records, df, table, superseded, ctx))
+    runs = args.runs if args.runs is not None else os.path.join(
+        os.path.dirname(os.path.abspath(args.records[0])), "runs")
+    flows = flow_section.section(df, runs)
+    if flows is not None:
+        sections.append(flows)
     sections.append(accuracy.section(table, superseded))
     sections.append(convergence_section.section(df))
     sections.append(cost_section.section(df))
@@ -198,6 +205,9 @@ def main(argv=None):
     p.add_argument("--peer", metavar="FOLDER",
                    help="add the peer comparison (table and chart) that "
                         "benchmarks/peer_taylor_green.py wrote to FOLDER")
+    p.add_argument("--runs", metavar="FOLDER",
+                   help="draw the validation cases' run files FOLDER/<case>/*.h5 (default: "
+                        "runs/ beside the first records file; '' for none)")
     argv = sys.argv[1:] if argv is None else list(argv)
     args = p.parse_args(argv)
     try:
