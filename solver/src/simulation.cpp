@@ -1,5 +1,6 @@
 #include "seep/simulation.hpp"
 
+#include "seep/particle_snapshot.hpp"
 #include "seep/probes.hpp"
 #include "seep/scene_builder.hpp"
 #include "seep/scene_schema.hpp"
@@ -337,23 +338,9 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
     loop.next_probe = t + scene_.probe_interval;
   };
 
-  std::vector<double> flat_x, flat_v;
-  std::vector<std::int8_t> types;
+  ParticleSnapshot<Dim> snapshots;
   auto snapshot = [&](long step, double t) {
-    if (!file) return;
-    const std::size_t n = particles_.size();
-    flat_x.resize(n * Dim);
-    flat_v.resize(n * Dim);
-    types.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int d = 0; d < Dim; ++d) {
-        flat_x[i * Dim + d] = particles_.position[i][d];
-        flat_v[i * Dim + d] = particles_.velocity[i][d];
-      }
-      types[i] = static_cast<std::int8_t>(particles_.type[i]);
-    }
-    file->write_snapshot({static_cast<int>(step), t, Dim, flat_x, flat_v, particles_.pressure,
-                          particles_.density, types});
+    if (file) snapshots.write(*file, particles_, step, t);
   };
 
   auto sample_markers = [&](double t) {

@@ -4,13 +4,12 @@
 // ParaView read both alike. Taking a snapshot only reads the particles.
 #pragma once
 
+#include "seep/particle_snapshot.hpp"
 #include "seep/run_file.hpp"
 #include "seep/simulation.hpp"
 #include "seep/version.hpp"
 
-#include <cstdint>
 #include <filesystem>
-#include <vector>
 
 namespace seep::verification {
 
@@ -19,21 +18,7 @@ public:
   SnapshotFile(const std::filesystem::path& path, const Simulation<Dim>& sim)
       : sim_(sim), file_(with_folder(path), Dim) {}
 
-  void write(long step, double t) {
-    const auto& p = sim_.particles();
-    const std::size_t n = p.size();
-    x_.resize(n * Dim);
-    v_.resize(n * Dim);
-    type_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int d = 0; d < Dim; ++d) {
-        x_[i * Dim + d] = p.position[i][d];
-        v_[i * Dim + d] = p.velocity[i][d];
-      }
-      type_[i] = static_cast<std::int8_t>(p.type[i]);
-    }
-    file_.write_snapshot({static_cast<int>(step), t, Dim, x_, v_, p.pressure, p.density, type_});
-  }
+  void write(long step, double t) { snapshot_.write(file_, sim_.particles(), step, t); }
 
   /// Writes the metadata of the run and closes the file (no probes: the case keeps its own).
   void finish(const RunSummary& run) {
@@ -61,8 +46,7 @@ private:
 
   const Simulation<Dim>& sim_;
   RunFile file_;
-  std::vector<double> x_, v_;
-  std::vector<std::int8_t> type_;
+  ParticleSnapshot<Dim> snapshot_;
 };
 
 } // namespace seep::verification
