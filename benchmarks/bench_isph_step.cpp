@@ -19,7 +19,12 @@
 
 namespace {
 
-const std::vector<std::string> backends = seep::ppe_backend_names();
+const std::vector<std::string> backends = [] {
+  std::vector<std::string> names;
+  for (std::string_view name : seep::choice_names<seep::PpeBackend>())
+    names.emplace_back(name);
+  return names;
+}();
 const std::vector<std::string> dam_break_backends{"amg_cg", "amg_cg_fresh", "cg_jacobi"};
 
 // The tank's water fills lo..hi of its scene: choose dx for about n water particles.
@@ -104,7 +109,8 @@ template <int Dim> void ppe_solve_cold(benchmark::State& state) {
   const seep::SparseMatrix& A = sim.stepper().ppe_matrix();
   // A smooth right-hand side of the matrix's own scale.
   const Eigen::VectorXd b = A * Eigen::VectorXd::LinSpaced(A.rows(), 0.0, 1.0);
-  auto solver = seep::make_ppe_solver(backend, scene.ppe_tolerance, scene.ppe_max_iterations);
+  auto solver =
+      seep::make_ppe_solver(scene.ppe_backend, scene.ppe_tolerance, scene.ppe_max_iterations);
   long iterations = 0;
   for (auto _ : state) {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());

@@ -453,27 +453,25 @@ private:
 
 } // namespace
 
-const std::vector<std::string>& ppe_backend_names() {
-  static const std::vector<std::string> names{"cholmod", "cg_jacobi", "cg_ichol", "amg_cg",
-                                              "amg_cg_fresh"};
-  return names;
-}
-
-std::unique_ptr<PpeSolver> make_ppe_solver(const std::string& backend, double tolerance,
+std::unique_ptr<PpeSolver> make_ppe_solver(PpeBackend backend, double tolerance,
                                            int max_iterations) {
-  if (backend == "cholmod") return std::make_unique<CholmodSolver>(tolerance);
-  if (backend == "cg_jacobi")
-    return std::make_unique<CgSolver<Eigen::DiagonalPreconditioner<double>>>(backend, tolerance,
-                                                                             max_iterations);
-  if (backend == "cg_ichol")
+  switch (backend) {
+  case PpeBackend::cholmod:
+    return std::make_unique<CholmodSolver>(tolerance);
+  case PpeBackend::cg_jacobi:
+    return std::make_unique<CgSolver<Eigen::DiagonalPreconditioner<double>>>(
+        name_of(backend), tolerance, max_iterations);
+  case PpeBackend::cg_ichol:
     // Natural (particle) ordering: the lattice order is already local, and AMD cost 2x here.
     return std::make_unique<
         CgSolver<Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>>(
-        backend, tolerance, max_iterations);
-  if (backend == "amg_cg") return std::make_unique<AmgCgSolver>(tolerance, max_iterations);
-  if (backend == "amg_cg_fresh")
+        name_of(backend), tolerance, max_iterations);
+  case PpeBackend::amg_cg:
+    return std::make_unique<AmgCgSolver>(tolerance, max_iterations);
+  case PpeBackend::amg_cg_fresh:
     return std::make_unique<FreshAmgCgSolver>(tolerance, max_iterations);
-  throw std::invalid_argument("unknown PPE backend '" + backend + "'");
+  }
+  throw std::invalid_argument("unknown PPE backend " + std::to_string(static_cast<int>(backend)));
 }
 
 } // namespace seep

@@ -655,12 +655,20 @@ private:
     return value_or_default(table, schema_key(path));
   }
 
+  // A choice key's value as its enum. The checks have refused names outside the schema's
+  // choices, which are the enum's table (scene_choices.hpp), so every name read here is one.
+  template <class E> E choice(const toml::table* table, std::string_view path) {
+    const std::string& name = value(table, path).as_string()->get();
+    if (const std::optional<E> c = choice_from_name<E>(name)) return *c;
+    throw std::logic_error("scene schema: " + std::string(path) + " = \"" + name +
+                           "\" passed the checks but names no value");
+  }
+
   // [[fluid]], [[porous]] and [[solids]] entries share the shape keys. A polygon gets its
   // bounding box: its vertices' in (x, vertical), the domain's across y in 3D.
   Region region_of(const toml::table* table, const std::string& section, const Scene& s) {
     Region region;
-    const std::string& shape = value(table, section + "[].shape").as_string()->get();
-    region.shape = shape == "polygon" ? Region::Shape::polygon : Region::Shape::box;
+    region.shape = choice<Region::Shape>(table, section + "[].shape");
     if (region.shape == Region::Shape::box) {
       region.lo = reals_of(value(table, section + "[].lo"));
       region.hi = reals_of(value(table, section + "[].hi"));
@@ -702,7 +710,7 @@ private:
     const toml::table* disc = section("discretisation");
     s.dx = real_of(value(disc, "discretisation.dx"));
     s.h_over_dx = real_of(value(disc, "discretisation.h_over_dx"));
-    s.kernel = value(disc, "discretisation.kernel").as_string()->get();
+    s.kernel = choice<KernelType>(disc, "discretisation.kernel");
 
     for (const auto& entry : *root_.get("fluid")->as_array())
       s.fluid.push_back(region_of(entry.as_table(), "fluid", s));
@@ -714,7 +722,7 @@ private:
         p.region = region_of(table, "porous", s);
         p.porosity = real_of(value(table, "porous[].porosity"));
         p.d50 = real_of(value(table, "porous[].d50"));
-        p.drag_law = value(table, "porous[].drag_law").as_string()->get();
+        p.drag_law = choice<DragConstants>(table, "porous[].drag_law");
         // check_key has made sure alpha_c and beta_c are given exactly when the law is custom.
         if (const NamedDragLaw* law = find_drag_law(p.drag_law)) {
           p.alpha_c = law->alpha_c;
@@ -723,7 +731,7 @@ private:
           p.alpha_c = real_of(*table->get("alpha_c"));
           p.beta_c = real_of(*table->get("beta_c"));
         }
-        p.drag_form = value(table, "porous[].drag_form").as_string()->get();
+        p.drag_form = choice<DragForm>(table, "porous[].drag_form");
         s.porous.push_back(std::move(p));
       }
     }
@@ -743,41 +751,43 @@ private:
     s.added_mass_coefficient = real_of(value(physics, "physics.added_mass_coefficient"));
 
     const toml::table* solver = section("solver");
-    s.scheme = value(solver, "solver.scheme").as_string()->get();
-    scheme_ = find_scheme_preset(s.scheme); // a bad name is refused by the checks
+    s.scheme = choice<SchemePresetName>(solver, "solver.scheme");
+    scheme_ = &scheme_preset(s.scheme);
     s.alpha = real_of(value(solver, "solver.alpha"));
     s.beta = real_of(value(solver, "solver.beta"));
-    s.surface_detection = value(solver, "solver.surface_detection").as_string()->get();
+    s.surface_detection = choice<SurfaceDetection>(solver, "solver.surface_detection");
     s.surface_divergence_fraction = real_of(value(solver, "solver.surface_divergence_fraction"));
     s.surface_neighbor_fraction = real_of(value(solver, "solver.surface_neighbor_fraction"));
-    s.pressure_gradient = value(solver, "solver.pressure_gradient").as_string()->get();
-    s.eddy_viscosity = value(solver, "solver.eddy_viscosity").as_string()->get();
+    s.pressure_gradient = choice<PressureGradientForm>(solver, "solver.pressure_gradient");
+    s.eddy_viscosity = choice<EddyViscosity>(solver, "solver.eddy_viscosity");
     s.smagorinsky_cs = real_of(value(solver, "solver.smagorinsky_cs"));
     s.artificial_viscosity = real_of(value(solver, "solver.artificial_viscosity"));
-    s.shifting = value(solver, "solver.shifting").as_string()->get();
+    s.shifting = choice<ShiftingRule>(solver, "solver.shifting");
     s.shifting_coefficient = real_of(value(solver, "solver.shifting_coefficient"));
-    s.shifting_velocity = value(solver, "solver.shifting_velocity").as_string()->get();
-    s.porosity_profile = value(solver, "solver.porosity_profile").as_string()->get();
-    s.drag_treatment = value(solver, "solver.drag_treatment").as_string()->get();
-    s.alpha_at_porosity_jumps = value(solver, "solver.alpha_at_porosity_jumps").as_string()->get();
-    s.alpha_near_surface = value(solver, "solver.alpha_near_surface").as_string()->get();
-    s.wall_pressure = value(solver, "solver.wall_pressure").as_string()->get();
-    s.wall_contact = value(solver, "solver.wall_contact").as_string()->get();
-    s.negative_pressure = value(solver, "solver.negative_pressure").as_string()->get();
-    s.wall_flux = value(solver, "solver.wall_flux").as_string()->get();
-    s.projection_positions = value(solver, "solver.projection_positions").as_string()->get();
-    s.velocity_divergence = value(solver, "solver.velocity_divergence").as_string()->get();
-    s.surface_pressure = value(solver, "solver.surface_pressure").as_string()->get();
-    s.laplacian_normalisation = value(solver, "solver.laplacian_normalisation").as_string()->get();
-    s.density_relaxation_step = value(solver, "solver.density_relaxation_step").as_string()->get();
-    s.mound_advection = value(solver, "solver.mound_advection").as_string()->get();
-    s.time_scheme = value(solver, "solver.time_scheme").as_string()->get();
-    s.remeshing = value(solver, "solver.remeshing").as_string()->get();
+    s.shifting_velocity = choice<ShiftedVelocity>(solver, "solver.shifting_velocity");
+    s.porosity_profile = choice<PorosityProfile>(solver, "solver.porosity_profile");
+    s.drag_treatment = choice<DragTreatment>(solver, "solver.drag_treatment");
+    s.alpha_at_porosity_jumps = choice<AlphaAtJumps>(solver, "solver.alpha_at_porosity_jumps");
+    s.alpha_near_surface = choice<NearSurface>(solver, "solver.alpha_near_surface");
+    s.wall_pressure = choice<WallPressureModel>(solver, "solver.wall_pressure");
+    s.wall_contact = choice<WallContactRule>(solver, "solver.wall_contact");
+    s.negative_pressure = choice<NegativePressure>(solver, "solver.negative_pressure");
+    s.wall_flux = choice<WallFlux>(solver, "solver.wall_flux");
+    s.projection_positions = choice<ProjectionPositions>(solver, "solver.projection_positions");
+    s.velocity_divergence = choice<VelocityDivergence>(solver, "solver.velocity_divergence");
+    s.surface_pressure = choice<SurfacePressureCondition>(solver, "solver.surface_pressure");
+    s.laplacian_normalisation =
+        choice<LaplacianNormalisation>(solver, "solver.laplacian_normalisation");
+    s.density_relaxation_step =
+        choice<DensityRelaxationStep>(solver, "solver.density_relaxation_step");
+    s.mound_advection = choice<MoundAdvection>(solver, "solver.mound_advection");
+    s.time_scheme = choice<TimeScheme>(solver, "solver.time_scheme");
+    s.remeshing = choice<Remeshing>(solver, "solver.remeshing");
     s.remesh_interval =
         static_cast<int>(value(solver, "solver.remesh_interval").as_integer()->get());
 
     const toml::table* ppe = section("ppe");
-    s.ppe_backend = value(ppe, "ppe.backend").as_string()->get();
+    s.ppe_backend = choice<PpeBackend>(ppe, "ppe.backend");
     s.ppe_tolerance = real_of(value(ppe, "ppe.tolerance"));
     s.ppe_max_iterations = static_cast<int>(value(ppe, "ppe.max_iterations").as_integer()->get());
 
@@ -814,9 +824,9 @@ private:
                                  real_of(value(zone, "level_zones[].level")),
                                  real_of(value(zone, "level_zones[].ramp_time")),
                                  real_of(value(zone, "level_zones[].damping_time")),
-                                 value(zone, "level_zones[].measure").as_string()->get(),
+                                 choice<LevelMeasure>(zone, "level_zones[].measure"),
                                  real_of(value(zone, "level_zones[].filter_time")),
-                                 value(zone, "level_zones[].role").as_string()->get(),
+                                 choice<LevelRole>(zone, "level_zones[].role"),
                                  value(zone, "level_zones[].sensor").as_string()->get(),
                                  real_of(value(zone, "level_zones[].sensor_time"))});
       }
@@ -827,15 +837,15 @@ private:
         s.level_gauges.push_back({value(gauge, "level_gauges[].name").as_string()->get(),
                                   real_of(value(gauge, "level_gauges[].x")),
                                   real_of(value(gauge, "level_gauges[].width")),
-                                  value(gauge, "level_gauges[].measure").as_string()->get()});
+                                  choice<LevelMeasure>(gauge, "level_gauges[].measure")});
       }
     }
     const toml::table* markers = section("markers");
     if (const toml::node* v = markers ? markers->get("spacing") : nullptr)
       s.markers.spacing = real_of(*v);
     s.markers.porous = static_cast<int>(value(markers, "markers.porous").as_integer()->get());
-    s.markers.interpolation = value(markers, "markers.interpolation").as_string()->get();
-    s.markers.gradient = value(markers, "markers.gradient").as_string()->get();
+    s.markers.interpolation = choice<MarkerInterpolation>(markers, "markers.interpolation");
+    s.markers.gradient = choice<MarkerGradient>(markers, "markers.gradient");
     if (const toml::node* v = markers ? markers->get("specific_gravity") : nullptr)
       s.markers.specific_gravity = real_of(*v);
     s.markers.interval = real_of(value(markers, "markers.interval"));
@@ -1070,7 +1080,7 @@ private:
   // eps^(-1/dim) for pore-water lattices), or a particle would meet a neighbor's two images.
   void check_periodic_lengths(const Scene& s) {
     double radius = 2.0 * s.h_over_dx * s.dx;
-    if (s.mound_advection == "pore")
+    if (s.mound_advection == MoundAdvection::pore)
       for (const PorousRegion& p : s.porous)
         radius = std::max(radius, 2.0 * s.h_over_dx * s.dx * std::pow(p.porosity, -1.0 / s.dim));
     for (int d = 0; d < s.dim; ++d) {
@@ -1087,7 +1097,7 @@ private:
   // Remeshing puts particles back on the lattice of a box they fill: no surface, walls or
   // porous lattice to keep (the fluid's filling the box is checked when it is built).
   void check_remeshing(const Scene& s) {
-    if (s.remeshing == "none") return;
+    if (s.remeshing == Remeshing::none) return;
     for (int d = 0; d < s.dim; ++d)
       if (!s.periodic[d])
         fail("solver.remeshing", &node_at("solver.remeshing"),
@@ -1285,7 +1295,7 @@ ParticleEstimate estimate_particles(const Scene& s) {
   // With pore-velocity advection, water inside a porous region sits at porosity times the
   // open-water density. Porous regions do not overlap each other, so each fluid-porous
   // overlap is taken off once. (Darcy-velocity advection: one lattice throughout.)
-  if (s.mound_advection == "pore")
+  if (s.mound_advection == MoundAdvection::pore)
     for (const Region& region : s.fluid)
       for (const PorousRegion& p : s.porous)
         e.fluid -= (1.0 - p.porosity) * common_cells(region, p.region, s.domain_lo, s.dx);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 namespace seep {
 namespace {
@@ -186,12 +187,12 @@ std::vector<SchemaKey> make_keys() {
           .describe("Smoothing length h divided by dx."),
       key("discretisation.kernel", string, "-")
           .defaults("\"cubic_spline\"")
-          .choices({"cubic_spline", "wendland_c2"})
+          .choices(choice_names<KernelType>())
           .describe("Smoothing kernel."),
 
       key("fluid[].shape", string, "-")
           .defaults("\"box\"")
-          .choices({"box", "polygon"})
+          .choices(choice_names<RegionShape>())
           .describe("Region shape. A polygon's vertices are (x, vertical) pairs; in 3D it is the "
                     "prism of that section across the domain in y."),
       key("fluid[].lo", real_vector, "m")
@@ -207,7 +208,7 @@ std::vector<SchemaKey> make_keys() {
 
       key("porous[].shape", string, "-")
           .defaults("\"box\"")
-          .choices({"box", "polygon"})
+          .choices(choice_names<RegionShape>())
           .describe("Region shape. A polygon's vertices are (x, vertical) pairs; in 3D it is the "
                     "prism of that section across the domain in y."),
       key("porous[].lo", real_vector, "m")
@@ -230,7 +231,7 @@ std::vector<SchemaKey> make_keys() {
           .describe("Median grain diameter D50."),
       key("porous[].drag_law", string, "-")
           .defaults("\"irmay\"")
-          .choices({"irmay", "ergun", "van_gent", "custom"})
+          .choices(choice_names<DragConstants>())
           .describe("Drag constants (alpha_c, beta_c) of a = alpha_c nu (1-eps)^2/(eps^3 D50^2), "
                     "b = beta_c (1-eps)/(eps^3 D50): irmay 100/1.1 (the paper's, after Akbari), "
                     "ergun 150/1.75, van_gent 1000/1.1, custom: given."),
@@ -244,7 +245,7 @@ std::vector<SchemaKey> make_keys() {
           .describe("Nonlinear (Forchheimer) drag constant beta_c of a custom drag law."),
       key("porous[].drag_form", string, "-")
           .defaults("\"paper\"")
-          .choices({"paper", "head_loss"})
+          .choices(choice_names<DragForm>())
           .describe("How a and b enter the momentum equation. \"paper\": as in the paper's eq. 3, "
                     "so the steady head loss is -grad h = (eps/g)(a v + b |v| v), a factor eps "
                     "below the laws' own form. \"head_loss\": the constants as Ergun, Irmay and "
@@ -280,7 +281,7 @@ std::vector<SchemaKey> make_keys() {
 
       key("solver.scheme", string, "-")
           .defaults("\"robust\"")
-          .choices({"steady", "robust", "paper"})
+          .choices(choice_names<SchemePresetName>())
           .describe("Named set of defaults for the other [solver] keys; a key the scene gives "
                     "keeps its value. \"robust\": the defaults listed here, for free-surface flow "
                     "from still water to the dam break's wall impact. \"steady\": the former "
@@ -303,7 +304,7 @@ std::vector<SchemaKey> make_keys() {
                     "surface_detection = \"number_density\")."),
       key("solver.surface_detection", string, "-")
           .defaults("\"position_divergence\"")
-          .choices({"number_density", "position_divergence", "scan_region"})
+          .choices(choice_names<SurfaceDetection>())
           .describe("Free-surface test: n_i / n_0 < beta (\"number_density\", the paper's), "
                     "the divergence of position div r_i = -sum_j V_j r_ij . grad W_ij (walls "
                     "counted as filled) below surface_divergence_fraction of the lattice's "
@@ -328,13 +329,13 @@ std::vector<SchemaKey> make_keys() {
                     "test; 0.5 flags it (docs/method.md, section 3)."),
       key("solver.pressure_gradient", string, "-")
           .defaults("\"corrected\"")
-          .choices({"corrected", "symmetric", "difference"})
+          .choices(choice_names<PressureGradientForm>())
           .describe("Pressure gradient operator of the corrector: the difference form with the "
                     "kernel-gradient correction (exact for linear fields), the paper's symmetric "
                     "form (eq. 12), or the plain difference form sum_j V_j (P_j - P_i) grad W_ij."),
       key("solver.eddy_viscosity", string, "-")
           .defaults("\"none\"")
-          .choices({"none", "smagorinsky"})
+          .choices(choice_names<EddyViscosity>())
           .describe("Sub-particle turbulence model."),
       key("solver.smagorinsky_cs", real, "-")
           .defaults("0.12")
@@ -351,7 +352,7 @@ std::vector<SchemaKey> make_keys() {
                     "and 1 cm (docs/method.md, section 14)."),
       key("solver.shifting", string, "-")
           .defaults("\"fickian\"")
-          .choices({"none", "fickian"})
+          .choices(choice_names<ShiftingRule>())
           .describe("Particle shifting (Lind et al. 2012). In 3D use h_over_dx = 1.3: at 1.2 the "
                     "shift itself disorders a cubic lattice (docs/method.md, section 5)."),
       key("solver.shifting_coefficient", real, "-")
@@ -360,31 +361,31 @@ std::vector<SchemaKey> make_keys() {
           .describe("Shifting diffusion coefficient D = shifting_coefficient * h^2."),
       key("solver.shifting_velocity", string, "-")
           .defaults("\"kept\"")
-          .choices({"kept", "taylor"})
+          .choices(choice_names<ShiftedVelocity>())
           .describe("Velocity of a shifted particle: kept, or brought to its new position by "
                     "v + dr . grad v (\"taylor\", Lind et al. 2012), grad v the corrected "
                     "gradient over its water neighbors (docs/method.md, section 5)."),
       key("solver.porosity_profile", string, "-")
           .defaults("\"smoothed_resistance\"")
-          .choices({"sharp", "smoothed", "smoothed_resistance"})
+          .choices(choice_names<PorosityProfile>())
           .describe("\"sharp\": eps jumps at the region boundary; \"smoothed\": eps averaged over "
                     "the kernel support (and a, b, Cr computed from it); \"smoothed_resistance\": "
                     "eps a, eps b and 1/Cr averaged over the kernel, which keeps the layer's total "
                     "resistance."),
       key("solver.drag_treatment", string, "-")
           .defaults("\"implicit\"")
-          .choices({"implicit", "explicit"})
+          .choices(choice_names<DragTreatment>())
           .describe("Porous drag at the new velocity (implicit: stable for any a * dt) or at the "
                     "old one (explicit: for the stability study)."),
       key("solver.alpha_at_porosity_jumps", string, "-")
           .defaults("\"off\"")
-          .choices({"off", "on"})
+          .choices(choice_names<AlphaAtJumps>())
           .describe("Whether the alpha density term acts on water whose kernel support crosses a "
                     "porosity jump (\"on\": the paper's literal form, unstable in still water; "
                     "docs/method.md, section 10)."),
       key("solver.alpha_near_surface", string, "-")
           .defaults("\"compression\"")
-          .choices({"off", "compression", "on"})
+          .choices(choice_names<NearSurface>())
           .describe("Whether the alpha density term acts on water with a free-surface particle in "
                     "its kernel support, whose summation density is low from the cut-off support "
                     "(\"on\": the paper's literal form; a still tank grows a surface wave and "
@@ -393,7 +394,7 @@ std::vector<SchemaKey> make_keys() {
                     "3)."),
       key("solver.wall_pressure", string, "-")
           .defaults("\"flux_rows\"")
-          .choices({"flux_rows", "mirrored"})
+          .choices(choice_names<WallPressureModel>())
           .describe("Pressure of the wall and dummy particles: PPE unknowns whose rows carry the "
                     "projection's flux condition (\"flux_rows\"; solver.wall_flux sets its arm), "
                     "or the water's own pressure mirrored onto them, P_w = P_i + rho g.(x_w - "
@@ -403,7 +404,7 @@ std::vector<SchemaKey> make_keys() {
                     "4)."),
       key("solver.wall_contact", string, "-")
           .defaults("\"no_penetration\"")
-          .choices({"none", "no_penetration"})
+          .choices(choice_names<WallContactRule>())
           .describe("Kinematic wall condition: water closer to a wall than the first lattice row "
                     "(dx/2 from the face) loses the part of its velocity and of its shift that "
                     "points into the wall (\"no_penetration\"), or the projection alone holds it "
@@ -411,7 +412,7 @@ std::vector<SchemaKey> make_keys() {
                     "no pressure row (docs/method.md, section 4)."),
       key("solver.negative_pressure", string, "-")
           .defaults("\"clamped\"")
-          .choices({"allowed", "clamped"})
+          .choices(choice_names<NegativePressure>())
           .describe("Negative water pressures kept (\"allowed\"), or set to 0 after each solve "
                     "(\"clamped\": water holds no tension, as MPS codes assume; the clumps that "
                     "a tension pulls together at a front diverge; docs/method.md, section 4). "
@@ -419,7 +420,7 @@ std::vector<SchemaKey> make_keys() {
                     "is pinned arbitrarily) keeps its pressures either way."),
       key("solver.wall_flux", string, "-")
           .defaults("\"normal\"")
-          .choices({"radial", "normal"})
+          .choices(choice_names<WallFlux>())
           .describe("Flux term of a wall particle's pressure row: rho/dt sum_j V_j w_ij "
                     "(v*_j - v_w).r_ij over its water neighbors (\"radial\"), or with r_ij "
                     "projected on the wall's normal (\"normal\": the flux condition dP/dn of a "
@@ -429,25 +430,25 @@ std::vector<SchemaKey> make_keys() {
                     "r_ij (docs/method.md, section 4)."),
       key("solver.projection_positions", string, "-")
           .defaults("\"current\"")
-          .choices({"current", "predicted"})
+          .choices(choice_names<ProjectionPositions>())
           .describe("Where the pressure is solved and applied: at the particles' positions "
                     "x^n, or at the predicted x* = x^n + dt v* (the pressure then acts in the step "
                     "whose motion calls for it; docs/method.md, section 5)."),
       key("solver.velocity_divergence", string, "-")
           .defaults("\"plain\"")
-          .choices({"plain", "corrected"})
+          .choices(choice_names<VelocityDivergence>())
           .describe("Divergence of v* in the PPE source: the plain SPH sum or the kernel-gradient-"
                     "corrected one (exact for linear fields on strained particle arrangements)."),
       key("solver.surface_pressure", string, "-")
           .defaults("\"zero\"")
-          .choices({"zero", "half_spacing"})
+          .choices(choice_names<SurfacePressureCondition>())
           .describe("Pressure at free-surface particles: 0 (the paper's), or rho (-g.n) s/2, the "
                     "hydrostatic pressure of the half particle spacing s/2 between a surface "
                     "particle and the water's edge (n the outward normal): removes the O(dx) "
                     "offset of every pressure below the surface (docs/method.md, section 3)."),
       key("solver.density_relaxation_step", string, "-")
           .defaults("\"nominal\"")
-          .choices({"step", "nominal"})
+          .choices(choice_names<DensityRelaxationStep>())
           .describe("The alpha density term's 1/dt^2: the step's own (\"step\": Asai et al.'s "
                     "form; its pressure grows as 1/dt^2 when a fast particle shortens the step) "
                     "or 1/(dt dt_n), dt_n the stable dt at the velocity scale (\"nominal\": the "
@@ -455,13 +456,13 @@ std::vector<SchemaKey> make_keys() {
                     "only; docs/method.md, section 4)."),
       key("solver.laplacian_normalisation", string, "-")
           .defaults("\"none\"")
-          .choices({"none", "lattice"})
+          .choices(choice_names<LaplacianNormalisation>())
           .describe("\"lattice\": the Morris Laplacian weights (viscous term and PPE) divided by "
                     "their second moment m2 on the regular lattice, which removes the constant "
                     "error |1 - m2| (1.9% at h = 1.2 dx, 2D) that does not shrink with dx."),
       key("solver.mound_advection", string, "-")
           .defaults("\"darcy\"")
-          .choices({"darcy", "pore"})
+          .choices(choice_names<MoundAdvection>())
           .describe("Velocity that moves water particles in porous regions: the Darcy velocity "
                     "v_D (one lattice of spacing dx throughout, each particle a fixed total "
                     "volume; for saturated mounds) or the pore velocity v_D/eps (pore water at "
@@ -469,7 +470,7 @@ std::vector<SchemaKey> make_keys() {
                     "through a face). docs/method.md, section 10."),
       key("solver.time_scheme", string, "-")
           .defaults("\"euler\"")
-          .choices({"euler", "midpoint"})
+          .choices(choice_names<TimeScheme>())
           .describe("\"euler\": the paper's step (forces at t^n, pressure at the step's end, "
                     "move with v^(n+1)), first order in time; \"midpoint\": body force and "
                     "viscous term at the step's middle, half the last pressure gradient in the "
@@ -477,7 +478,7 @@ std::vector<SchemaKey> make_keys() {
                     "second order (docs/method.md, section 5)."),
       key("solver.remeshing", string, "-")
           .defaults("\"none\"")
-          .choices({"none", "lattice"})
+          .choices(choice_names<Remeshing>())
           .describe("\"lattice\": every remesh_interval steps the particles return to their "
                     "initial lattice, velocity and pressure fitted there (quadratic least "
                     "squares); only for fluid filling a box periodic in every direction."),
@@ -488,7 +489,7 @@ std::vector<SchemaKey> make_keys() {
 
       key("ppe.backend", string, "-")
           .defaults("\"amg_cg\"")
-          .choices({"cholmod", "cg_jacobi", "cg_ichol", "amg_cg", "amg_cg_fresh"})
+          .choices(choice_names<PpeBackend>())
           .describe("Direct Cholesky (CHOLMOD), or conjugate gradients with a Jacobi, "
                     "incomplete-Cholesky or algebraic-multigrid (hypre BoomerAMG, one V-cycle) "
                     "preconditioner. amg_cg: the AMG hierarchy kept across steps, its rows "
@@ -553,7 +554,7 @@ std::vector<SchemaKey> make_keys() {
 
       key("solids[].shape", string, "-")
           .defaults("\"box\"")
-          .choices({"box", "polygon"})
+          .choices(choice_names<RegionShape>())
           .describe("Region shape. A polygon's vertices are (x, vertical) pairs; in 3D it is the "
                     "prism of that section across the domain in y."),
       key("solids[].lo", real_vector, "m")
@@ -602,7 +603,7 @@ std::vector<SchemaKey> make_keys() {
                     "0: none)."),
       key("level_zones[].measure", string, "-")
           .defaults("\"volume\"")
-          .choices({"volume", "surface", "fraction", "hydraulic"})
+          .choices(choice_names<LevelMeasure>())
           .describe(level_measure),
       key("level_zones[].filter_time", real, "s")
           .defaults("1.0")
@@ -616,7 +617,7 @@ std::vector<SchemaKey> make_keys() {
                     "the raw reading)."),
       key("level_zones[].role", string, "-")
           .defaults("\"both\"")
-          .choices({"inflow", "outflow", "both"})
+          .choices(choice_names<LevelRole>())
           .describe("Which way the zone may move water: \"inflow\" only adds (below its "
                     "target), \"outflow\" only removes (above it), \"both\" either. A zone "
                     "that feeds a steady through-flow needs one way only; one that may do both "
@@ -650,7 +651,7 @@ std::vector<SchemaKey> make_keys() {
           .describe("Base of the gauge's triangular window along x; 0: 4 dx."),
       key("level_gauges[].measure", string, "-")
           .defaults("\"volume\"")
-          .choices({"volume", "surface", "fraction", "hydraulic"})
+          .choices(choice_names<LevelMeasure>())
           .describe(level_measure),
 
       key("markers.spacing", real, "m")
@@ -664,14 +665,14 @@ std::vector<SchemaKey> make_keys() {
           .describe("Index of the [[porous]] region the markers fill (from 0)."),
       key("markers.interpolation", string, "-")
           .defaults("\"shepard\"")
-          .choices({"shepard", "eq14"})
+          .choices(choice_names<MarkerInterpolation>())
           .describe(
               "Interpolation that decides the state: \"eq14\", the paper's sum_j phi_j "
               "W_ij m_j/rho_j (low where the support is not full: at the mound's floor and "
               "under the caisson), or \"shepard\", the same divided by sum_j W_ij m_j/rho_j."),
       key("markers.gradient", string, "-")
           .defaults("\"symmetric\"")
-          .choices({"symmetric", "corrected"})
+          .choices(choice_names<MarkerGradient>())
           .describe("Hydraulic gradient on the water particles: \"symmetric\", the paper's eq. 12, "
                     "or \"corrected\", the kernel-gradient-corrected difference (exact for a "
                     "linear head)."),
@@ -705,9 +706,9 @@ std::vector<SchemaKey> make_keys() {
 
 // The drag_law choices other than "custom"; the drag_law description quotes the same numbers.
 const std::vector<NamedDragLaw> drag_laws = {
-    {"irmay", 100.0, 1.1},
-    {"ergun", 150.0, 1.75},
-    {"van_gent", 1000.0, 1.1},
+    {DragConstants::irmay, 100.0, 1.1},
+    {DragConstants::ergun, 150.0, 1.75},
+    {DragConstants::van_gent, 1000.0, 1.1},
 };
 
 // The schemes of solver.scheme. "robust" is the schema's defaults; the others name what differs.
@@ -737,18 +738,18 @@ PresetKeys steady_keys(const PresetKeys& changes = {}) {
 }
 
 const std::vector<SchemePreset> presets = {
-    {"robust",
+    {SchemePresetName::robust,
      "the defaults: for free-surface flow from still water to the dam break and its wall impact "
      "(docs/method.md, section 4): fickian shifting, normal wall flux, wall contact, no tension, "
      "the position-divergence surface test with the neighbor count, the density term where "
      "surface water is compressed and at the nominal step, artificial viscosity C = 0.02",
      {}},
-    {"steady",
+    {SchemePresetName::steady,
      "the former defaults, under which the steady seepage cases were first validated: no "
      "shifting, radial wall flux, tension allowed, the number-density surface test, no "
      "artificial viscosity, the density term at the step's own dt",
      steady_keys()},
-    {"paper",
+    {SchemePresetName::paper,
      "Goda & Asai's literal settings: symmetric gradient, the density term everywhere, the rest "
      "as steady",
      steady_keys(
@@ -804,9 +805,9 @@ const std::vector<SchemaSection>& scene_sections() {
   return sections;
 }
 
-const NamedDragLaw* find_drag_law(std::string_view name) {
+const NamedDragLaw* find_drag_law(DragConstants constants) {
   for (const auto& law : drag_laws)
-    if (law.name == name) return &law;
+    if (law.constants == constants) return &law;
   return nullptr;
 }
 
@@ -814,10 +815,10 @@ const std::vector<NamedDragLaw>& named_drag_laws() {
   return drag_laws;
 }
 
-const SchemePreset* find_scheme_preset(std::string_view name) {
+const SchemePreset& scheme_preset(SchemePresetName scheme) {
   for (const auto& p : presets)
-    if (p.name == name) return &p;
-  return nullptr;
+    if (p.scheme == scheme) return p;
+  throw std::logic_error("scene schema: no preset for solver.scheme = " + name_of(scheme));
 }
 
 const std::vector<SchemePreset>& scheme_presets() {

@@ -83,7 +83,7 @@ private:
 template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scene) {
   if (scene.dim != Dim) throw SceneError(scene.source_path + ": scene.dimension mismatch");
   const double h = scene.h_over_dx * scene.dx;
-  const Kernel<Dim> kernel(kernel_type_from_name(scene.kernel), h);
+  const Kernel<Dim> kernel(scene.kernel, h);
   n0_ = seep::lattice_number_density(kernel, scene.dx);
   particles_ = build_particles<Dim>(scene, n0_);
   if (particles_.count(ParticleType::fluid) == 0)
@@ -95,11 +95,7 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.gravity = to_vec<Dim>(scene.gravity);
   s.alpha = scene.alpha;
   s.beta = scene.beta;
-  using Detection = typename IsphSettings<Dim>::SurfaceDetection;
-  s.surface_detection = scene.surface_detection == "position_divergence"
-                            ? Detection::position_divergence
-                        : scene.surface_detection == "scan_region" ? Detection::scan_region
-                                                                   : Detection::number_density;
+  s.surface_detection = scene.surface_detection;
   s.lattice_divergence = seep::lattice_position_divergence(kernel, scene.dx);
   s.surface_divergence = scene.surface_divergence_fraction * s.lattice_divergence;
   s.wall_faces = wall_faces<Dim>(scene);
@@ -107,42 +103,26 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
       scene.surface_neighbor_fraction * seep::lattice_neighbor_count(kernel, scene.dx);
   s.dx = scene.dx;
   s.n0 = n0_;
-  using Gradient = typename IsphSettings<Dim>::PressureGradientForm;
-  s.pressure_gradient = scene.pressure_gradient == "symmetric"    ? Gradient::symmetric
-                        : scene.pressure_gradient == "difference" ? Gradient::difference
-                                                                  : Gradient::corrected;
-  s.smagorinsky = scene.eddy_viscosity == "smagorinsky";
+  s.pressure_gradient = scene.pressure_gradient;
+  s.smagorinsky = scene.eddy_viscosity == EddyViscosity::smagorinsky;
   s.smagorinsky_cs = scene.smagorinsky_cs;
-  s.shifting = scene.shifting == "fickian" ? IsphSettings<Dim>::ShiftingRule::fickian
-                                           : IsphSettings<Dim>::ShiftingRule::none;
+  s.shifting = scene.shifting;
   s.shifting_coefficient = scene.shifting_coefficient;
-  s.shifting_velocity = scene.shifting_velocity == "taylor"
-                            ? IsphSettings<Dim>::ShiftedVelocity::taylor
-                            : IsphSettings<Dim>::ShiftedVelocity::kept;
-  s.implicit_drag = scene.drag_treatment == "implicit";
-  s.alpha_at_jumps = scene.alpha_at_porosity_jumps == "on";
-  using NearSurface = typename IsphSettings<Dim>::NearSurface;
-  s.alpha_near_surface = scene.alpha_near_surface == "on"            ? NearSurface::on
-                         : scene.alpha_near_surface == "compression" ? NearSurface::compression
-                                                                     : NearSurface::off;
-  using WallModel = typename IsphSettings<Dim>::WallPressureModel;
-  s.wall_pressure = scene.wall_pressure == "mirrored" ? WallModel::mirrored : WallModel::flux_rows;
-  s.wall_contact = scene.wall_contact == "no_penetration"
-                       ? IsphSettings<Dim>::WallContactRule::no_penetration
-                       : IsphSettings<Dim>::WallContactRule::none;
-  s.negative_pressure = scene.negative_pressure == "clamped"
-                            ? IsphSettings<Dim>::NegativePressure::clamped
-                            : IsphSettings<Dim>::NegativePressure::allowed;
-  s.normal_wall_flux = scene.wall_flux == "normal";
-  s.project_at_predicted = scene.projection_positions == "predicted";
-  s.corrected_divergence = scene.velocity_divergence == "corrected";
-  s.surface_pressure = scene.surface_pressure == "half_spacing"
-                           ? IsphSettings<Dim>::SurfacePressureCondition::half_spacing
-                           : IsphSettings<Dim>::SurfacePressureCondition::zero;
-  s.midpoint_time = scene.time_scheme == "midpoint";
+  s.shifting_velocity = scene.shifting_velocity;
+  s.implicit_drag = scene.drag_treatment == DragTreatment::implicit;
+  s.alpha_at_jumps = scene.alpha_at_porosity_jumps == AlphaAtJumps::on;
+  s.alpha_near_surface = scene.alpha_near_surface;
+  s.wall_pressure = scene.wall_pressure;
+  s.wall_contact = scene.wall_contact;
+  s.negative_pressure = scene.negative_pressure;
+  s.normal_wall_flux = scene.wall_flux == WallFlux::normal;
+  s.project_at_predicted = scene.projection_positions == ProjectionPositions::predicted;
+  s.corrected_divergence = scene.velocity_divergence == VelocityDivergence::corrected;
+  s.surface_pressure = scene.surface_pressure;
+  s.midpoint_time = scene.time_scheme == TimeScheme::midpoint;
   s.pressure_theta = s.midpoint_time ? 0.5 : 0.0;
-  s.pore_velocity_advection = scene.mound_advection == "pore";
-  if (scene.laplacian_normalisation == "lattice")
+  s.pore_velocity_advection = scene.mound_advection == MoundAdvection::pore;
+  if (scene.laplacian_normalisation == LaplacianNormalisation::lattice)
     s.laplacian_scale = 1.0 / lattice_laplacian_moment(kernel, scene.dx);
 
   if (scene.velocity_scale) {
@@ -175,14 +155,14 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
     nominal_dt_ = std::min(nominal_dt_, scene.viscous_number * h * h / viscosity_);
   if (s.gravity.norm() > 0)
     nominal_dt_ = std::min(nominal_dt_, scene.force_number * std::sqrt(h / s.gravity.norm()));
-  if (scene.density_relaxation_step == "nominal")
+  if (scene.density_relaxation_step == DensityRelaxationStep::nominal)
     s.density_relaxation_dt = scene.dt ? *scene.dt : nominal_dt_;
   stepper_ = std::make_unique<StabilizedIsph<Dim>>(
       s, kernel, periodic_box<Dim>(scene),
       make_ppe_solver(scene.ppe_backend, scene.ppe_tolerance, scene.ppe_max_iterations),
       PorosityField<Dim>(scene, kernel));
   stepper_->calibrate_density(particles_); // also sets the initial geometry
-  if (scene.remeshing == "lattice") {
+  if (scene.remeshing == Remeshing::lattice) {
     // The initial lattice must fill the box: a free surface has no lattice to return to.
     std::size_t sites = 1;
     for (int d = 0; d < Dim; ++d)
@@ -220,7 +200,8 @@ template <int Dim> double Simulation<Dim>::stable_dt() const {
   // The nominal step, shortened where the flow is faster than its velocity scale.
   double dt = umax > velocity_scale_ ? std::min(nominal_dt_, scene_.cfl * h / umax) : nominal_dt_;
   // Explicit drag is stable for dt (eps/Cr)(a + 2 b |v|) < 2: keep to half of that.
-  if (scene_.drag_treatment == "explicit" && drag_rate > 0) dt = std::min(dt, 1.0 / drag_rate);
+  if (scene_.drag_treatment == DragTreatment::explicit_ && drag_rate > 0)
+    dt = std::min(dt, 1.0 / drag_rate);
   return dt;
 }
 

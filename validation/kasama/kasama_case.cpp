@@ -197,9 +197,9 @@ int main(int argc, char** argv) {
                                       "\"sea\" and \"harbour\" and [[gauges]]");
       // The reference solver models the paper's form of the drag (-grad h = (eps/g)(a v + ...)).
       for (std::size_t r = 0; r < base.porous.size(); ++r)
-        if (base.porous[r].drag_form != "paper")
+        if (base.porous[r].drag_form != seep::DragForm::paper)
           throw seep::SceneError(path + ": porous[" + std::to_string(r) + "].drag_form = \"" +
-                                 base.porous[r].drag_form +
+                                 seep::name_of(base.porous[r].drag_form) +
                                  "\": the reference solver takes the paper's form only");
       const double dh = sea->level - base.head_datum;
       if (!references.contains(dh)) {

@@ -119,7 +119,7 @@ public:
     const auto& s = sim.scene();
     lo_ = s.domain_lo[0], hi_ = s.domain_hi[0];
     h_ = 2.0 * s.dx;
-    pore_ = s.mound_advection == "pore";
+    pore_ = s.mound_advection == seep::MoundAdvection::pore;
   }
 
   // Total volume (per unit depth) particle i occupies.
@@ -252,7 +252,8 @@ int main(int argc, char** argv) {
       throw seep::SceneError(scene_path + ": the dam break case needs a 2D scene with one block");
     if (dxs.empty()) dxs.push_back(base.dx);
     const seep::PorousRegion& own = base.porous[0];
-    if (drag_laws.empty()) drag_laws.push_back(own.drag_law + ":" + own.drag_form);
+    if (drag_laws.empty())
+      drag_laws.push_back(seep::name_of(own.drag_law) + ":" + seep::name_of(own.drag_form));
     // The reference profiles, once (the report takes the newest per point).
     {
       MetricRecord r;
@@ -273,21 +274,24 @@ int main(int argc, char** argv) {
       // constants, when it gives them.
       const auto colon = entry.find(':');
       const std::string law = entry.substr(0, colon);
-      const std::string form = colon == std::string::npos ? own.drag_form : entry.substr(colon + 1);
-      const auto& forms = seep::find_schema_key("porous", "drag_form")->choices;
-      if (std::find(forms.begin(), forms.end(), form) == forms.end())
+      const std::string form =
+          colon == std::string::npos ? seep::name_of(own.drag_form) : entry.substr(colon + 1);
+      const auto form_value = seep::choice_from_name<seep::DragForm>(form);
+      if (!form_value)
         throw seep::SceneError("--drag-law " + entry + ": form \"" + form +
                                "\" is not \"paper\" or \"head_loss\"");
-      const bool scenes_own = law == "custom" && own.drag_law == "custom";
-      const auto* named = seep::find_drag_law(law);
+      const auto law_value = seep::choice_from_name<seep::DragConstants>(law);
+      const bool scenes_own =
+          law_value == seep::DragConstants::custom && own.drag_law == seep::DragConstants::custom;
+      const auto* named = law_value ? seep::find_drag_law(*law_value) : nullptr;
       if (!named && !scenes_own)
         throw seep::SceneError("--drag-law " + entry +
                                ": not a named drag law (\"custom\": the scene's alpha_c, beta_c, "
                                "when its block has drag_law = \"custom\")");
       // The target is the scene's stated choice of law; other laws are run beside it.
-      const bool chosen = law == own.drag_law && form == own.drag_form;
+      const bool chosen = law_value == own.drag_law && *form_value == own.drag_form;
       const std::string tag =
-          "drag=" + law + ",form=" + form + ",advection=" + base.mound_advection;
+          "drag=" + law + ",form=" + form + ",advection=" + seep::name_of(base.mound_advection);
       // Per resolution: the profiles, for the orders and the self-convergence.
       std::vector<RunResult> results_of;
       for (double dx : dxs) {
@@ -296,9 +300,9 @@ int main(int argc, char** argv) {
         seep::Scene scene = seep::load_scene(scene_path, set);
         // [[porous]] entries take no overrides: the drag law is set on the loaded scene.
         auto& block = scene.porous[0];
-        block.drag_form = form;
+        block.drag_form = *form_value;
         if (named) {
-          block.drag_law = std::string(named->name);
+          block.drag_law = named->constants;
           block.alpha_c = named->alpha_c;
           block.beta_c = named->beta_c;
         }

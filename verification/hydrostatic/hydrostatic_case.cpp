@@ -36,7 +36,7 @@ struct Figures {
 // Height of the hydraulic surface (P = 0) above the top particle row: 0 with P = 0 on that row,
 // dx/2 with the half-spacing surface pressure. The nominal surface H is dx/2 above the row.
 double hydraulic_surface_lift(const seep::Scene& s) {
-  return s.surface_pressure == "half_spacing" ? 0.5 * s.dx : 0.0;
+  return s.surface_pressure == seep::SurfacePressureCondition::half_spacing ? 0.5 * s.dx : 0.0;
 }
 
 template <int Dim>
@@ -114,9 +114,10 @@ int main(int argc, char** argv) {
       MetricRecord r;
       r.suite = "verification";
       r.case_name = label;
-      r.variant = "ppe=" + scene.ppe_backend +
+      r.variant = "ppe=" + seep::name_of(scene.ppe_backend) +
                   ",alpha=" + std::to_string(scene.alpha).substr(0, 5) +
-                  ",surface_p=" + scene.surface_pressure + ",H/dx=" + std::to_string(res);
+                  ",surface_p=" + seep::name_of(scene.surface_pressure) +
+                  ",H/dx=" + std::to_string(res);
       r.dim = dim;
       r.dx = scene.dx;
       seep::verification::fill_run_fields(r, run);
@@ -143,7 +144,8 @@ int main(int argc, char** argv) {
       MetricRecord r;
       r.suite = "verification";
       r.case_name = label;
-      r.variant = "ppe=" + base.ppe_backend + ",surface_p=" + base.surface_pressure + ",order";
+      r.variant = "ppe=" + seep::name_of(base.ppe_backend) +
+                  ",surface_p=" + seep::name_of(base.surface_pressure) + ",order";
       r.dim = dim;
       // Errors at the solver's tolerance at every resolution are exact (the half-spacing surface
       // pressure: a linear field the corrected gradient reproduces): there is no order to

@@ -142,7 +142,9 @@ int main(int argc, char** argv) {
 
   seep::verification::CaseRecords records(results);
   const auto [n0_unit, m2] = lattice_sums(h_over_dx);
-  const auto& backends = seep::ppe_backend_names();
+  std::vector<std::string> backends;
+  for (std::string_view name : seep::choice_names<seep::PpeBackend>())
+    backends.emplace_back(name);
   std::vector<std::string> summary;
   const auto t_all = Clock::now();
   for (const auto& [variant, factor] :
@@ -155,12 +157,13 @@ int main(int argc, char** argv) {
       const double dx = 1.0 / nx;
       dxs.push_back(dx);
       std::map<std::string, Solved> solved;
-      for (const auto& backend : backends) {
+      for (const auto& [choice, name] : seep::choices_of<seep::PpeBackend>()) {
+        const std::string backend(name);
         Solved s;
         s.x = Eigen::VectorXd::Zero(sys.b.size());
         const auto t0 = Clock::now();
         try {
-          auto solver = seep::make_ppe_solver(backend, tolerance, max_iterations);
+          auto solver = seep::make_ppe_solver(choice, tolerance, max_iterations);
           const auto rep = solver->solve(sys.A, sys.b, s.x);
           s.iterations = rep.iterations;
           s.residual = rep.residual;

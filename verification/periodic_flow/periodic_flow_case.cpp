@@ -49,8 +49,11 @@ void run_flow(const Flow& flow, const Options& o, seep::verification::CaseRecord
     auto set = o.overrides;
     set.push_back("discretisation.dx=" + number_text(1.0 / nx));
     const seep::Scene scene = seep::load_scene(o.scene_path, set);
-    variant = "time=" + scene.time_scheme + ",remeshing=" + scene.remeshing +
-              (scene.shifting == "none" ? "" : ",shifting=" + scene.shifting);
+    variant =
+        "time=" + seep::name_of(scene.time_scheme) +
+        ",remeshing=" + seep::name_of(scene.remeshing) +
+        (scene.shifting == seep::ShiftingRule::none ? ""
+                                                    : ",shifting=" + seep::name_of(scene.shifting));
     seep::Simulation<2> sim(scene);
     auto& p = sim.mutable_particles();
     for (std::size_t i = 0; i < p.size(); ++i) {

@@ -119,7 +119,8 @@ int main(int argc, char** argv) {
         seep::Simulation<2> sim(scene);
         // Sampling keeps 2 h_i clear of the faces (the kernel of the pore water is wider).
         const double h =
-            scene.h_over_dx * dx * (scene.mound_advection == "pore" ? std::pow(eps, -0.5) : 1.0);
+            scene.h_over_dx * dx *
+            (scene.mound_advection == seep::MoundAdvection::pore ? std::pow(eps, -0.5) : 1.0);
         // Average the end of the run, sampled every step; the head also in bins.
         constexpr int bins = 8;
         const double b0 = x0 + 2 * h, bw = (x1 - 2 * h - b0) / bins;
@@ -223,8 +224,8 @@ int main(int argc, char** argv) {
         MetricRecord r;
         r.suite = "verification";
         r.case_name = label;
-        r.variant = "f=" + number_text(f) + ",drag=" + scene.drag_treatment +
-                    ",advection=" + scene.mound_advection + ",dx=" + number_text(dx);
+        r.variant = "f=" + number_text(f) + ",drag=" + seep::name_of(scene.drag_treatment) +
+                    ",advection=" + seep::name_of(scene.mound_advection) + ",dx=" + number_text(dx);
         r.dim = 2;
         r.dx = dx;
         r.n_particles = static_cast<long>(sim.particles().size());

@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
       seep::MetricRecord r;
       r.suite = "verification";
       r.case_name = label;
-      r.variant = "drag=" + scene.drag_treatment + ",dt=" + number_text(dt);
+      r.variant = "drag=" + seep::name_of(scene.drag_treatment) + ",dt=" + number_text(dt);
       r.dim = 2;
       r.dx = scene.dx;
       r.n_particles = static_cast<long>(sim.particles().size());
@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
       seep::MetricRecord r;
       r.suite = "verification";
       r.case_name = label;
-      r.variant = "drag=" + base.drag_treatment + ",order";
+      r.variant = "drag=" + seep::name_of(base.drag_treatment) + ",order";
       records.add(seep::verification::observed_order_record(r, "observed_order_dt", dts, errors,
                                                             dts.size(), 0.7));
     }

@@ -73,7 +73,8 @@ inline Eigen::VectorXcd one_step_spectrum(Simulation<2>& sim, const ParticleStor
 inline StudyRun surface_spectrum(const std::string& path, const std::vector<std::string>& set,
                                  const StudyParameters&) {
   const Scene scene = load_scene(path, set);
-  if (scene.dim != 2 || !scene.dt || scene.ppe_backend != "cholmod" || scene.time_scheme != "euler")
+  if (scene.dim != 2 || !scene.dt || scene.ppe_backend != PpeBackend::cholmod ||
+      scene.time_scheme != TimeScheme::euler)
     throw SceneError(path + ": the spectrum study needs a 2D scene with a fixed time.dt, the "
                             "direct PPE solve (an iterative solve's residual is above the "
                             "differences) and the Euler step (the midpoint step carries state)");

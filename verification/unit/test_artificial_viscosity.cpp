@@ -37,7 +37,7 @@ std::vector<double> layer_after_one_step(double artificial_viscosity,
   scene.wall_faces = {"y-"};
   scene.fluid[0].hi = {0.4, 0.1};
   scene.nu = 0.0;
-  scene.wall_flux = "normal";
+  scene.wall_flux = seep::WallFlux::normal;
   scene.artificial_viscosity = artificial_viscosity;
   seep::Simulation<2> sim(scene);
   auto& p = sim.mutable_particles();

@@ -16,7 +16,7 @@ namespace {
 seep::Scene tank() {
   seep::Scene s = seep::test::small_tank();
   s.name = "checks_tank";
-  s.ppe_backend = "cholmod";
+  s.ppe_backend = seep::PpeBackend::cholmod;
   return s;
 }
 

@@ -28,9 +28,8 @@ using seep::test::kFlume;
 // (a particle's mass is rho / n0) and the particles at t = 0.
 template <int Dim> struct FlumeStart {
   explicit FlumeStart(const seep::Scene& s)
-      : kernel(seep::kernel_type_from_name(s.kernel), s.h_over_dx * s.dx),
-        n0(seep::lattice_number_density(kernel, s.dx)), mass(s.rho / n0),
-        particles(seep::build_particles<Dim>(s, n0)) {}
+      : kernel(s.kernel, s.h_over_dx * s.dx), n0(seep::lattice_number_density(kernel, s.dx)),
+        mass(s.rho / n0), particles(seep::build_particles<Dim>(s, n0)) {}
   seep::Kernel<Dim> kernel;
   double n0;
   double mass;
@@ -97,8 +96,10 @@ TEST(LevelControl, SurfaceLevelReadsTheEdgeAndSeesCompression) {
   const seep::Scene s = seep::parse_scene(kFlume, "flume.toml");
   FlumeStart<2> start(s);
   auto& p = start.particles;
-  const seep::LevelMeter<2> surface(s, seep::gauge_column<2>(s, s.level_gauges[0]), "surface");
-  const seep::LevelMeter<2> volume(s, seep::gauge_column<2>(s, s.level_gauges[0]), "volume");
+  const seep::LevelMeter<2> surface(s, seep::gauge_column<2>(s, s.level_gauges[0]),
+                                    seep::LevelMeasure::surface);
+  const seep::LevelMeter<2> volume(s, seep::gauge_column<2>(s, s.level_gauges[0]),
+                                   seep::LevelMeasure::volume);
   EXPECT_NEAR(surface.level(p), 0.2, 1e-12);
   EXPECT_NEAR(volume.level(p), 0.2, 1e-12);
   for (double shift : {0.25, 0.5, 0.75}) {
@@ -126,8 +127,8 @@ TEST(LevelControl, FractionLevelReadsTheEdgeWhereverTheSurfaceParticlesSit) {
   FlumeStart<2> start(s);
   auto& p = start.particles;
   const auto column = seep::gauge_column<2>(s, s.level_gauges[0]);
-  const seep::LevelMeter<2> fraction(s, column, "fraction");
-  const seep::LevelMeter<2> surface(s, column, "surface");
+  const seep::LevelMeter<2> fraction(s, column, seep::LevelMeasure::fraction);
+  const seep::LevelMeter<2> surface(s, column, seep::LevelMeasure::surface);
   EXPECT_NEAR(fraction.level(p), 0.2, 1e-9);
   for (double shift : {0.25, 0.5, 0.75}) {
     auto q = p;
@@ -171,7 +172,7 @@ TEST(LevelControl, FractionLevelMirrorsTheWaterAtASideWall) {
   zone.lo = Vec2(0.0, 0.0);
   zone.hi = Vec2(0.2, 0.4);
   zone.ramp_hi[0] = s.dx;
-  EXPECT_NEAR(seep::LevelMeter<2>(s, zone, "fraction").level(p), 0.2, 1e-9);
+  EXPECT_NEAR(seep::LevelMeter<2>(s, zone, seep::LevelMeasure::fraction).level(p), 0.2, 1e-9);
 }
 
 // The hydraulic measure reads the head of the water beneath the surface band: exact in a
@@ -188,7 +189,8 @@ TEST(LevelControl, HydraulicLevelReadsTheHeadAndTheZoneFiltersItsOffset) {
   // Hydrostatic under a hydraulic level 5 mm above the water's volume level of 0.2 m.
   for (std::size_t i = 0; i < p.size(); ++i)
     p.pressure[i] = rho_g * (0.205 - p.position[i][1]);
-  const seep::LevelMeter<2> gauge(s, seep::gauge_column<2>(s, s.level_gauges[0]), "hydraulic");
+  const seep::LevelMeter<2> gauge(s, seep::gauge_column<2>(s, s.level_gauges[0]),
+                                  seep::LevelMeasure::hydraulic);
   EXPECT_NEAR(gauge.level(p), 0.205, 1e-9);
   seep::LevelController<2> zones(s);
   zones.start(p);
@@ -369,7 +371,8 @@ TEST(LevelControl, SensorZoneTrimsItsTargetByTheGaugesMiss) {
   seep::LevelController<2> zones(s);
   zones.start(p);
   // The gauge at x = 0.25 m reads the still water's 0.2 m; the zone adds only within x < 0.2 m.
-  const seep::LevelMeter<2> gauge(s, seep::gauge_column<2>(s, s.level_gauges[0]), "volume");
+  const seep::LevelMeter<2> gauge(s, seep::gauge_column<2>(s, s.level_gauges[0]),
+                                  seep::LevelMeasure::volume);
   ASSERT_NEAR(gauge.level(p), 0.2, 1e-12);
   zones.apply(p, 0.5, 0.1, start.mass); // during the ramp: no trim
   EXPECT_EQ(zones.trims()[0], 0.0);

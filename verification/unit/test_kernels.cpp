@@ -71,8 +71,4 @@ TEST(Kernel, CubicSplineValuesFromTheLiterature) {
   EXPECT_NEAR(k.value(1.0), 10.0 / (7.0 * std::numbers::pi) / 4.0, 1e-15);
 }
 
-TEST(Kernel, UnknownNameIsAnError) {
-  EXPECT_THROW(seep::kernel_type_from_name("gaussian"), std::invalid_argument);
-}
-
 } // namespace

@@ -49,7 +49,7 @@ TEST(PorousMedia, FieldTakesTheRegionsDragForm) {
   block.region.hi = {0.3, 0.2};
   block.porosity = kEps;
   block.d50 = kD50;
-  block.drag_law = "ergun";
+  block.drag_law = seep::DragConstants::ergun;
   block.alpha_c = 150.0;
   block.beta_c = 1.75;
   s.porous = {block};
@@ -57,14 +57,15 @@ TEST(PorousMedia, FieldTakesTheRegionsDragForm) {
   s.added_mass_coefficient = kC;
   const seep::Kernel<2> kernel(seep::KernelType::cubic_spline, 1.2 * s.dx);
   const seep::Vec<2> inside(0.2, 0.1); // 5 dx from every face: the sharp values
-  for (const char* profile : {"sharp", "smoothed_resistance"}) {
+  for (const auto profile :
+       {seep::PorosityProfile::sharp, seep::PorosityProfile::smoothed_resistance}) {
     s.porosity_profile = profile;
-    s.porous[0].drag_form = "paper";
+    s.porous[0].drag_form = seep::DragForm::paper;
     const auto paper = seep::PorosityField<2>(s, kernel).coefficients(inside);
-    s.porous[0].drag_form = "head_loss";
+    s.porous[0].drag_form = seep::DragForm::head_loss;
     const auto own = seep::PorosityField<2>(s, kernel).coefficients(inside);
-    EXPECT_NEAR(own.a, paper.a / kEps, 1e-9 * own.a) << profile;
-    EXPECT_NEAR(own.b, paper.b / kEps, 1e-9 * own.b) << profile;
-    EXPECT_NEAR(model_head_loss(own, 0.1), ergun_head_loss(0.1), 1e-9) << profile;
+    EXPECT_NEAR(own.a, paper.a / kEps, 1e-9 * own.a) << seep::name_of(profile);
+    EXPECT_NEAR(own.b, paper.b / kEps, 1e-9 * own.b) << seep::name_of(profile);
+    EXPECT_NEAR(model_head_loss(own, 0.1), ergun_head_loss(0.1), 1e-9) << seep::name_of(profile);
   }
 }

@@ -17,14 +17,14 @@
 
 namespace {
 
-seep::Scene small_tank(const std::string& backend) {
+seep::Scene small_tank(seep::PpeBackend backend) {
   seep::Scene s = seep::test::small_tank();
   s.name = "ppe_tank";
   s.ppe_backend = backend;
   return s;
 }
 
-Eigen::VectorXd first_step_pressure(const std::string& backend, seep::SparseMatrix* A = nullptr) {
+Eigen::VectorXd first_step_pressure(seep::PpeBackend backend, seep::SparseMatrix* A = nullptr) {
   seep::Simulation<2> sim(small_tank(backend));
   sim.advance(sim.stable_dt());
   if (A) *A = sim.stepper().ppe_matrix();
@@ -34,7 +34,7 @@ Eigen::VectorXd first_step_pressure(const std::string& backend, seep::SparseMatr
 
 TEST(Ppe, MatrixIsSymmetricPositiveDefinite) {
   seep::SparseMatrix A;
-  first_step_pressure("cholmod", &A);
+  first_step_pressure(seep::PpeBackend::cholmod, &A);
   ASSERT_GT(A.rows(), 100);
   const seep::SparseMatrix At = A.transpose();
   EXPECT_LT((A - At).norm(), 1e-12 * A.norm());
@@ -43,18 +43,19 @@ TEST(Ppe, MatrixIsSymmetricPositiveDefinite) {
 }
 
 TEST(Ppe, BackendsAgree) {
-  const auto direct = first_step_pressure("cholmod");
-  for (const std::string backend : {"cg_jacobi", "cg_ichol", "amg_cg"}) {
+  const auto direct = first_step_pressure(seep::PpeBackend::cholmod);
+  for (const auto backend :
+       {seep::PpeBackend::cg_jacobi, seep::PpeBackend::cg_ichol, seep::PpeBackend::amg_cg}) {
     const auto iterative = first_step_pressure(backend);
     // CG to relative residual 1e-8 on a matrix of condition ~1e3-1e4: pressures agree to 1e-5.
-    EXPECT_LT((iterative - direct).norm(), 1e-5 * direct.norm()) << backend;
+    EXPECT_LT((iterative - direct).norm(), 1e-5 * direct.norm()) << seep::name_of(backend);
   }
   EXPECT_GT(direct.maxCoeff(), 0.0);
 }
 
 // RMS of P - rho g (z_h - z) over the water below the top row, relative to rho g z_h.
-double hydrostatic_error(const std::string& surface_pressure, double z_h) {
-  auto scene = small_tank("cholmod");
+double hydrostatic_error(seep::SurfacePressureCondition surface_pressure, double z_h) {
+  auto scene = small_tank(seep::PpeBackend::cholmod);
   scene.surface_pressure = surface_pressure;
   seep::Simulation<2> sim(scene);
   sim.advance(sim.stable_dt());
@@ -75,15 +76,15 @@ TEST(Ppe, SurfacePressureSetsTheHydraulicSurface) {
   // surface on the top row; rho g dx/2 puts it at the water's edge. Measured against the other
   // surface the error is the offset dx/2 = 5% of the depth; against its own, what is left is
   // the first step's start-up at the walls (0.13%): a tenth of the offset tells them apart.
-  EXPECT_LT(hydrostatic_error("zero", 0.19), 5e-3);
-  EXPECT_GT(hydrostatic_error("zero", 0.20), 0.02);
-  EXPECT_LT(hydrostatic_error("half_spacing", 0.20), 5e-3);
-  EXPECT_GT(hydrostatic_error("half_spacing", 0.19), 0.02);
+  EXPECT_LT(hydrostatic_error(seep::SurfacePressureCondition::zero, 0.19), 5e-3);
+  EXPECT_GT(hydrostatic_error(seep::SurfacePressureCondition::zero, 0.20), 0.02);
+  EXPECT_LT(hydrostatic_error(seep::SurfacePressureCondition::half_spacing, 0.20), 5e-3);
+  EXPECT_GT(hydrostatic_error(seep::SurfacePressureCondition::half_spacing, 0.19), 0.02);
 }
 
 // Largest water speed after `steps` steps of the still tank.
-double still_tank_speed(const std::string& alpha_near_surface, int steps) {
-  auto scene = small_tank("cholmod");
+double still_tank_speed(seep::NearSurface alpha_near_surface, int steps) {
+  auto scene = small_tank(seep::PpeBackend::cholmod);
   scene.alpha_near_surface = alpha_near_surface;
   seep::Simulation<2> sim(scene);
   const double dt = sim.stable_dt();
@@ -100,18 +101,18 @@ TEST(Ppe, DensityTermIsMaskedNextToTheSurface) {
   // Next to the surface the cut-off support makes n_i < n_0 in water at rest. With the density
   // term there, the PPE pulls that band up every step; masked, the still tank stays at the
   // round-off level of the lattice. The bound is 1e-4 of sqrt(g H) = 1.4 m/s.
-  const double masked = still_tank_speed("off", 100);
-  const double literal = still_tank_speed("on", 100);
+  const double masked = still_tank_speed(seep::NearSurface::off, 100);
+  const double literal = still_tank_speed(seep::NearSurface::on, 100);
   EXPECT_LT(masked, 1.4e-4);
   EXPECT_GT(literal, 10.0 * masked) << "the literal form no longer stirs the band";
   // Only where the water is denser than its target: a cut-off support never reads that.
-  EXPECT_LT(still_tank_speed("compression", 100), 1.4e-4);
+  EXPECT_LT(still_tank_speed(seep::NearSurface::compression, 100), 1.4e-4);
 }
 
 // Mean first-step pressure of the two rows below the top row (the band with a surface particle
 // in its support) after the column is squeezed to 96% of its height.
-double squeezed_band_pressure(const std::string& alpha_near_surface) {
-  auto scene = small_tank("cholmod");
+double squeezed_band_pressure(seep::NearSurface alpha_near_surface) {
+  auto scene = small_tank(seep::PpeBackend::cholmod);
   scene.alpha_near_surface = alpha_near_surface;
   seep::Simulation<2> sim(scene);
   auto& p = sim.mutable_particles();
@@ -137,24 +138,24 @@ TEST(Ppe, CompressionNextToTheSurfaceGetsTheDensityTerm) {
   // Squeezed water is denser than rho_0 also where the support is cut off: "compression" lets
   // the density term push it apart there, "off" leaves it to the divergence source (zero at
   // rest), so only the hydrostatic pressure is left.
-  const double off = squeezed_band_pressure("off");
-  const double compression = squeezed_band_pressure("compression");
+  const double off = squeezed_band_pressure(seep::NearSurface::off);
+  const double compression = squeezed_band_pressure(seep::NearSurface::compression);
   const double rho_g_dx = 1000.0 * 9.81 * 0.02;
   EXPECT_GT(compression - off, 0.1 * rho_g_dx) << "off " << off << " compression " << compression;
 }
 
 TEST(Ppe, MissedToleranceIsAnError) {
-  for (const std::string backend : {"cg_jacobi", "amg_cg"}) {
+  for (const auto backend : {seep::PpeBackend::cg_jacobi, seep::PpeBackend::amg_cg}) {
     auto scene = small_tank(backend);
     scene.ppe_max_iterations = 1;
     scene.ppe_tolerance = 1e-12;
     seep::Simulation<2> sim(scene);
-    EXPECT_THROW(sim.advance(sim.stable_dt()), seep::PpeError) << backend;
+    EXPECT_THROW(sim.advance(sim.stable_dt()), seep::PpeError) << seep::name_of(backend);
   }
 }
 
 TEST(Ppe, DivergedRunIsReportedNotThrown) {
-  auto scene = small_tank("cg_jacobi");
+  auto scene = small_tank(seep::PpeBackend::cg_jacobi);
   scene.ppe_max_iterations = 2;
   const auto summary = seep::Simulation<2>(scene).run();
   EXPECT_EQ(summary.status, seep::RunStatus::diverged);
@@ -165,8 +166,8 @@ TEST(Ppe, DivergedRunIsReportedNotThrown) {
 
 // First-step pressures of a water block on the floor of an x-periodic box, sliding along the
 // floor at speed u (no viscosity, so the slide is a uniform translation).
-std::vector<double> sliding_block_pressure(const std::string& wall_flux, double u, double dt) {
-  auto scene = small_tank("cholmod");
+std::vector<double> sliding_block_pressure(seep::WallFlux wall_flux, double u, double dt) {
+  auto scene = small_tank(seep::PpeBackend::cholmod);
   scene.periodic = {true, false};
   scene.wall_faces = {"y-"};
   scene.fluid[0].lo = {0.1, 0.0};
@@ -190,7 +191,7 @@ TEST(Ppe, NormalWallFluxLetsWaterSlideAlongTheFloor) {
   // reads the slide as flux into the floor there, "normal" (the flux along the face's normal)
   // does not.
   const double dt = 1e-3, u = 0.5, rho_g_dx = 1000.0 * 9.81 * 0.02;
-  auto largest_change = [&](const std::string& wall_flux) {
+  auto largest_change = [&](seep::WallFlux wall_flux) {
     const auto rest = sliding_block_pressure(wall_flux, 0.0, dt);
     const auto slide = sliding_block_pressure(wall_flux, u, dt);
     double worst = 0.0;
@@ -198,17 +199,17 @@ TEST(Ppe, NormalWallFluxLetsWaterSlideAlongTheFloor) {
       worst = std::max(worst, std::abs(slide[i] - rest[i]));
     return worst;
   };
-  EXPECT_LT(largest_change("normal"), 1e-9 * rho_g_dx);
-  EXPECT_GT(largest_change("radial"), rho_g_dx);
+  EXPECT_LT(largest_change(seep::WallFlux::normal), 1e-9 * rho_g_dx);
+  EXPECT_GT(largest_change(seep::WallFlux::radial), rho_g_dx);
 }
 
 // Free-surface flags of the still tank with a clump of four particles (a square of side
 // 0.3 dx) held 1.6 dx above its top row: the clump sees the nearest few particles of the top
 // row and no more water.
 std::vector<std::uint8_t> surface_with_clump(double neighbor_fraction) {
-  auto scene = small_tank("cholmod");
+  auto scene = small_tank(seep::PpeBackend::cholmod);
   scene.surface_neighbor_fraction = neighbor_fraction;
-  scene.surface_detection = "number_density"; // the test the count completes
+  scene.surface_detection = seep::SurfaceDetection::number_density; // the test the count completes
   seep::Simulation<2> sim(scene);
   auto& p = sim.mutable_particles();
   double mass = 0.0, top = 0.0;
@@ -274,7 +275,7 @@ seep::SparseMatrix grid_laplacian(int m, const std::vector<int>& dropped, double
 } // namespace
 
 TEST(Ppe, AmgHierarchyCarriesOverToTheSameParticlesRows) {
-  auto solver = seep::make_ppe_solver("amg_cg", 1e-8, 200);
+  auto solver = seep::make_ppe_solver(seep::PpeBackend::amg_cg, 1e-8, 200);
   std::vector<std::int32_t> first, next;
   const seep::SparseMatrix A1 = grid_laplacian(60, {}, 0.0, first);
   Eigen::VectorXd b1 = Eigen::VectorXd::Ones(A1.rows()), x;
@@ -290,7 +291,8 @@ TEST(Ppe, AmgHierarchyCarriesOverToTheSameParticlesRows) {
   EXPECT_FALSE(r2.setup);
   EXPECT_LT((A2 * x - b2).norm(), 1e-7 * b2.norm());
   Eigen::VectorXd xj = Eigen::VectorXd::Zero(A2.rows());
-  const int jacobi = seep::make_ppe_solver("cg_jacobi", 1e-8, 2000)->solve(A2, b2, xj).iterations;
+  const int jacobi =
+      seep::make_ppe_solver(seep::PpeBackend::cg_jacobi, 1e-8, 2000)->solve(A2, b2, xj).iterations;
   EXPECT_LE(4 * r2.iterations, jacobi);
   // Another numbering (particles erased in between): rows must not be matched by index.
   x.setZero(A2.rows());
@@ -304,7 +306,7 @@ TEST(Ppe, ReusedAmgHierarchyKeepsTheRunOnTheFreshSolution) {
   // The still tank over 30 steps: the hierarchy set up a few times only, every solve to its
   // tolerance (a miss throws), and the pressures those of the hierarchy set up every step to
   // the solver's own accuracy (1e-8 residual: 1e-5 in P, as the backends agree above).
-  auto run = [](const std::string& backend, int& setups) {
+  auto run = [](seep::PpeBackend backend, int& setups) {
     seep::Simulation<2> sim(small_tank(backend));
     const double dt = sim.stable_dt();
     setups = 0;
@@ -315,8 +317,8 @@ TEST(Ppe, ReusedAmgHierarchyKeepsTheRunOnTheFreshSolution) {
         Eigen::Map<const Eigen::VectorXd>(p.pressure.data(), static_cast<long>(p.size())));
   };
   int reused_setups = 0, fresh_setups = 0;
-  const Eigen::VectorXd reused = run("amg_cg", reused_setups);
-  const Eigen::VectorXd fresh = run("amg_cg_fresh", fresh_setups);
+  const Eigen::VectorXd reused = run(seep::PpeBackend::amg_cg, reused_setups);
+  const Eigen::VectorXd fresh = run(seep::PpeBackend::amg_cg_fresh, fresh_setups);
   EXPECT_EQ(fresh_setups, 30);
   EXPECT_LT(reused_setups, 10);
   EXPECT_LT((reused - fresh).norm(), 1e-5 * fresh.norm());

@@ -377,7 +377,7 @@ TEST(SceneParse, Valid3DSceneGetsEveryValue) {
   EXPECT_EQ(s.periodic, (std::vector<bool>{false, true, false}));
   EXPECT_EQ(s.dx, 0.05);
   EXPECT_EQ(s.h_over_dx, 1.5);
-  EXPECT_EQ(s.kernel, "wendland_c2");
+  EXPECT_EQ(s.kernel, seep::KernelType::wendland_c2);
   ASSERT_EQ(s.fluid.size(), 1u);
   EXPECT_EQ(s.fluid[0].hi, (std::vector<double>{0.5, 0.5, 0.4}));
   EXPECT_EQ(s.wall_faces, (std::vector<std::string>{"x-", "x+", "z-"}));
@@ -392,19 +392,19 @@ TEST(SceneParse, Valid3DSceneGetsEveryValue) {
   EXPECT_EQ(s.porous[0].region.hi, (std::vector<double>{0.6, 0.5, 0.2}));
   EXPECT_EQ(s.porous[0].porosity, 0.4);
   EXPECT_EQ(s.porous[0].d50, 0.02);
-  EXPECT_EQ(s.porous[0].drag_law, "ergun");
+  EXPECT_EQ(s.porous[0].drag_law, seep::DragConstants::ergun);
   EXPECT_EQ(s.porous[0].alpha_c, 150.0);
   EXPECT_EQ(s.porous[0].beta_c, 1.75);
   EXPECT_EQ(s.alpha, 0.1);
   EXPECT_EQ(s.beta, 0.9);
-  EXPECT_EQ(s.pressure_gradient, "symmetric");
-  EXPECT_EQ(s.eddy_viscosity, "smagorinsky");
+  EXPECT_EQ(s.pressure_gradient, seep::PressureGradientForm::symmetric);
+  EXPECT_EQ(s.eddy_viscosity, seep::EddyViscosity::smagorinsky);
   EXPECT_EQ(s.smagorinsky_cs, 0.15);
-  EXPECT_EQ(s.shifting, "fickian");
+  EXPECT_EQ(s.shifting, seep::ShiftingRule::fickian);
   EXPECT_EQ(s.shifting_coefficient, 1.0);
-  EXPECT_EQ(s.porosity_profile, "smoothed");
-  EXPECT_EQ(s.drag_treatment, "explicit");
-  EXPECT_EQ(s.ppe_backend, "cg_ichol");
+  EXPECT_EQ(s.porosity_profile, seep::PorosityProfile::smoothed);
+  EXPECT_EQ(s.drag_treatment, seep::DragTreatment::explicit_);
+  EXPECT_EQ(s.ppe_backend, seep::PpeBackend::cg_ichol);
   EXPECT_EQ(s.ppe_tolerance, 1e-6);
   EXPECT_EQ(s.ppe_max_iterations, 200);
   EXPECT_EQ(s.t_end, 2.0);
@@ -455,13 +455,13 @@ TEST(SceneParse, PorousRegions) {
   EXPECT_EQ(box.region.hi, (std::vector<double>{0.3, 0.1}));
   EXPECT_EQ(box.porosity, 0.4);
   EXPECT_EQ(box.d50, 0.02);
-  EXPECT_EQ(box.drag_law, "irmay");
+  EXPECT_EQ(box.drag_law, seep::DragConstants::irmay);
   EXPECT_EQ(box.drag_law, d.drag_law);
   EXPECT_EQ(box.alpha_c, 100.0);
   EXPECT_EQ(box.beta_c, 1.1);
   EXPECT_EQ(box.alpha_c, d.alpha_c);
   EXPECT_EQ(box.beta_c, d.beta_c);
-  EXPECT_EQ(box.drag_form, "paper");
+  EXPECT_EQ(box.drag_form, seep::DragForm::paper);
   EXPECT_EQ(box.drag_form, d.drag_form);
 
   const seep::PorousRegion& mound = s.porous[1];
@@ -470,20 +470,20 @@ TEST(SceneParse, PorousRegions) {
             (std::vector<Point>{{0.3, 0.0}, {0.6, 0.0}, {0.5, 0.1}, {0.4, 0.1}}));
   EXPECT_EQ(mound.porosity, 0.45);
   EXPECT_EQ(mound.d50, 0.01);
-  EXPECT_EQ(mound.drag_law, "ergun");
+  EXPECT_EQ(mound.drag_law, seep::DragConstants::ergun);
   EXPECT_EQ(mound.alpha_c, 150.0);
   EXPECT_EQ(mound.beta_c, 1.75);
-  EXPECT_EQ(mound.drag_form, "head_loss");
+  EXPECT_EQ(mound.drag_form, seep::DragForm::head_loss);
 
   const seep::PorousRegion& custom = s.porous[2];
   EXPECT_EQ(custom.porosity, 1.0); // 1 is allowed: open water
   EXPECT_EQ(custom.d50, 0.005);
-  EXPECT_EQ(custom.drag_law, "custom");
+  EXPECT_EQ(custom.drag_law, seep::DragConstants::custom);
   EXPECT_EQ(custom.alpha_c, 200.0);
   EXPECT_EQ(custom.beta_c, 0.0);
 
   const seep::PorousRegion& dry = s.porous[3]; // above the water: a dry region is allowed
-  EXPECT_EQ(dry.drag_law, "van_gent");
+  EXPECT_EQ(dry.drag_law, seep::DragConstants::van_gent);
   EXPECT_EQ(dry.alpha_c, 1000.0);
   EXPECT_EQ(dry.beta_c, 1.1);
 
@@ -494,8 +494,8 @@ TEST(SceneParse, PorousRegions) {
                                               "drag_treatment = \"explicit\"\n",
                                           kFile);
   EXPECT_EQ(t.added_mass_coefficient, 0.0);
-  EXPECT_EQ(t.porosity_profile, "smoothed");
-  EXPECT_EQ(t.drag_treatment, "explicit");
+  EXPECT_EQ(t.porosity_profile, seep::PorosityProfile::smoothed);
+  EXPECT_EQ(t.drag_treatment, seep::DragTreatment::explicit_);
 }
 
 TEST(SceneParse, TouchingPorousRegionsAreAccepted) {
@@ -899,7 +899,7 @@ TEST(SceneOverrides, ChangeValuesAndAppearInText) {
                                               "discretisation.dx = 0.02", "time.dt=1e-3"};
   const seep::Scene s = seep::load_scene(path, overrides);
   EXPECT_EQ(s.alpha, 0.1);
-  EXPECT_EQ(s.ppe_backend, "cg_jacobi");
+  EXPECT_EQ(s.ppe_backend, seep::PpeBackend::cg_jacobi);
   EXPECT_EQ(s.dx, 0.02);
   EXPECT_EQ(s.dt, 0.001);
   EXPECT_EQ(s.source_path, path);
@@ -920,7 +920,7 @@ TEST(SceneOverrides, ChangeValuesAndAppearInText) {
 TEST(SceneOverrides, PorousSceneRoundTrips) {
   const std::string path = write_temp_scene("porous.toml", kScene2D + kPorous2D);
   const seep::Scene s = seep::load_scene(path, {"solver.drag_treatment=explicit"});
-  EXPECT_EQ(s.drag_treatment, "explicit");
+  EXPECT_EQ(s.drag_treatment, seep::DragTreatment::explicit_);
   ASSERT_EQ(s.porous.size(), 4u);
   expect_contains(s.text, {"[[porous]]\nshape = \"polygon\"\n", "alpha_c = 200\n"});
   expect_same_scene(seep::parse_scene(s.text, path), s);
@@ -932,7 +932,7 @@ TEST(SceneOverrides, BareStringsForStringKeys) {
   const std::string path = write_temp_scene("bare.toml", kScene2D);
   const seep::Scene s =
       seep::load_scene(path, {"ppe.backend=cg_ichol", "scene.title=Dam break, run 2"});
-  EXPECT_EQ(s.ppe_backend, "cg_ichol");
+  EXPECT_EQ(s.ppe_backend, seep::PpeBackend::cg_ichol);
   EXPECT_EQ(s.title, "Dam break, run 2");
   EXPECT_EQ(seep::parse_scene(s.text).title, "Dam break, run 2");
 }
@@ -992,18 +992,38 @@ TEST(SceneSchema, AllowedTextFollowsRanges) {
 TEST(SceneSchema, DragLawsMatchChoices) {
   std::vector<std::string_view> names;
   for (const seep::NamedDragLaw& law : seep::named_drag_laws())
-    names.push_back(law.name);
+    names.push_back(seep::choice_name(law.constants));
   names.push_back("custom");
   EXPECT_EQ(seep::find_schema_key("porous", "drag_law")->choices, names);
   const std::map<std::string_view, std::pair<double, double>> documented = {
       {"irmay", {100.0, 1.1}}, {"ergun", {150.0, 1.75}}, {"van_gent", {1000.0, 1.1}}};
   for (const auto& [name, constants] : documented) {
-    const seep::NamedDragLaw* law = seep::find_drag_law(name);
+    const auto value = seep::choice_from_name<seep::DragConstants>(name);
+    ASSERT_TRUE(value.has_value()) << name;
+    const seep::NamedDragLaw* law = seep::find_drag_law(*value);
     ASSERT_NE(law, nullptr) << name;
     EXPECT_EQ(law->alpha_c, constants.first) << name;
     EXPECT_EQ(law->beta_c, constants.second) << name;
   }
-  EXPECT_EQ(seep::find_drag_law("custom"), nullptr);
+  EXPECT_EQ(seep::find_drag_law(seep::DragConstants::custom), nullptr);
+}
+
+// A choice key's names are its enum's (scene_choices.hpp): each reads to its own value and
+// prints back as written, so records keep the names a scene uses.
+TEST(SceneSchema, ChoiceNamesReadBackToTheirValues) {
+  for (const auto& [value, name] : seep::choices_of<seep::PpeBackend>()) {
+    const seep::Scene s =
+        seep::parse_scene(kScene2D, "<string>", {"ppe.backend=" + std::string(name)});
+    EXPECT_EQ(s.ppe_backend, value) << name;
+    EXPECT_EQ(seep::name_of(s.ppe_backend), name);
+  }
+  for (const auto& [value, name] : seep::choices_of<seep::DragTreatment>()) {
+    const seep::Scene s =
+        seep::parse_scene(kScene2D, "<string>", {"solver.drag_treatment=" + std::string(name)});
+    EXPECT_EQ(s.drag_treatment, value) << name;
+  }
+  EXPECT_EQ(seep::name_of(seep::DragTreatment::explicit_), "explicit");
+  EXPECT_EQ(seep::choice_from_name<seep::TimeScheme>("midpiont"), std::nullopt);
 }
 
 // Writing every default explicitly must give the scene that leaving them out gives: the defaults

@@ -20,7 +20,7 @@ TEST(Shifting, NearSurfaceParticleIsShiftedAlongTheSurfaceOnly) {
   // shift alone.
   s.gravity = {0.0, 0.0};
   s.alpha = 0.0;
-  s.shifting = "fickian";
+  s.shifting = seep::ShiftingRule::fickian;
   seep::Simulation<2> sim(s);
   auto& p = sim.mutable_particles();
   std::size_t moved = p.size();
@@ -64,7 +64,7 @@ template <int Dim> double lattice_disturbance_growth(double h_over_dx, int steps
   s.fluid = {water};
   s.gravity.assign(Dim, 0.0);
   s.alpha = 0.0;
-  s.shifting = "fickian";
+  s.shifting = seep::ShiftingRule::fickian;
   seep::Simulation<Dim> sim(s);
   auto& p = sim.mutable_particles();
   const auto lattice = p.position;

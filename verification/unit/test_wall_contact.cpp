@@ -17,12 +17,12 @@ struct Drop {
 // 0.3 dx above the floor at x = 0.305 m moving at (0.5, -1) m/s; one step. Mirrored walls, so no
 // wall row answers the drop (the flux rows stop a lone particle by themselves, the radial arm its
 // tangential velocity too): what holds it is the contact alone.
-Drop drop_after_one_step(const std::string& contact) {
+Drop drop_after_one_step(seep::WallContactRule contact) {
   seep::Scene scene = seep::test::small_tank();
   scene.fluid[0].hi = {0.1, 0.2};
-  scene.ppe_backend = "cholmod";
+  scene.ppe_backend = seep::PpeBackend::cholmod;
   scene.wall_contact = contact;
-  scene.wall_pressure = "mirrored";
+  scene.wall_pressure = seep::WallPressureModel::mirrored;
   seep::Simulation<2> sim(scene);
   auto& p = sim.mutable_particles();
   const double mass = p.mass[0];
@@ -35,11 +35,11 @@ Drop drop_after_one_step(const std::string& contact) {
 
 TEST(WallContact, StopsTheNormalVelocityIntoAWallAndKeepsTheTangential) {
   const double z0 = 0.3 * 0.02;
-  const Drop held = drop_after_one_step("no_penetration");
+  const Drop held = drop_after_one_step(seep::WallContactRule::no_penetration);
   EXPECT_GE(held.velocity[1], 0.0);
   EXPECT_NEAR(held.velocity[0], 0.5, 1e-4); // the wall's viscous drag only
   EXPECT_GE(held.z, z0 - 1e-12);
-  const Drop free = drop_after_one_step("none");
+  const Drop free = drop_after_one_step(seep::WallContactRule::none);
   EXPECT_LT(free.velocity[1], -0.9); // nothing holds it
   EXPECT_LT(free.z, z0);
 }

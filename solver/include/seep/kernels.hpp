@@ -1,19 +1,13 @@
 // SPH smoothing kernels with support radius 2h and exact normalisation in 1D, 2D and 3D.
 #pragma once
 
+#include "seep/scene_choices.hpp" // KernelType
+
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
 namespace seep {
-
-enum class KernelType { cubic_spline, wendland_c2 };
-
-inline KernelType kernel_type_from_name(const std::string& name) {
-  if (name == "cubic_spline") return KernelType::cubic_spline;
-  if (name == "wendland_c2") return KernelType::wendland_c2;
-  throw std::invalid_argument("unknown kernel '" + name + "' (cubic_spline | wendland_c2)");
-}
 
 /// W(r, h) and dW/dr for one kernel; the kind is chosen at run time (a scene value).
 template <int Dim> class Kernel {

@@ -171,8 +171,7 @@ template <int Dim> struct WaterFraction {
   std::array<Side, Dim> side_lo{}, side_hi{};
 
   WaterFraction() = default;
-  explicit WaterFraction(const Scene& s)
-      : kernel(kernel_type_from_name(s.kernel), s.h_over_dx * s.dx) {
+  explicit WaterFraction(const Scene& s) : kernel(s.kernel, s.h_over_dx * s.dx) {
     Vec<Dim> half_row = Vec<Dim>::Zero();
     half_row[Dim - 1] = 0.5 * s.dx;
     half_row_sum = 0.0;
@@ -318,8 +317,6 @@ double hydraulic_level(const ParticleStore<Dim>& p, const WaterColumn<Dim>& c, d
   return weights > 0 ? sum / weights : std::numeric_limits<double>::quiet_NaN();
 }
 
-enum class LevelMeasure { volume, surface, fraction, hydraulic };
-
 /// A window and how its level is read: "volume" (column_level), "surface" (surface_level),
 /// "fraction" (fraction_level) or "hydraulic" (hydraulic_level). A level zone filters all but
 /// the first in time (LevelController).
@@ -332,13 +329,9 @@ template <int Dim> struct LevelMeter {
 
   LevelMeter() = default;
   // The grid spans the window's ramps too: the columns there count with their weight.
-  LevelMeter(const Scene& s, const WaterColumn<Dim>& c, const std::string& how)
-      : window(c), grid(s, c.lo - c.ramp_lo, c.hi + c.ramp_hi),
-        measure(how == "surface"     ? LevelMeasure::surface
-                : how == "fraction"  ? LevelMeasure::fraction
-                : how == "hydraulic" ? LevelMeasure::hydraulic
-                                     : LevelMeasure::volume),
-        fraction(s), dx(s.dx) {
+  LevelMeter(const Scene& s, const WaterColumn<Dim>& c, LevelMeasure how)
+      : window(c), grid(s, c.lo - c.ramp_lo, c.hi + c.ramp_hi), measure(how), fraction(s),
+        dx(s.dx) {
     double g2 = 0.0;
     for (double g : s.gravity)
       g2 += g * g;
@@ -496,7 +489,8 @@ public:
       const auto count = static_cast<long>(
           std::min<double>(std::abs(std::trunc(deficit)), static_cast<double>(z.columns.size())));
       // An inflow zone only adds, an outflow zone only removes.
-      if (count == 0 || (deficit > 0 ? z.spec.role == "outflow" : z.spec.role == "inflow"))
+      if (count == 0 ||
+          (deficit > 0 ? z.spec.role == LevelRole::outflow : z.spec.role == LevelRole::inflow))
         continue;
       if (deficit > 0)
         actions[k].added = add(p, z, count, mass);

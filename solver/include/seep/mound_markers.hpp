@@ -24,14 +24,15 @@ template <int Dim> class MoundMarkers {
 public:
   MoundMarkers(const Scene& s, const Kernel<Dim>& kernel, const PeriodicBox<Dim>& box)
       : kernel_(kernel), search_(kernel.support(), box), rho_(s.rho),
-        corrected_(s.markers.gradient == "corrected"), tau_(s.markers.averaging_time) {
+        corrected_(s.markers.gradient == MarkerGradient::corrected),
+        tau_(s.markers.averaging_time) {
     double g = 0.0;
     for (double c : s.gravity)
       g += c * c;
     rho_g_ = s.rho * (g > 0 ? std::sqrt(g) : 1.0);
     series_.dim = Dim;
-    series_.interpolation = s.markers.interpolation;
-    series_.gradient = s.markers.gradient;
+    series_.interpolation = name_of(s.markers.interpolation); // the run file names them
+    series_.gradient = name_of(s.markers.gradient);
     series_.datum = s.head_datum;
     series_.averaging_time = s.markers.averaging_time;
     if (!s.has_markers()) return;

@@ -4,6 +4,7 @@
 
 #include "seep/neighbor_search.hpp"
 #include "seep/particles.hpp"
+#include "seep/scene_choices.hpp"
 #include "seep/sph_operators.hpp"
 #include "seep/wall_contact.hpp"
 
@@ -62,7 +63,7 @@ public:
 /// moves the velocity field against the particles wherever it is not uniform.
 template <int Dim> class FickianShifting final : public ParticleShifting<Dim> {
 public:
-  enum class ShiftedVelocity { kept, taylor };
+  using ShiftedVelocity = seep::ShiftedVelocity; // solver.shifting_velocity
   /// coefficient: c in D = c h^2.
   FickianShifting(double coefficient, ShiftedVelocity velocity)
       : coefficient_(coefficient), velocity_(velocity) {}

@@ -28,7 +28,7 @@ struct DragLaw {
 };
 
 inline DragLaw drag_law_of(const PorousRegion& region) {
-  return {region.alpha_c, region.beta_c, region.drag_form == "head_loss"};
+  return {region.alpha_c, region.beta_c, region.drag_form == DragForm::head_loss};
 }
 
 /// Local coefficients of the unified equation at porosity eps.
@@ -64,8 +64,9 @@ template <int Dim> class PorosityField {
 public:
   PorosityField(const Scene& scene, const Kernel<Dim>& kernel)
       : regions_(scene.porous), box_(periodic_box<Dim>(scene)), nu_(scene.nu),
-        added_mass_(scene.added_mass_coefficient), smoothed_(scene.porosity_profile == "smoothed"),
-        smoothed_resistance_(scene.porosity_profile == "smoothed_resistance") {
+        added_mass_(scene.added_mass_coefficient),
+        smoothed_(scene.porosity_profile == PorosityProfile::smoothed),
+        smoothed_resistance_(scene.porosity_profile == PorosityProfile::smoothed_resistance) {
     if (regions_.empty()) return;
     const double support = kernel.support();
     spacing_ = 0.5 * scene.dx;
@@ -119,7 +120,7 @@ public:
     // represents; with Darcy-velocity advection there is no pore lattice.
     std::vector<double> lattice_porosity;
     for (const auto& r : regions_)
-      lattice_porosity.push_back(scene.mound_advection == "pore"
+      lattice_porosity.push_back(scene.mound_advection == MoundAdvection::pore
                                      ? pore_lattice<Dim>(scene, r).porosity(scene.dx)
                                      : r.porosity);
 

@@ -4,6 +4,8 @@
 // the caller's x.
 #pragma once
 
+#include "seep/scene_choices.hpp" // PpeBackend
+
 #include <Eigen/SparseCore>
 
 #include <cstdint>
@@ -71,10 +73,7 @@ public:
 /// hierarchy kept across steps while it serves) | amg_cg_fresh (the hierarchy set up on every
 /// matrix).
 /// tolerance: relative residual.
-std::unique_ptr<PpeSolver> make_ppe_solver(const std::string& backend, double tolerance,
+std::unique_ptr<PpeSolver> make_ppe_solver(PpeBackend backend, double tolerance,
                                            int max_iterations);
-
-/// The names make_ppe_solver accepts.
-const std::vector<std::string>& ppe_backend_names();
 
 } // namespace seep

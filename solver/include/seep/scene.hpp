@@ -2,6 +2,8 @@
 // Every field here has a key in the schema (scene_schema.hpp); docs/scenes.md is generated from it.
 #pragma once
 
+#include "seep/scene_choices.hpp"
+
 #include <array>
 #include <optional>
 #include <stdexcept>
@@ -20,7 +22,7 @@ public:
 /// are (x, vertical) pairs: in 2D the region itself, in 3D the prism of that section across the
 /// whole domain in y (a flume's section, extruded across the flume).
 struct Region {
-  enum class Shape { box, polygon };
+  using Shape = RegionShape;
   Shape shape = Shape::box;
   std::vector<double> lo, hi; // box corners; a polygon's bounding box (set by the scene reader)
   std::vector<std::array<double, 2>> vertices; // polygon, counter-clockwise or not
@@ -29,13 +31,13 @@ struct Region {
 /// A porous region (rubble mound, porous layer): porosity, grain size and drag law.
 struct PorousRegion {
   Region region;
-  double porosity = 0.45;          // eps in (0, 1]
-  double d50 = 0.01;               // m, > 0
-  std::string drag_law = "irmay";  // irmay (100, 1.1) | ergun (150, 1.75) | van_gent (1000, 1.1)
-                                   // | custom
-  double alpha_c = 100.0;          // linear drag constant (from the named law, or given for custom)
-  double beta_c = 1.1;             // nonlinear drag constant (same)
-  std::string drag_form = "paper"; // paper (eq. 3 as written) | head_loss (the laws' own form)
+  double porosity = 0.45;                        // eps in (0, 1]
+  double d50 = 0.01;                             // m, > 0
+  DragConstants drag_law = DragConstants::irmay; // (100, 1.1); ergun (150, 1.75), van_gent
+                                                 // (1000, 1.1), custom: alpha_c, beta_c given
+  double alpha_c = 100.0; // linear drag constant (from the named law, or given for custom)
+  double beta_c = 1.1;    // nonlinear drag constant (same)
+  DragForm drag_form = DragForm::paper; // eq. 3 as written; head_loss: the laws' own form
 };
 
 /// A point that records pressure, velocity and piezometric head over time.
@@ -48,17 +50,17 @@ struct Probe {
 /// zone's columns, or its highest ones removed, so that the zone's level holds `level`.
 struct LevelZone {
   std::string name;
-  std::vector<double> lo, hi;     // the zone: a box spanning the water column, size dim
-  double level = 0.0;             // target level along the last axis (m)
-  double ramp_time = 0.0;         // s: the target goes from the level at t = 0 to `level` over it
-  double damping_time = 0.0;      // s: velocities in the zone relax to 0 on this time (0: none)
-  std::string measure = "volume"; // volume | surface | fraction | hydraulic (LevelMeter)
-  double filter_time = 1.0;       // s: surface | hydraulic: the reading's offset from the
-                                  // volume level is filtered over it (0: raw reading)
-  std::string role = "both";      // inflow (only adds) | outflow (only removes) | both
-  std::string sensor;             // a [[level_gauges]] name: the zone's target is trimmed until
-                                  // that gauge reads `level` ("": the zone's own reading)
-  double sensor_time = 1.0;       // s: the trim's integral time
+  std::vector<double> lo, hi; // the zone: a box spanning the water column, size dim
+  double level = 0.0;         // target level along the last axis (m)
+  double ramp_time = 0.0;     // s: the target goes from the level at t = 0 to `level` over it
+  double damping_time = 0.0;  // s: velocities in the zone relax to 0 on this time (0: none)
+  LevelMeasure measure = LevelMeasure::volume; // LevelMeter
+  double filter_time = 1.0;         // s: surface | hydraulic: the reading's offset from the
+                                    // volume level is filtered over it (0: raw reading)
+  LevelRole role = LevelRole::both; // inflow only adds, outflow only removes
+  std::string sensor;               // a [[level_gauges]] name: the zone's target is trimmed until
+                                    // that gauge reads `level` ("": the zone's own reading)
+  double sensor_time = 1.0;         // s: the trim's integral time
 };
 
 /// A water-level gauge: the level of the water column over x in [x - width/2, x + width/2]
@@ -67,17 +69,17 @@ struct LevelZone {
 struct LevelGauge {
   std::string name;
   double x = 0.0;
-  double width = 0.0;             // 0: 4 dx
-  std::string measure = "volume"; // volume | surface | fraction | hydraulic
+  double width = 0.0; // 0: 4 dx
+  LevelMeasure measure = LevelMeasure::volume;
 };
 
 /// Mound markers (paper section 4): fixed points in a porous region carrying piezometric head,
 /// hydraulic gradient, permeability and the fixed/movable state |i| > i_c. Not SPH particles.
 struct MarkerSettings {
-  std::optional<double> spacing;          // lattice of markers in the region; unset: gauges only
-  int porous = 0;                         // index of the [[porous]] region they fill
-  std::string interpolation = "shepard";  // shepard | eq14 (the paper's, unnormalised)
-  std::string gradient = "symmetric";     // symmetric (paper eq. 12) | corrected
+  std::optional<double> spacing; // lattice of markers in the region; unset: gauges only
+  int porous = 0;                // index of the [[porous]] region they fill
+  MarkerInterpolation interpolation = MarkerInterpolation::shepard; // eq14: the paper's
+  MarkerGradient gradient = MarkerGradient::symmetric;              // paper eq. 12
   std::optional<double> specific_gravity; // Gs of the grains: i_c = (Gs - 1)/(1 + e)
   double interval = 0.05;                 // s between samples
   double averaging_time = 0.0;            // s; > 0: fields averaged over every step (EMA)
@@ -102,9 +104,9 @@ struct Scene {
   std::vector<bool> periodic;               // size dim: periodic directions have no walls
 
   // [discretisation]
-  double dx = 0.01;                    // particle spacing (m)
-  double h_over_dx = 1.2;              // smoothing length / dx
-  std::string kernel = "cubic_spline"; // cubic_spline | wendland_c2
+  double dx = 0.01;       // particle spacing (m)
+  double h_over_dx = 1.2; // smoothing length / dx
+  KernelType kernel = KernelType::cubic_spline;
 
   // [[fluid]]: regions initially filled with water particles on a lattice.
   std::vector<Region> fluid;
@@ -126,42 +128,42 @@ struct Scene {
   double nu = 1.0e-6;                   // kinematic viscosity (m^2/s)
   double added_mass_coefficient = 0.34; // Cr = 1 + c (1 - eps)/eps (Van Gent 1995)
 
-  // [solver]: the robust scheme's values, as the schema's defaults (scene_schema.cpp).
-  std::string scheme = "robust"; // robust | steady | paper: the defaults of the rest
-  double alpha = 0.01;           // density-invariance relaxation (Asai 2012), in [0, 1]
-  double beta = 0.95;            // free-surface threshold on n_i/n_0, in (0, 1)
-  std::string surface_detection =
-      "position_divergence";                 // number_density | position_divergence | scan_region
+  // [solver]: the robust scheme's values, as the schema's defaults (scene_schema.cpp). The
+  // choices' values are listed in scene_choices.hpp; the comments say what the default does.
+  SchemePresetName scheme = SchemePresetName::robust; // the defaults of the rest
+  double alpha = 0.01; // density-invariance relaxation (Asai 2012), in [0, 1]
+  double beta = 0.95;  // free-surface threshold on n_i/n_0, in (0, 1)
+  SurfaceDetection surface_detection = SurfaceDetection::position_divergence;
   double surface_divergence_fraction = 0.75; // of the lattice's div r (1.5 of 2 in 2D)
   double surface_neighbor_fraction = 0.5; // also surface below this share of a lattice's neighbors
-  std::string pressure_gradient = "corrected"; // corrected | symmetric
-  std::string eddy_viscosity = "none";         // none | smagorinsky
+  PressureGradientForm pressure_gradient = PressureGradientForm::corrected;
+  EddyViscosity eddy_viscosity = EddyViscosity::none;
   double smagorinsky_cs = 0.12;
   double artificial_viscosity = 0.02; // C of nu_a = C h U (U: the velocity scale); 0 the paper's
-  std::string shifting = "fickian";   // none | fickian (Lind et al. 2012)
-  double shifting_coefficient = 0.5;  // D = coefficient * h^2 (dimensionless prefactor)
-  std::string shifting_velocity = "kept"; // kept | taylor (v + dr . grad v after the shift)
-  std::string porosity_profile = "smoothed_resistance"; // sharp | smoothed | smoothed_resistance
-  std::string drag_treatment = "implicit";              // implicit | explicit
-  std::string alpha_at_porosity_jumps = "off";          // off | on (the paper's literal form)
-  std::string alpha_near_surface = "compression";       // off | compression | on (the paper's)
-  std::string wall_pressure = "flux_rows";              // flux_rows | mirrored
-  std::string wall_contact = "no_penetration";          // none | no_penetration
-  std::string negative_pressure = "clamped";            // allowed | clamped
-  std::string wall_flux = "normal";                     // radial | normal (wall rows' flux)
-  std::string projection_positions = "current";         // current | predicted (x + dt v*)
-  std::string velocity_divergence = "plain";            // plain | corrected (PPE source)
-  std::string surface_pressure = "zero";                // zero | half_spacing (rho g.n dx/2)
-  std::string laplacian_normalisation = "none";         // none | lattice (Morris weights / m2)
-  std::string density_relaxation_step = "nominal";      // step | nominal
-  std::string mound_advection = "darcy";                // darcy (v_D) | pore (v_D / eps)
-  std::string time_scheme = "euler"; // euler (the paper's) | midpoint (2nd order)
-  std::string remeshing = "none";    // none | lattice (flows filling a periodic box)
-  int remesh_interval = 5;           // steps between remeshes
+  ShiftingRule shifting = ShiftingRule::fickian; // Lind et al. 2012
+  double shifting_coefficient = 0.5;             // D = coefficient * h^2 (dimensionless prefactor)
+  ShiftedVelocity shifting_velocity = ShiftedVelocity::kept; // taylor: v + dr . grad v
+  PorosityProfile porosity_profile = PorosityProfile::smoothed_resistance;
+  DragTreatment drag_treatment = DragTreatment::implicit;
+  AlphaAtJumps alpha_at_porosity_jumps = AlphaAtJumps::off;  // on: the paper's literal form
+  NearSurface alpha_near_surface = NearSurface::compression; // on: the paper's
+  WallPressureModel wall_pressure = WallPressureModel::flux_rows;
+  WallContactRule wall_contact = WallContactRule::no_penetration;
+  NegativePressure negative_pressure = NegativePressure::clamped;
+  WallFlux wall_flux = WallFlux::normal;                                   // wall rows' flux
+  ProjectionPositions projection_positions = ProjectionPositions::current; // predicted: x + dt v*
+  VelocityDivergence velocity_divergence = VelocityDivergence::plain;      // the PPE source
+  SurfacePressureCondition surface_pressure = SurfacePressureCondition::zero;    // or rho g.n dx/2
+  LaplacianNormalisation laplacian_normalisation = LaplacianNormalisation::none; // lattice: / m2
+  DensityRelaxationStep density_relaxation_step = DensityRelaxationStep::nominal;
+  MoundAdvection mound_advection = MoundAdvection::darcy; // darcy: v_D; pore: v_D / eps
+  TimeScheme time_scheme = TimeScheme::euler;             // the paper's; midpoint: 2nd order
+  Remeshing remeshing = Remeshing::none;                  // lattice: flows filling a periodic box
+  int remesh_interval = 5;                                // steps between remeshes
 
   // [ppe]
-  std::string ppe_backend = "amg_cg"; // cholmod | cg_jacobi | cg_ichol | amg_cg | amg_cg_fresh
-  double ppe_tolerance = 1e-8;        // relative residual for iterative backends
+  PpeBackend ppe_backend = PpeBackend::amg_cg;
+  double ppe_tolerance = 1e-8; // relative residual for iterative backends
   int ppe_max_iterations = 5000;
 
   // [time]

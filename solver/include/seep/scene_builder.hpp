@@ -239,7 +239,7 @@ template <int Dim> ParticleStore<Dim> build_particles(const Scene& s, double n0)
   // Open-water lattice points on a porous region's boundary stay: the pore-water lattice
   // inside starts half a spacing in, so the two lattices meet without a gap.
   // With Darcy-velocity advection one lattice fills open water and mound alike.
-  const bool pore_lattices = s.mound_advection == "pore";
+  const bool pore_lattices = s.mound_advection == MoundAdvection::pore;
   auto in_any_porous = [&](const Vec<Dim>& x) {
     if (!pore_lattices) return false;
     for (const auto& r : s.porous) {

@@ -2,6 +2,8 @@
 // docs/scenes.md is rendered from it, so the documentation and the checks cannot drift apart.
 #pragma once
 
+#include "seep/scene_choices.hpp"
+
 #include <limits>
 #include <string>
 #include <string_view>
@@ -44,10 +46,12 @@ struct SchemaKey {
   std::string_view default_value;    // TOML text; in 2D when default_value_3d is set
   std::string_view default_value_3d; // TOML text in 3D, "" when the default does not depend on it
   SchemaRange range;                 // numbers only
-  std::vector<std::string_view> choices; // allowed strings (or integers, as text); empty: any
-  std::string_view pattern;              // ECMAScript regex a string must match; empty: any
-  std::string_view required_when;        // conditional keys: `sibling = "value"`
-  std::string_view description;          // one line
+  // Allowed strings (or integers, as text); empty: any. A choice key's are its enum's names
+  // (choice_names, scene_choices.hpp), so what the parser accepts is what it can read.
+  std::vector<std::string_view> choices;
+  std::string_view pattern;       // ECMAScript regex a string must match; empty: any
+  std::string_view required_when; // conditional keys: `sibling = "value"`
+  std::string_view description;   // one line
 
   std::string_view section() const; // "solver", "fluid"
   std::string_view name() const;    // "alpha", "lo"
@@ -63,25 +67,25 @@ struct SchemaSection {
 /// Constants of a named porous drag law (porous[].drag_law other than "custom"):
 /// a = alpha_c nu (1-eps)^2/(eps^3 D50^2), b = beta_c (1-eps)/(eps^3 D50).
 struct NamedDragLaw {
-  std::string_view name; // "irmay"
+  DragConstants constants = DragConstants::irmay;
   double alpha_c = 0.0;
   double beta_c = 0.0;
 };
 
-/// irmay, ergun, van_gent; nullptr for "custom" or an unknown name.
-const NamedDragLaw* find_drag_law(std::string_view name);
+/// irmay, ergun, van_gent; nullptr for custom.
+const NamedDragLaw* find_drag_law(DragConstants constants);
 const std::vector<NamedDragLaw>& named_drag_laws();
 
 /// A named set of [solver] defaults (solver.scheme): the keys a scene leaves out take these
 /// values instead of the schema's; keys it gives keep theirs.
 struct SchemePreset {
-  std::string_view name;
+  SchemePresetName scheme = SchemePresetName::robust;
   std::string_view description;
   std::vector<std::pair<std::string_view, std::string_view>> defaults; // key path, TOML text
 };
 
-/// "robust" (the schema's own defaults), "steady", "paper"; nullptr for an unknown name.
-const SchemePreset* find_scheme_preset(std::string_view name);
+/// "robust" (the schema's own defaults), "steady", "paper".
+const SchemePreset& scheme_preset(SchemePresetName scheme);
 const std::vector<SchemePreset>& scheme_presets();
 
 /// Sections in file order; validation and docs follow this order.

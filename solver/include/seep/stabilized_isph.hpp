@@ -12,6 +12,7 @@
 #include "seep/porous_media.hpp"
 #include "seep/ppe_solvers.hpp"
 #include "seep/pressure_gradient.hpp"
+#include "seep/scene_choices.hpp"
 #include "seep/sph_operators.hpp"
 #include "seep/surface_pressure.hpp"
 #include "seep/tension_rule.hpp"
@@ -45,7 +46,7 @@ template <int Dim> struct IsphSettings {
   // paper's), the divergence of position below surface_divergence (Lee et al. 2008; Lind et al.
   // 2012: 1.5 of 2 in 2D), or Marrone et al.'s (2010) eigenvalue and scan-region test.
   // lattice_divergence is a full lattice's div r (1.98 for the cubic spline at h = 1.2 dx, 2D).
-  enum class SurfaceDetection { number_density, position_divergence, scan_region };
+  using SurfaceDetection = seep::SurfaceDetection;
   SurfaceDetection surface_detection = SurfaceDetection::number_density;
   double surface_divergence = 1.5;
   double lattice_divergence = Dim;
@@ -57,39 +58,39 @@ template <int Dim> struct IsphSettings {
   // gradient correction (exact for linear fields), the paper's symmetric form (eq. 12:
   // conserves momentum, and a positive pressure repels particles from each other), or the
   // plain difference form.
-  enum class PressureGradientForm { corrected, symmetric, difference };
+  using PressureGradientForm = seep::PressureGradientForm;
   PressureGradientForm pressure_gradient = PressureGradientForm::corrected;
   bool smagorinsky = false;
   double smagorinsky_cs = 0.12;
   // Particle shifting after the move (particle_shifting.hpp): none, or Fickian (Lind et al.
   // 2012; the surface band along the surface only).
-  enum class ShiftingRule { none, fickian };
+  using ShiftingRule = seep::ShiftingRule;
   ShiftingRule shifting = ShiftingRule::none;
   double shifting_coefficient = 0.5; // D = coefficient * h^2
   // The shifted particle's velocity: kept, or Taylor-expanded to its new position.
-  using ShiftedVelocity = typename FickianShifting<Dim>::ShiftedVelocity;
+  using ShiftedVelocity = seep::ShiftedVelocity;
   ShiftedVelocity shifting_velocity = ShiftedVelocity::kept;
   bool implicit_drag = true;   // drag at the new velocity (stable for any a dt)
   bool alpha_at_jumps = false; // density term also where the support crosses an eps jump
   // Density term on water with a free-surface particle in its support (near_surface_density.hpp):
   // none, only where the water is denser than its target (a cut-off support reads low, so an
   // excess is real), or both ways (the paper's literal form).
-  enum class NearSurface { off, compression, on };
+  using NearSurface = seep::NearSurface;
   NearSurface alpha_near_surface = NearSurface::off;
   // Wall and dummy particles' pressure (wall_pressure.hpp): PPE unknowns whose rows carry the
   // projection's flux condition (flux_rows), or the water's own pressure mirrored onto them,
   // P_w = P_i + rho g.(x_w - x_i) as seen from each water particle i (mirrored: dP/dn = rho
   // g.n; the no-penetration enters the water rows' divergence with the wall at rest;
   // docs/method.md, section 4).
-  enum class WallPressureModel { flux_rows, mirrored };
+  using WallPressureModel = seep::WallPressureModel;
   WallPressureModel wall_pressure = WallPressureModel::flux_rows;
   // Water closer to a wall than the first lattice row loses its velocity into the wall
   // (WallContact), or nothing is done (none: the projection alone holds it off).
-  enum class WallContactRule { none, no_penetration };
+  using WallContactRule = seep::WallContactRule;
   WallContactRule wall_contact = WallContactRule::none;
   // Negative pressures kept (allowed), or set to 0 after each solve (clamped: no tension;
   // tension_rule.hpp).
-  enum class NegativePressure { allowed, clamped };
+  using NegativePressure = seep::NegativePressure;
   NegativePressure negative_pressure = NegativePressure::allowed;
   // Wall rows' flux along the domain face's normal only (FluxRowWallPressure; solid bodies,
   // corners: r_ij).
@@ -112,7 +113,7 @@ template <int Dim> struct IsphSettings {
   // Free-surface Dirichlet value (surface_pressure.hpp): 0 (the paper's), or rho (-g.n) s/2,
   // the hydrostatic pressure over the half spacing s/2 between a surface particle and the
   // water's edge (docs/method.md, section 3).
-  enum class SurfacePressureCondition { zero, half_spacing };
+  using SurfacePressureCondition = seep::SurfacePressureCondition;
   SurfacePressureCondition surface_pressure = SurfacePressureCondition::zero;
 };
 
