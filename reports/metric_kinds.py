@@ -9,7 +9,8 @@
 - piping:     `piping_onset:<marker>`, `reference_piping:<marker>` - when a mound marker
               became movable, and whether the reference predicts it does (a piping map)
 - error:      judged with `<=` against a tolerance, or named like an error
-              (`err`, `L1`, `L2`, `Linf`, `_rel`, `_abs`); these get convergence tables and
+              (`err`, `L1`, `L2`, `Linf`, `_rel`, `_abs`, `rms`: the porous dam break's
+              `rms_eta_t0.35`, its surface's RMS deviation from the measured one); these get convergence tables and
               accuracy-versus-cost charts
 - other:      anything else (e.g. cost figures such as particle_steps_per_s)
 """
@@ -20,7 +21,8 @@ ORDER_PREFIX = "observed_order"
 STABILITY = "stability_class"
 PIPING_ONSET = "piping_onset"
 REFERENCE_PIPING = "reference_piping"
-_ERROR_NAME = re.compile(r"(err|(^|_)L(1|2|inf)(_|$)|_rel(_|$)|_abs(_|$))", re.IGNORECASE)
+_ERROR_NAME = re.compile(r"(err|(^|_)L(1|2|inf)(_|$)|_rel(_|$)|_abs(_|$)|(^|_)rms(_|$))",
+                         re.IGNORECASE)
 _COST_NAME = re.compile(r"(per_s$|^wall|^time_|_time$|^memory|^steps$|^iterations)")
 
 

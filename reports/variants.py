@@ -12,6 +12,8 @@ from dataclasses import dataclass
 # Keys that say how fine the run is; removing them from a variant leaves the variant group
 # (the series of runs that differ only in resolution).
 RESOLUTION_KEYS = ("H/dx", "nx", "dx", "grid")
+# A bare token `H/N` (standing_wave_2d's `mode=3,H/20`) says the resolution too: H/dx = N.
+_BARE_RESOLUTION = re.compile(r"^H/(\d+(?:\.\d*)?)$")
 
 
 def parse_variant(text):
@@ -42,9 +44,10 @@ def number(text):
 
 def _h_from_key(key, value):
     """A length proportional to the particle spacing, from one resolution key, or None.
-    H/dx=N and nx=N give 1/N; dx=v gives v; grid=NxM(xK) gives (N*M*K)^(-1/dims)."""
+    H/dx=N, nx=N and a bare H/N give 1/N; dx=v gives v; grid=NxM(xK) gives (N*M*K)^(-1/dims)."""
     if value is None:
-        return None
+        bare = _BARE_RESOLUTION.match(key)
+        return 1.0 / float(bare.group(1)) if bare and float(bare.group(1)) > 0 else None
     if key == "dx":
         x = number(value)
         return x if x and x > 0 else None
@@ -56,6 +59,11 @@ def _h_from_key(key, value):
         if parts and all(p and p > 0 for p in parts):
             return math.prod(parts) ** (-1.0 / len(parts))
     return None
+
+
+def is_resolution_key(key, value):
+    """A resolution key (`H/dx=25`, `nx=64`, `dx=0.01`, `grid=64x32`) or a bare `H/20`."""
+    return key in RESOLUTION_KEYS or (value is None and bool(_BARE_RESOLUTION.match(key)))
 
 
 @dataclass(frozen=True)
@@ -72,8 +80,8 @@ def split_resolution(text):
     Resolution(group='ppe=cg_jacobi,alpha=0.010', label='H/dx=25', h_key=0.04)
     """
     pairs = parse_variant(text)
-    res = [(k, v) for k, v in pairs if k in RESOLUTION_KEYS]
-    rest = [(k, v) for k, v in pairs if k not in RESOLUTION_KEYS]
+    res = [(k, v) for k, v in pairs if is_resolution_key(k, v)]
+    rest = [(k, v) for k, v in pairs if not is_resolution_key(k, v)]
     h = None
     for k, v in res:
         h = _h_from_key(k, v)

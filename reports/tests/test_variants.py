@@ -36,6 +36,13 @@ class Resolution(unittest.TestCase):
         self.assertEqual(r.label, "H/dx=25")
         self.assertAlmostEqual(r.h_key, 0.04)
 
+    def test_bare_h_over_n(self):
+        r = split_resolution("mode=3,H/20")
+        self.assertEqual((r.group, r.label), ("mode=3", "H/20"))
+        self.assertAlmostEqual(r.h_key, 1 / 20)
+        self.assertEqual(split_resolution("a/H=0.1,order=3,H/14").group, "a/H=0.1,order=3")
+        self.assertEqual(split_resolution("mode=3,order").group, "mode=3,order")
+
     def test_other_keys(self):
         self.assertAlmostEqual(split_resolution("nx=64,kernel=wendland").h_key, 1 / 64)
         self.assertEqual(split_resolution("nx=64,kernel=wendland").group, "kernel=wendland")
@@ -83,6 +90,8 @@ class Kinds(unittest.TestCase):
         self.assertEqual(k("pressure_L2_rel", 0.02), "error")
         self.assertEqual(k("velocity_Linf"), "error")          # by name, no tolerance
         self.assertEqual(k("front_position_err"), "error")
+        self.assertEqual(k("rms_eta_t0.35"), "error")          # a deviation from the measured
+        self.assertEqual(k("terms_count"), "other")            # rms only as a word
         self.assertEqual(k("particle_steps_per_s"), "other")
         self.assertEqual(k("particle_steps_per_s", 1e5, "<="), "other")   # a cost
         self.assertEqual(k("mass_total"), "other")
