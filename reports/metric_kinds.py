@@ -23,6 +23,8 @@ PIPING_ONSET = "piping_onset"
 REFERENCE_PIPING = "reference_piping"
 _ERROR_NAME = re.compile(r"(err|(^|_)L(1|2|inf)(_|$)|_rel(_|$)|_abs(_|$)|(^|_)rms(_|$))",
                          re.IGNORECASE)
+# A gauge's name inside a metric's name: `head_G12_gci_abs`, `level_error:G3`.
+_GAUGE_IN_NAME = re.compile(r"(?<=[_:])G\d+(?=_|$)")
 _COST_NAME = re.compile(r"(per_s$|^wall|^time_|_time$|^memory|^steps$|^iterations)")
 
 
@@ -65,3 +67,17 @@ def error_metrics(df):
         if m not in out and is_error(m, t, c):
             out.append(m)
     return out
+
+
+def gauge_pattern(metric):
+    """The metric's name with its gauge written G* (`head_G12_gci_abs` -> `head_G*_gci_abs`),
+    or None when the name holds no gauge (G<number> between underscores or after a colon).
+    The metrics of one case with the same pattern are one figure at every gauge."""
+    m = str(metric)
+    return _GAUGE_IN_NAME.sub("G*", m, count=1) if _GAUGE_IN_NAME.search(m) else None
+
+
+def gauge_in_name(metric):
+    """The gauge a metric name holds (`head_G12_gci_abs` -> `G12`), or None."""
+    found = _GAUGE_IN_NAME.search(str(metric))
+    return found.group(0) if found else None

@@ -111,6 +111,19 @@ def varying_keys(variants):
     return [k for k in seen if len(values[k]) > 1]
 
 
+def short_labels(groups):
+    """{group: its values of the keys that differ between the groups}: beside each other,
+    `ppe=cg_jacobi,surface_p=zero` and `ppe=cg_jacobi,surface_p=half_spacing` read
+    `surface_p=zero` and `surface_p=half_spacing`. A group left empty by that keeps its
+    group_label."""
+    keys = set(varying_keys(groups))
+    out = {}
+    for g in groups:
+        shown = format_variant([(k, v) for k, v in parse_variant(g) if k in keys])
+        out[g] = shown or group_label(g)
+    return out
+
+
 def sort_key(value):
     """Sorts numbers numerically before other text."""
     x = number(value)
