@@ -1,7 +1,7 @@
 """The report's charts, drawn with matplotlib (Agg) and returned as PNG bytes.
 
-accuracy_vs_cost, convergence, stability_map, gauge_plot, piping_map, history_trends,
-benchmark_ratios.
+pareto_chart, accuracy_vs_cost, gauge_metrics, convergence, stability_map, gauge_plot,
+piping_map, history_trends, benchmark_ratios.
 """
 import io
 import math
@@ -123,6 +123,96 @@ def accuracy_vs_cost(case, metric, groups):
         axes[1].set_title("error against particle count")
         fig.suptitle(f"{case}: {metric}", fontweight="bold")
         _legend_below(fig, handles, labels)
+        return _png(fig)
+
+
+# A family with more groups than this colours only the groups on its Pareto front.
+COLOURED_GROUPS = len(PALETTE)
+
+
+def _coloured_groups(points, on_front):
+    """The groups drawn in colour: all of them when they fit the palette, else those with
+    runs on the front, cheapest front run first (one colour kept for the rest, grey)."""
+    groups = list(dict.fromkeys(points["group"]))
+    if len(groups) <= COLOURED_GROUPS:
+        return groups
+    lead = points[on_front].sort_values("cost", kind="stable")["group"]
+    return list(dict.fromkeys(lead))[:COLOURED_GROUPS - 1]
+
+
+def pareto_chart(title, metric, points, on_front, labels):
+    """Every run of a family, error against wall time (log-log): one line per variant group
+    through its resolutions, the Pareto front as a dashed staircase with its runs ringed.
+    points: group, resolution, cost, error; on_front: boolean Series like points."""
+    coloured = _coloured_groups(points, on_front)
+    groups = list(dict.fromkeys(points["group"]))
+    others = [g for g in groups if g not in coloured]
+    annotate = len(groups) <= 3 and len(points) <= 12
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(7.6, 4.3))
+        handles, names = [], []
+        for g in others:
+            pts = points[points["group"] == g].sort_values("cost", kind="stable")
+            (line,) = ax.plot(pts["cost"], pts["error"], color="0.72", lw=0.8, marker="o",
+                              ms=3, zorder=1)
+        if others:
+            handles.append(line)
+            names.append(f"other variant groups ({len(others)})")
+        for i, g in enumerate(coloured):
+            pts = points[points["group"] == g].sort_values("cost", kind="stable")
+            st = _style(i)
+            (line,) = ax.plot(pts["cost"], pts["error"], lw=1.5, ms=6, zorder=3, **st)
+            if annotate:
+                for x, y, lab in zip(pts["cost"], pts["error"], pts["resolution"]):
+                    if lab:
+                        ax.annotate(lab, (x, y), textcoords="offset points", xytext=(5, 5),
+                                    fontsize=8, color=st["color"])
+            handles.append(line)
+            names.append(labels.get(g, g))
+        best = points[on_front].sort_values(["cost", "error"], kind="stable")
+        ax.plot(best["cost"], best["error"], color="black", ls="--", lw=1.0,
+                drawstyle="steps-post", zorder=2)
+        ax.scatter(best["cost"], best["error"], s=160, facecolors="none",
+                          edgecolors="black", linewidths=1.2, zorder=4)
+        handles.append(Line2D([], [], color="black", ls="--", lw=1.0, marker="o", ms=11,
+                              mfc="none", mew=1.2))
+        names.append(f"Pareto front ({len(best)} of {len(points)} runs)")
+        log_axis(ax, "x", list(points["cost"]), plain=True)
+        log_axis(ax, "y", list(points["error"]))
+        ax.grid(True, which="minor", alpha=0.12)
+        ax.set_xlabel("wall time of the run [s]")
+        ax.set_ylabel(metric_axis_label(metric))
+        ax.set_title(title, fontweight="bold")
+        ax.legend(handles, names, loc="upper left", bbox_to_anchor=(1.01, 1), frameon=False,
+                  fontsize=8)
+        return _png(fig)
+
+
+def gauge_metrics(title, ylabel, table):
+    """One figure at every gauge (e.g. the reference solver's GCI per head gauge) in one
+    chart: x the gauges, y the value (log), one marker series per variant group, its
+    tolerance dashed in the same colour. table: gauge, group, value, tolerance, wall_s."""
+    gauges = list(dict.fromkeys(table["gauge"]))
+    pos = {g: i for i, g in enumerate(gauges)}
+    with plt.rc_context(STYLE):
+        fig, ax = plt.subplots(figsize=(max(6.0, 2.5 + 0.3 * len(gauges)), 3.8))
+        for i, (group, rows) in enumerate(table.groupby("group", sort=False)):
+            st = _style(i)
+            wall = rows["wall_s"].max()
+            ax.plot([pos[g] for g in rows["gauge"]], rows["value"], lw=0, ms=6,
+                    label=f"{group_label(group)} (run: {wall:.3g} s)", **st)
+            tol = rows["tolerance"].dropna().unique()
+            if len(tol) == 1:
+                ax.axhline(tol[0], color=st["color"], ls="--", lw=1.0,
+                           label=f"tolerance {group_label(group)}: {tol[0]:.2g}")
+        log_axis(ax, "y", list(table["value"]) + list(table["tolerance"].dropna()))
+        ax.set_xticks(range(len(gauges)), gauges, rotation=90 if len(gauges) > 12 else 0,
+                      fontsize=8)
+        ax.set_xlim(-0.6, len(gauges) - 0.4)
+        ax.set_xlabel("gauge")
+        ax.set_ylabel(ylabel)
+        ax.set_title(title, fontweight="bold")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), frameon=False, fontsize=8)
         return _png(fig)
 
 

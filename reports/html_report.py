@@ -66,6 +66,10 @@ tbody tr.group-start td { border-top:2px solid #afb8c1; }
 figure { margin:12px 0 22px; }
 figure img { max-width:100%; height:auto; border:1px solid var(--line); border-radius:6px; }
 figcaption { font-size:13px; color:var(--muted); margin-top:4px; max-width:980px; }
+p.reading { font-weight:600; margin:-14px 0 22px; }
+details { margin:6px 0; border:1px solid var(--line); border-radius:6px; padding:4px 12px; }
+details > summary { cursor:pointer; font-weight:600; font-size:14px; padding:2px 0; }
+details[open] > summary { margin-bottom:6px; }
 .rules { font-size:13.5px; margin:2px 0 18px; padding-left:18px; }
 .swatch { display:inline-block; width:12px; height:12px; border-radius:2px; margin-right:6px;
   vertical-align:-1px; }

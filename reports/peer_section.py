@@ -35,13 +35,19 @@ def peer_tables(df, ratios):
                   numeric_columns=tuple(ratios.columns))]
 
 
+def read_runs(folder):
+    """The runs of both codes (peer.csv) in FOLDER, or None when there is none."""
+    csv = os.path.join(folder, "peer.csv") if folder else ""
+    return pd.read_csv(csv) if csv and os.path.isfile(csv) else None
+
+
 def section(folder):
-    csv = os.path.join(folder, "peer.csv")
-    if not os.path.isfile(csv):
+    runs = read_runs(folder)
+    if runs is None:
         return Section("peer", "Peer comparison", [Html(
             f"<p>No <code>peer.csv</code> in <code>{esc(folder)}</code>: run "
             "<code>benchmarks/peer_taylor_green.py --out FOLDER</code>.</p>")])
-    parts = [Html(INTRO)] + peer_tables(pd.read_csv(csv),
+    parts = [Html(INTRO)] + peer_tables(runs,
                                         pd.read_csv(os.path.join(folder, "peer_ratios.csv")))
     png = os.path.join(folder, "peer.png")
     if os.path.isfile(png):

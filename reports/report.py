@@ -1,6 +1,6 @@
 """The V&V report: builds DIR/<date>_<commit>/ from metric records, with a self-contained
-index.html (front page with the verdict, snapshots of the validation flows, accuracy tables,
-convergence and GCI, accuracy versus cost, stability maps, gauges, piping maps, history),
+index.html (front page with the verdict, accuracy versus cost, snapshots of the validation
+flows, accuracy tables, convergence and GCI, stability maps, gauges, piping maps, history),
 every table as Markdown and CSV in tables/, every chart as PNG in charts/, report.md, and a
 copy of the records as metrics.jsonl.
 
@@ -151,6 +151,9 @@ def build(args, argv=()):
         sections.append(Section("failures", "What failed", [
             accuracy.failure_table(table, problems)]))
     sections.append(frontpage.overview(records, df, table, superseded, ctx))
+    # Accuracy versus cost leads (the report's question: which method and setting gives
+    # what for what it costs), before the pictures of the flows, which judge nothing.
+    sections.append(cost_section.section(df, peer_section.read_runs(args.peer)))
     runs = args.runs if args.runs is not None else os.path.join(
         os.path.dirname(os.path.abspath(args.records[0])), "runs")
     flows = flow_section.section(df, runs)
@@ -158,7 +161,6 @@ def build(args, argv=()):
         sections.append(flows)
     sections.append(accuracy.section(table, superseded))
     sections.append(convergence_section.section(df))
-    sections.append(cost_section.section(df))
     for optional in (stability_section.section(df), gauge_section.section(df),
                      piping_section.section(df)):
         if optional is not None:

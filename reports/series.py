@@ -1,7 +1,8 @@
 """Resolution series: the newest records of one case, variant group (the variant without its
 resolution keys) and error metric, ordered coarse to fine, with their orders and GCI.
 
-resolution_series(df) -> [Series]; run_rows(df) -> one row per run (not per metric).
+resolution_series(df) -> [Series]; run_rows(df) -> one row per run (not per metric);
+cost_points(df); gauge_metric_table(df, suite, case, metrics).
 """
 import math
 from dataclasses import dataclass, field
@@ -153,3 +154,26 @@ def cost_points(df):
         result[key] = {g: pd.DataFrame(p).sort_values("n_particles", kind="stable")
                        .reset_index(drop=True) for g, p in groups.items()}
     return result
+
+
+def gauge_metric_table(df, suite, case, metrics):
+    """The metrics of one case that are one figure at several gauges (metric_kinds.
+    gauge_pattern), one row per gauge and variant group, the finest run of the group that
+    finished ok with a positive value: DataFrame(gauge, group, value, tolerance, wall_s), in
+    the order the metrics were written."""
+    rows = df[(df["suite"] == suite) & (df["case"] == case) & df["metric"].isin(metrics)]
+    out = []
+    for _, r in rows.iterrows():
+        v = _num(r["value"])
+        if r["status"] != "ok" or not (math.isfinite(v) and v > 0):
+            continue
+        out.append({"gauge": metric_kinds.gauge_in_name(r["metric"]),
+                    "group": split_resolution(r["variant"]).group, "value": v,
+                    "tolerance": _num(r["tolerance"]), "wall_s": _num(r["wall_s"]),
+                    "n": _num(r["n_particles"]), "_order": len(out)})
+    cols = ["gauge", "group", "value", "tolerance", "wall_s"]
+    if not out:
+        return pd.DataFrame(columns=cols)
+    t = pd.DataFrame(out).sort_values(["n", "_order"], kind="stable")
+    t = t.drop_duplicates(["gauge", "group"], keep="last").sort_values("_order", kind="stable")
+    return t[cols].reset_index(drop=True)

@@ -1,6 +1,8 @@
 """Accuracy versus cost on small synthetic frames: the Pareto front, the cost to reach an
 error, the comparison at equal error and its reading (pareto.py, cost_reading.py), the
-headline metric of a case family and the peer runs (families.py)."""
+headline metric of a case family and the peer runs (families.py), and the section
+(cost_section.py: the family charts first, the per-metric charts folded, a gauge set as one
+chart)."""
 import os
 import sys
 import unittest
@@ -11,10 +13,12 @@ TESTS = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(TESTS))
 sys.path.insert(0, TESTS)
 import cost_reading  # noqa: E402
+import cost_section  # noqa: E402
 import families  # noqa: E402
 import metric_kinds  # noqa: E402
 import pareto  # noqa: E402
 import synthetic  # noqa: E402
+from html_report import Html, Image  # noqa: E402
 from metric_records import latest  # noqa: E402
 
 
@@ -208,6 +212,34 @@ class GaugePattern(unittest.TestCase):
         self.assertEqual(metric_kinds.gauge_in_name("head_G12_gci_abs"), "G12")
         for m in ("level_error:sea", "GG1", "head_G1x_gci", "pressure_L2_rel"):
             self.assertIsNone(metric_kinds.gauge_pattern(m), m)
+
+
+class Section(unittest.TestCase):
+    def test_families_first_per_metric_folded_and_a_gauge_set_in_one_chart(self):
+        recs = synthetic.manufactured()
+        for dh, wall in (("0.040", 3.0), ("0.145", 2.9)):
+            for n in (10, 20):
+                recs.append(rec("ref", f"dh={dh},grid=h/{n}", "flux_rel", 1.0 / n,
+                                wall_s=wall * n / 20, suite="validation"))
+            for g in range(1, 6):
+                recs.append(rec("ref", f"dh={dh},gci", f"head_G{g}_gci_abs", g * 1e-6, 8e-5,
+                                wall_s=wall, suite="validation"))
+        s = cost_section.section(latest(pd.DataFrame(recs)))
+        self.assertEqual(s.id, "cost")
+        images = [p.name for p in s.parts if isinstance(p, Image)]
+        self.assertEqual(images[:2], ["pareto_verification_manufactured-2d",
+                                      "pareto_validation_ref"])
+        gauge_charts = [n for n in images if "head-g" in n]
+        self.assertEqual(gauge_charts, ["cost_validation_ref_head-g-gci-abs"])
+        html = "".join(p.text for p in s.parts if isinstance(p, Html))
+        self.assertIn('<details id="cost-validation-ref"><summary>ref: 2 charts', html)
+        self.assertEqual(html.count("<details"), html.count("</details>"))
+        self.assertIn('<p class="reading">At equal error (pressure_L2_rel', html)
+        first_details = next(i for i, p in enumerate(s.parts)
+                             if isinstance(p, Html) and "<details" in p.text)
+        last_pareto = max(i for i, p in enumerate(s.parts)
+                          if isinstance(p, Image) and p.name.startswith("pareto_"))
+        self.assertLess(last_pareto, first_details)
 
 
 if __name__ == "__main__":
