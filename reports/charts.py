@@ -16,6 +16,7 @@ from matplotlib.colors import ListedColormap  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 from mpl_toolkits.axes_grid1 import make_axes_locatable  # noqa: E402
+from PIL import Image as PILImage  # noqa: E402  (Debian python3-pil, matplotlib's own)
 
 import stability  # noqa: E402
 from variants import group_label  # noqa: E402
@@ -37,10 +38,17 @@ STYLE = {
 
 
 def _png(fig):
+    """The figure as a PNG of 256 colours at most: a chart's flat colours and antialiased
+    edges fit a palette without a visible change, at a third of the bytes of full RGBA, and
+    the bytes are what the page, with every chart embedded, takes to open."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", bbox_inches="tight", facecolor="white")
     plt.close(fig)
-    return buf.getvalue()
+    rgb = PILImage.open(io.BytesIO(buf.getvalue())).convert("RGB")
+    out = io.BytesIO()
+    rgb.quantize(colors=256, method=PILImage.Quantize.MEDIANCUT,
+                 dither=PILImage.Dither.NONE).save(out, format="PNG")
+    return out.getvalue()
 
 
 def _style(i):
@@ -130,6 +138,23 @@ def accuracy_vs_cost(case, metric, groups):
 COLOURED_GROUPS = len(PALETTE)
 
 
+# A family's axes span at least this factor, so that runs a few per cent apart read as close
+# and the axis keeps two labelled ticks.
+MIN_SPAN = 4.0
+
+
+def _log_limits(values, span):
+    """Log-axis limits around positive values: theirs with a margin of a tenth of their
+    span in decades, widened about their geometric centre to at least `span`."""
+    lo, hi = float(min(values)), float(max(values))
+    pad = (hi / lo) ** 0.1
+    lo, hi = lo / pad, hi * pad
+    if hi / lo < span:
+        centre, half = math.sqrt(lo * hi), math.sqrt(span)
+        lo, hi = centre / half, centre * half
+    return lo, hi
+
+
 def _coloured_groups(points, on_front):
     """The groups drawn in colour: all of them when they fit the palette, else those with
     runs on the front, cheapest front run first (one colour kept for the rest, grey)."""
@@ -177,8 +202,10 @@ def pareto_chart(title, metric, points, on_front, labels):
         handles.append(Line2D([], [], color="black", ls="--", lw=1.0, marker="o", ms=11,
                               mfc="none", mew=1.2))
         names.append(f"Pareto front ({len(best)} of {len(points)} runs)")
-        log_axis(ax, "x", list(points["cost"]), plain=True)
-        log_axis(ax, "y", list(points["error"]))
+        for which, col, plain in (("x", "cost", True), ("y", "error", False)):
+            lo, hi = _log_limits(points[col], MIN_SPAN)
+            (ax.set_xlim if which == "x" else ax.set_ylim)(lo, hi)
+            log_axis(ax, which, [lo, hi], plain=plain)
         ax.grid(True, which="minor", alpha=0.12)
         ax.set_xlabel("wall time of the run [s]")
         ax.set_ylabel(metric_axis_label(metric))

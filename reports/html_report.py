@@ -26,6 +26,9 @@ nav { position:sticky; top:0; z-index:5; background:#fff; border-bottom:1px soli
 nav a { color:var(--accent); text-decoration:none; margin-right:18px; white-space:nowrap; }
 nav a:hover { text-decoration:underline; }
 main { max-width:1240px; margin:0 auto; padding:8px 32px 48px; }
+/* Sections off screen are laid out when scrolled to: the page holds thousands of table rows
+   and some 200 charts, and laying them all out took most of its opening time. */
+main > section { content-visibility:auto; contain-intrinsic-size:auto 1500px; }
 h2 { font-size:21px; border-bottom:2px solid var(--line); padding-bottom:4px; margin:34px 0 12px;
   scroll-margin-top:48px; }
 h3 { font-size:17px; margin:26px 0 8px; scroll-margin-top:48px; }

@@ -12,6 +12,7 @@ import pandas as pd
 TESTS = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(TESTS))
 sys.path.insert(0, TESTS)
+import charts  # noqa: E402
 import cost_reading  # noqa: E402
 import cost_section  # noqa: E402
 import families  # noqa: E402
@@ -203,6 +204,16 @@ class Families(unittest.TestCase):
         # Without the case's records the peer runs are a family of their own.
         (alone,), _ = self.build([rec("other", "nx=1", "e_rel", 0.1)], peer)
         self.assertEqual((alone.case, len(alone.points)), ("taylor_green_2d", 2))
+
+
+class Axes(unittest.TestCase):
+    def test_runs_a_few_per_cent_apart_get_axes_spanning_four_times(self):
+        lo, hi = charts._log_limits([11.3, 12.0], charts.MIN_SPAN)
+        self.assertAlmostEqual(hi / lo, 4.0)
+        self.assertTrue(lo < 11.3 and 12.0 < hi)
+        lo, hi = charts._log_limits([0.01, 100.0], charts.MIN_SPAN)   # wide: a margin only
+        self.assertAlmostEqual(lo, 0.01 / 10 ** 0.4)
+        self.assertAlmostEqual(hi, 100.0 * 10 ** 0.4)
 
 
 class GaugePattern(unittest.TestCase):
