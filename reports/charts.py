@@ -134,8 +134,10 @@ def accuracy_vs_cost(case, metric, groups):
         return _png(fig)
 
 
-# A family with more groups than this colours only the groups on its Pareto front.
-COLOURED_GROUPS = len(PALETTE)
+# The family charts draw their Pareto front in black: their groups take the other colours,
+# and a family with more groups than that colours only those on its front.
+FAMILY_PALETTE = [c for c in PALETTE if c != "#000000"]
+COLOURED_GROUPS = len(FAMILY_PALETTE)
 
 
 # A family's axes span at least this factor, so that runs a few per cent apart read as close
@@ -185,7 +187,7 @@ def pareto_chart(title, metric, points, on_front, labels):
             names.append(f"other variant groups ({len(others)})")
         for i, g in enumerate(coloured):
             pts = points[points["group"] == g].sort_values("cost", kind="stable")
-            st = _style(i)
+            st = {"color": FAMILY_PALETTE[i], "marker": MARKERS[i % len(MARKERS)]}
             (line,) = ax.plot(pts["cost"], pts["error"], lw=1.5, ms=6, zorder=3, **st)
             if annotate:
                 for x, y, lab in zip(pts["cost"], pts["error"], pts["resolution"]):

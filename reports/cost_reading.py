@@ -1,7 +1,7 @@
 """The one-line reading under a family's accuracy-versus-cost chart, in words computed from
 its runs (pareto.compare with two or more variant groups, pareto.scaling with one):
 
-- "At equal error (pressure_L2_rel = 0.005, the smallest that two variant groups reach),
+- "At equal error (pressure_L2_rel = 0.005, the smallest that both variant groups reach),
   surface_p=half_spacing is at least 66 times cheaper than surface_p=zero (≤ 1.7 s against
   111 s)."
 - "ppe=cg_jacobi,alpha=0.010: halving the error costs 6.8 times the wall time (error ∝
@@ -38,7 +38,8 @@ def _times(cmp, other, labels):
 def comparison_text(cmp, metric, labels):
     x = labels[cmp.cheapest[0]]
     n = len(cmp.reaching)
-    which = (f"the smallest that two variant groups reach" if cmp.groups == 2 else
+    which = ("the smallest that both variant groups reach" if cmp.groups == 2 else
+             f"the smallest that all {n} variant groups reach" if n == cmp.groups else
              f"the smallest that {n} of the {cmp.groups} variant groups reach")
     text = (f"At equal error ({metric} = {number(cmp.error)}, {which}), {x} "
             f"{_times(cmp, cmp.runner_up, labels)}")

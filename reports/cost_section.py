@@ -18,9 +18,10 @@ INTRO = ("<p>What accuracy costs. One chart per case: every run that finished, i
          "one line per variant group (scheme, PPE backend, drag law, …). A run is on the "
          "<em>Pareto front</em> (ringed, dashed staircase) when no other run is both as "
          "cheap and as accurate. The line under each chart compares the groups at the "
-         "smallest error two of them reach (the cost of a group between two of its runs "
-         "interpolated log-log; ≤ where its cheapest run is already more accurate), or, with "
-         "one group, says what halving the error costs. Wall times depend on the machine and "
+         "smallest error that all of them (of more than three, half) reach: the cheapest against the "
+         "next and the dearest (the cost of a group between two of its runs interpolated "
+         "log-log, ≈; ≤ where its cheapest run is already more accurate); with one group it "
+         "says what halving the error costs. Wall times depend on the machine and "
          "thread count (see <a href=\"#overview\">What was run</a>).</p>")
 PER_METRIC = ("<p>Every error metric with two or more runs, against wall time (left) and "
               "particle count (right), one line per variant group, folded per case; a "

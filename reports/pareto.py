@@ -54,7 +54,8 @@ def cost_to_reach(points, error):
 
 @dataclass(frozen=True)
 class Comparison:
-    error: float        # the error compared at: the smallest that half the groups reach
+    error: float        # the error compared at: the smallest that all groups (more than
+    #                     three: half of them) reach
     reaching: list      # [(group, Reach)] of the groups that reach it, cheapest first
     groups: int         # groups in the family
 
@@ -81,14 +82,15 @@ class Comparison:
 
 
 def compare(points):
-    """The groups compared at equal error: at the smallest error that half the groups (two
-    at least) reach, each reaching group's cost (cost_to_reach), cheapest first. None with
-    fewer than two groups."""
+    """The groups compared at equal error: at the smallest error that every group reaches,
+    or with more than three groups half of them, each reaching group's cost
+    (cost_to_reach), cheapest first. None with fewer than two groups."""
     groups = list(dict.fromkeys(points["group"]))
     if len(groups) < 2:
         return None
     best = {g: points.loc[points["group"] == g, "error"].min() for g in groups}
-    target = sorted(best.values())[max(2, math.ceil(len(groups) / 2)) - 1]
+    need = len(groups) if len(groups) <= 3 else math.ceil(len(groups) / 2)
+    target = sorted(best.values())[need - 1]
     reaching = []
     for g in groups:
         r = cost_to_reach(points[points["group"] == g], target)

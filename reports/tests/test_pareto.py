@@ -74,7 +74,7 @@ class Compare(unittest.TestCase):
         self.assertAlmostEqual(ratio, 4.0)
         self.assertEqual(bound, "=")
         text = cost_reading.reading(family(rows))
-        self.assertEqual(text, "At equal error (e_rel = 0.01, the smallest that two variant "
+        self.assertEqual(text, "At equal error (e_rel = 0.01, the smallest that both variant "
                                "groups reach), a is 4 times cheaper than b (100 s against "
                                "400 s).")
 
@@ -112,10 +112,16 @@ class Compare(unittest.TestCase):
         self.assertIn("a costs about the same as b (1 s against 1.1 s)", text)
         self.assertIn("30 times cheaper than c, the dearest (30 s)", text)
 
-    def test_half_the_groups_set_the_error_compared_at(self):
+    def test_all_groups_or_half_of_more_than_three_set_the_error_compared_at(self):
         # Four groups: the comparison is at the second best error, not the best.
         rows = [("a", 1.0, 1e-4), ("b", 1.0, 1e-3), ("c", 1.0, 1e-2), ("d", 1.0, 1e-1)]
         self.assertAlmostEqual(pareto.compare(pts(rows)).error, 1e-3)
+        # Three: at the error all of them reach (the peer code beside two of seepsph's).
+        cmp = pareto.compare(pts(rows[1:]))
+        self.assertAlmostEqual(cmp.error, 1e-1)
+        self.assertEqual(len(cmp.reaching), 3)
+        self.assertIn("the smallest that all 3 variant groups reach",
+                      cost_reading.reading(family(rows[1:])))
 
     def test_one_group_has_no_comparison(self):
         self.assertIsNone(pareto.compare(pts([("a", 1.0, 0.1), ("a", 2.0, 0.05)])))

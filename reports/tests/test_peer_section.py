@@ -48,6 +48,27 @@ class Peer(unittest.TestCase):
         self.assertTrue(any(isinstance(p, Image) and p.png.startswith(b"\x89PNG")
                             for p in parts))
 
+    def test_the_peer_runs_are_on_the_taylor_green_cost_chart(self):
+        import cost_section
+        import synthetic
+        from metric_records import latest
+        import pandas as pd
+        df, _ = peer.tables(ROWS)
+        recs = [synthetic.record("taylor_green_2d", f"time=midpoint,nx={n}", "velocity_l1_rel",
+                                 0.1 / n, wall_s=n / 10.0) for n in (25, 50)]
+        with tempfile.TemporaryDirectory() as d:
+            df.to_csv(os.path.join(d, "peer.csv"), index=False)
+            runs = peer_section.read_runs(d)
+        self.assertIsNone(peer_section.read_runs(""))
+        parts = cost_section.section(latest(pd.DataFrame(recs)), runs).parts
+        text = "".join(p.text for p in parts if hasattr(p, "text"))
+        # At PySPH's error (0.02): seepsph's cheapest runs are already below it (≤).
+        self.assertIn("at least 8 times cheaper than peer run: PySPH (ISPH, Fickian "
+                      "shifting), the dearest (20 s)", text)
+        captions = [p.caption for p in parts if isinstance(p, Image)]
+        self.assertIn("4 runs in 3 variant groups", captions[0])
+        self.assertIn("peer runs", captions[0])
+
     def test_missing_folder_says_how_to_make_it(self):
         with tempfile.TemporaryDirectory() as d:
             parts = peer_section.section(d).parts

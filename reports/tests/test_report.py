@@ -123,6 +123,11 @@ class Smoke(Base):
                        "stability", "gauges", "piping"):
             self.assertHas(page, f'id="{anchor}"')
         self.assertLess(page.index('id="verdict"'), page.index('id="overview"'))
+        # Accuracy versus cost leads after the overview; its per-metric charts are folded.
+        self.assertLess(page.index('id="overview"'), page.index('id="cost"'))
+        self.assertLess(page.index('id="cost"'), page.index('id="accuracy"'))
+        self.assertHas(page, 'class="reading">At equal error (pressure_L2_rel')
+        self.assertHas(page, '<details id="cost-verification-manufactured-2d">')
         self.assertHas(page, "FAILED")
         # Failed, diverged and missing are shown with their messages.
         self.assertHas(page, "scene error: geometry.tank.width must be &gt; 0")
