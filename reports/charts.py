@@ -189,7 +189,7 @@ def pareto_chart(title, metric, points, on_front, labels):
             pts = points[points["group"] == g].sort_values("cost", kind="stable")
             st = {"color": FAMILY_PALETTE[i], "marker": MARKERS[i % len(MARKERS)]}
             (line,) = ax.plot(pts["cost"], pts["error"], lw=1.5, ms=6, zorder=3, **st)
-            if annotate:
+            if annotate and len(pts) >= 2:   # a lone run is named by the legend
                 for x, y, lab in zip(pts["cost"], pts["error"], pts["resolution"]):
                     if lab:
                         ax.annotate(lab, (x, y), textcoords="offset points", xytext=(5, 5),
