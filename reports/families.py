@@ -115,14 +115,13 @@ def families(latest_df, peer=None):
     for (suite, case), rows in latest_df.groupby(["suite", "case"], sort=False):
         if (suite, case) in sweeps:
             continue
-        is_peer_case = (suite, case) == PEER_CASE and peer_pts is not None
-        found = headline(rows)
-        if is_peer_case:
-            pts = usable_points(rows[rows["metric"] == PEER_METRIC])
-            judged = rows.loc[rows["metric"] == PEER_METRIC, "tolerance"].notna().any()
-            found = (PEER_METRIC, bool(judged), pd.concat([pts, peer_pts], ignore_index=True),
-                     [])
+        if (suite, case) == PEER_CASE and peer_pts is not None:
+            own = rows[rows["metric"] == PEER_METRIC]
+            found = (PEER_METRIC, bool(own["tolerance"].notna().any()),
+                     pd.concat([usable_points(own), peer_pts], ignore_index=True), [])
             peer_placed = True
+        else:
+            found = headline(rows)
         if found is None:
             left_out.append((suite, case, "no error metric with a positive value and a wall "
                              "time"))
