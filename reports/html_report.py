@@ -26,6 +26,9 @@ nav { position:sticky; top:0; z-index:5; background:#fff; border-bottom:1px soli
 nav a { color:var(--accent); text-decoration:none; margin-right:18px; white-space:nowrap; }
 nav a:hover { text-decoration:underline; }
 main { max-width:1240px; margin:0 auto; padding:8px 32px 48px; }
+/* Sections off screen are laid out when scrolled to: the page holds thousands of table rows
+   and some 200 charts, and laying them all out took most of its opening time. */
+main > section { content-visibility:auto; contain-intrinsic-size:auto 1500px; }
 h2 { font-size:21px; border-bottom:2px solid var(--line); padding-bottom:4px; margin:34px 0 12px;
   scroll-margin-top:48px; }
 h3 { font-size:17px; margin:26px 0 8px; scroll-margin-top:48px; }
@@ -66,6 +69,10 @@ tbody tr.group-start td { border-top:2px solid #afb8c1; }
 figure { margin:12px 0 22px; }
 figure img { max-width:100%; height:auto; border:1px solid var(--line); border-radius:6px; }
 figcaption { font-size:13px; color:var(--muted); margin-top:4px; max-width:980px; }
+p.reading { font-weight:600; margin:-14px 0 22px; }
+details { margin:6px 0; border:1px solid var(--line); border-radius:6px; padding:4px 12px; }
+details > summary { cursor:pointer; font-weight:600; font-size:14px; padding:2px 0; }
+details[open] > summary { margin-bottom:6px; }
 .rules { font-size:13.5px; margin:2px 0 18px; padding-left:18px; }
 .swatch { display:inline-block; width:12px; height:12px; border-radius:2px; margin-right:6px;
   vertical-align:-1px; }

@@ -9,7 +9,8 @@
 - piping:     `piping_onset:<marker>`, `reference_piping:<marker>` - when a mound marker
               became movable, and whether the reference predicts it does (a piping map)
 - error:      judged with `<=` against a tolerance, or named like an error
-              (`err`, `L1`, `L2`, `Linf`, `_rel`, `_abs`); these get convergence tables and
+              (`err`, `L1`, `L2`, `Linf`, `_rel`, `_abs`, `rms`: the porous dam break's
+              `rms_eta_t0.35`, its surface's RMS deviation from the measured one); these get convergence tables and
               accuracy-versus-cost charts
 - other:      anything else (e.g. cost figures such as particle_steps_per_s)
 """
@@ -20,7 +21,10 @@ ORDER_PREFIX = "observed_order"
 STABILITY = "stability_class"
 PIPING_ONSET = "piping_onset"
 REFERENCE_PIPING = "reference_piping"
-_ERROR_NAME = re.compile(r"(err|(^|_)L(1|2|inf)(_|$)|_rel(_|$)|_abs(_|$))", re.IGNORECASE)
+_ERROR_NAME = re.compile(r"(err|(^|_)L(1|2|inf)(_|$)|_rel(_|$)|_abs(_|$)|(^|_)rms(_|$))",
+                         re.IGNORECASE)
+# A gauge's name inside a metric's name: `head_G12_gci_abs`, `level_error:G3`.
+_GAUGE_IN_NAME = re.compile(r"(?<=[_:])G\d+(?=_|$)")
 _COST_NAME = re.compile(r"(per_s$|^wall|^time_|_time$|^memory|^steps$|^iterations)")
 
 
@@ -63,3 +67,17 @@ def error_metrics(df):
         if m not in out and is_error(m, t, c):
             out.append(m)
     return out
+
+
+def gauge_pattern(metric):
+    """The metric's name with its gauge written G* (`head_G12_gci_abs` -> `head_G*_gci_abs`),
+    or None when the name holds no gauge (G<number> between underscores or after a colon).
+    The metrics of one case with the same pattern are one figure at every gauge."""
+    m = str(metric)
+    return _GAUGE_IN_NAME.sub("G*", m, count=1) if _GAUGE_IN_NAME.search(m) else None
+
+
+def gauge_in_name(metric):
+    """The gauge a metric name holds (`head_G12_gci_abs` -> `G12`), or None."""
+    found = _GAUGE_IN_NAME.search(str(metric))
+    return found.group(0) if found else None
