@@ -23,10 +23,12 @@ set_tests_properties(verification.standing_wave_2d.fine verification.standing_wa
                      PROPERTIES LABELS "verification;nightly" TIMEOUT 3600 PROCESSORS 2)
 
 # A solitary wave on a flat bed (a / H = 0.1, Grimshaw's third-order start, crest 10 H from the
-# left wall), measured over 10 depths after 6 of settling: amplitude within 2 % and speed within
-# 1 % of sqrt(g (H + a)), judged at the finest resolution of the nightly run. Measured (one
-# thread): H/20 A / a 1.015..1.033 after settling, speed -1.44 %; H/40 A / a 0.978..1.004, speed
-# -1.19 % (1506 s): both targets open (docs/method.md, section 4), so the quick run records them.
+# left wall of a 40 H tank), measured over 10 depths after 10 of settling (the start's lag lasts
+# about 8: solitary_wave_case.cpp): amplitude within 2 % and speed within 1 % of sqrt(g (H + a)),
+# judged at the finest resolution of the nightly run. Measured (H/40 two threads, 2978 s, the
+# others one): speed -2.1 % (H/10), -1.7 % (H/14), -0.44 % (H/20), -0.50 % (H/40); A / a after
+# settling 0.975-0.993 at H/40 (the amplitude's 2 % open: docs/method.md, section 4), so the
+# quick run records both.
 add_executable(solitary_wave_case solitary_wave_case.cpp)
 target_link_libraries(solitary_wave_case PRIVATE seep seep_warnings CLI11::CLI11)
 set(solitary_wave ${PROJECT_SOURCE_DIR}/scenes/solitary_wave_2d.toml --case solitary_wave_2d

@@ -37,12 +37,27 @@
 // level B the median of the columns outside that window (one depth off the walls): a still
 // level off by a fraction of dx (the top row settling) does not enter A. (B left free instead,
 // it trades against A: the window's edges stand at 7 % of a, and at H/10 B came out at -0.2 dx
-// with A 20-40 % high.) After a settling time (the wave travelling --settle depths, 6 by
+// with A 20-40 % high.) After a settling time (the wave travelling --settle depths, 10 by
 // default) the speed is the least-squares slope of X(t) (line_fit), the amplitude A(t) / a.
-// Why 6: the cut-lattice start relaxes with a dip of the amplitude, 2.6-4.1 % at 3-4 depths, the
+// Why 10: the cut-lattice start relaxes with a dip of the amplitude, 2.6-4.1 % at 3-4 depths, the
 // same at H/14, H/20 and H/40 and at a / H = 0.1 and 0.2, and with the shifting, the artificial
 // viscosity, the surface test or the surface pressure changed (measured): a property of the
-// start, not of the propagation. It is recorded (amplitude_start_transient), not hidden.
+// start, not of the propagation. During the dip the crest runs ahead (up to +26 % over 0.1 s
+// at H/20), then lags until about 8 depths. Measured over 40 depths in a 60 H tank (one
+// thread; the speed's slope over 10 depths from the depth given):
+//
+//   from depth              6       8.3     10.4    12.5    15.6    21.8    30.1
+//   H/10 (a = 1 dx)       -3.7 %  -2.4 %  -2.1 %  -2.2 %  -2.1 %  -1.8 %  -1.7 %
+//   H/14                  -3.6 %  -2.1 %  -1.4 %  -1.1 %  -1.3 %  -1.4 %  -1.5 %
+//   H/20                  -1.43 % -0.61 % -0.35 % -0.18 % -0.17 % -0.43 % -0.44 %
+//   H/40 (40 H tank)      -1.22 % -0.70 % -0.50 %
+//
+// From 6 depths the speed mixes the start's lag into the propagation's (at H/20 -1.43 %
+// against -0.2 to -0.4 % later); from 10 on it is within 0.3 % of every later window. The
+// amplitude keeps a slow swing after the start (H/20: A / a 1.035 at 7 depths, 1.016 at 18,
+// 1.028 at 36; H/40: 1.004 at 7, 0.976 at 17-20), which no settling time removes. Both the
+// start's speed and its amplitude are recorded (speed_start_transient,
+// amplitude_start_transient), not hidden.
 //
 // Judged at the finest resolution (recorded at the others; the targets):
 //   amplitude_rel_change = max over the samples after settling of |A(t) / a - 1| <= 2%
@@ -204,7 +219,7 @@ int main(int argc, char** argv) {
   seep::verification::CaseOptions opt;
   opt.label = "solitary_wave_2d";
   std::vector<int> resolutions;
-  double amplitude = 0.1, start = 10.0, settle = 6.0, travel = 10.0, sample = 0.05;
+  double amplitude = 0.1, start = 10.0, settle = 10.0, travel = 10.0, sample = 0.05;
   int order = 3;
   bool targets_recorded = false;
   app.add_option("scene", scene_path,
@@ -351,6 +366,14 @@ int main(int argc, char** argv) {
         amp_final = ratio;
         amp_change = std::max(amp_change, std::abs(ratio - 1));
       }
+      // The start's speed: the slope of X(t) over the settling samples after t = 0.
+      std::vector<double> ts_start, Xs_start;
+      for (std::size_t k = 1; k < ts.size() && ts[k] < t_settle * (1 - 1e-9); ++k) {
+        ts_start.push_back(ts[k]);
+        Xs_start.push_back(Xs[k]);
+      }
+      const double start_speed =
+          ts_start.size() >= 3 ? seep::verification::line_fit(ts_start, Xs_start).first : 0.0;
       const bool measured = tm.size() >= 3;
       const double speed = measured ? seep::verification::line_fit(tm, Xm).first : 0.0;
       const double speed_error = speed / c_target - 1;
@@ -389,6 +412,8 @@ int main(int argc, char** argv) {
            number_text(As.empty() ? 0.0 : As.front() / a, 4));
       records.add_metric(r, "amplitude_start_transient", transient, std::nullopt);
       note("largest |A / a - 1| before t = " + number_text(t_settle, 3) + " s");
+      records.add_metric(r, "speed_start_transient", start_speed / c_target - 1, std::nullopt);
+      note("signed, c over the settling samples (t = 0 excluded) against sqrt(g (H + a))");
       records.add_metric(r, "speed_rel_error", std::abs(speed_error),
                          N == finest && !targets_recorded ? std::optional<double>(0.01)
                                                           : std::nullopt);
