@@ -53,7 +53,7 @@
 //   H/40 (40 H tank)      -1.22 % -0.70 % -0.50 %
 //
 // From 6 depths the speed mixes the start's lag into the propagation's (at H/20 -1.43 %
-// against -0.2 to -0.4 % later); from 10 on it is within 0.3 % of every later window. The
+// against -0.2 to -0.4 % later); from 10 on it is within 0.4 % of every later window. The
 // amplitude keeps a slow swing after the start (H/20: A / a 1.035 at 7 depths, 1.016 at 18,
 // 1.028 at 36; H/40: 1.004 at 7, 0.976 at 17-20), which no settling time removes. Both the
 // start's speed and its amplitude are recorded (speed_start_transient,
