@@ -21,6 +21,7 @@ import pandas as pd
 
 from metric_kinds import is_cost, kind
 from metric_records import STABILITY_CLASS, STABILITY_EXPECTATION
+from tables import duration
 
 # Worst first: the first of these a case has is its verdict.
 FAILING = ("MISSING", "failed", "diverged", "FAIL")
@@ -110,14 +111,6 @@ def case_rows(table):
                                       "wall_s"])
 
 
-def wall_text(seconds):
-    if seconds is None or (isinstance(seconds, float) and math.isnan(seconds)):
-        return "-"
-    if seconds < 60:
-        return f"{seconds:.1f} s"
-    return f"{int(seconds // 60)} min {seconds % 60:02.0f} s"
-
-
 def _label(suite, case, verdict):
     # An expected case without records has no suite.
     return case if verdict == "MISSING" else f"{suite}.{case}"
@@ -128,7 +121,7 @@ def format_cases(rows):
     if rows.empty:
         return ["(no cases)"]
     cells = [{"verdict": r["verdict"], "case": _label(r["suite"], r["case"], r["verdict"]),
-              "judged": r["judged"], "headline": r["headline"], "wall": wall_text(r["wall_s"])}
+              "judged": r["judged"], "headline": r["headline"], "wall": duration(r["wall_s"])}
              for _, r in rows.iterrows()]
     head = {"verdict": "verdict", "case": "case", "judged": "passed",
             "headline": "headline figure (nearest its bound)", "wall": "wall"}

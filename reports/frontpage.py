@@ -7,18 +7,7 @@ import accuracy
 from html_report import Html, Section, esc
 from series import run_rows
 from summary_table import MISSING_SUITE
-from tables import Table, fixed
-
-
-def duration(seconds):
-    if seconds is None or pd.isna(seconds):
-        return "-"
-    s = float(seconds)
-    if s < 60:
-        return f"{s:.1f} s"
-    if s < 3600:
-        return f"{int(s // 60)} min {int(round(s % 60)):02d} s"
-    return f"{int(s // 3600)} h {int(round(s % 3600 / 60)):02d} min"
+from tables import Table, duration, fixed
 
 
 def _plural(n, word):

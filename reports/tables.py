@@ -131,3 +131,15 @@ def percent(x, dash="-"):
     if x is None or pd.isna(x):
         return dash
     return f"{100 * x:.3g} %"
+
+
+def duration(seconds):
+    """A wall time as a reader takes it in: 7.2 s, 4 min 21 s, 1 h 05 min; "-" for none."""
+    if seconds is None or pd.isna(seconds):
+        return "-"
+    s = float(seconds)
+    if s < 60:
+        return f"{s:.1f} s"
+    if s < 3600:
+        return f"{int(s // 60)} min {int(round(s % 60)):02d} s"
+    return f"{int(s // 3600)} h {int(round(s % 3600 / 60)):02d} min"

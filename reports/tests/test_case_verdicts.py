@@ -14,6 +14,7 @@ sys.path.insert(0, REPORTS)
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import case_verdicts  # noqa: E402
 import summary_table  # noqa: E402
+import tables  # noqa: E402
 from test_summary_table import ResultsDir, record  # noqa: E402
 
 
@@ -120,9 +121,9 @@ class WallTime(unittest.TestCase):
         self.assertAlmostEqual(row_of(t, "hydrostatic_2d")["wall_s"], 2 * 2.7)
 
     def test_text(self):
-        self.assertEqual(case_verdicts.wall_text(7.21), "7.2 s")
-        self.assertEqual(case_verdicts.wall_text(261.0), "4 min 21 s")
-        self.assertEqual(case_verdicts.wall_text(None), "-")
+        self.assertEqual(tables.duration(7.21), "7.2 s")
+        self.assertEqual(tables.duration(261.0), "4 min 21 s")
+        self.assertEqual(tables.duration(None), "-")
 
 
 class Failures(unittest.TestCase):
