@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <omp.h>
 #include <stdexcept>
 #include <vector>
 
@@ -92,7 +93,7 @@ public:
   /// Builds the neighbor lists of all points (every point is also a query point).
   NeighborList build(const std::vector<Vec<Dim>>& x) {
     bin(x);
-    return lists(x, x, {}, true);
+    return lists(x, {}, true);
   }
 
   /// Neighbor lists of other points among x: for query k, every j with |q_k - x_j| < radius,
@@ -100,7 +101,7 @@ public:
   NeighborList query(const std::vector<Vec<Dim>>& x, const std::vector<Vec<Dim>>& queries,
                      const std::vector<std::int64_t>& skip = {}) {
     bin(x);
-    return lists(x, queries, skip, false);
+    return lists(queries, skip, false);
   }
 
   double radius() const { return radius_; }
@@ -109,27 +110,41 @@ public:
 private:
   using CellIndex = std::array<std::int64_t, Dim>;
 
-  /// The lists of the queries over the binned points x, each skipping skip[k] (none when skip
-  /// is empty), or itself (self: the queries are x). Two passes: count, then fill.
-  NeighborList lists(const std::vector<Vec<Dim>>& x, const std::vector<Vec<Dim>>& queries,
-                     const std::vector<std::int64_t>& skip, bool self) const {
+  /// The lists of the queries over the binned points, each skipping skip[k] (none when skip
+  /// is empty), or itself (self: the queries are x). One pass: each thread gathers the lists
+  /// of its contiguous share of the queries into its own buffer, which is then copied to its
+  /// place (counting first and gathering again tested every candidate twice).
+  NeighborList lists(const std::vector<Vec<Dim>>& queries, const std::vector<std::int64_t>& skip,
+                     bool self) {
     const std::size_t n = queries.size();
     auto skipped = [&](std::int64_t k) { return self ? k : skip.empty() ? -1 : skip[k]; };
     NeighborList list;
     list.offset.assign(n + 1, 0);
-    std::vector<std::int32_t> counts(n, 0);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t k = 0; k < static_cast<std::int64_t>(n); ++k)
-      counts[k] = for_each_candidate(x, queries[k], skipped(k), [](std::int32_t) {});
-    for (std::size_t k = 0; k < n; ++k)
-      list.offset[k + 1] = list.offset[k] + counts[k];
-    list.index.resize(static_cast<std::size_t>(list.offset[n]));
-#pragma omp parallel for schedule(static)
-    for (std::int64_t k = 0; k < static_cast<std::int64_t>(n); ++k) {
-      std::int64_t end = list.offset[k];
-      for_each_candidate(x, queries[k], skipped(k), [&](std::int32_t j) { list.index[end++] = j; });
-      // Sorted neighbors give a deterministic order for sums (repeatable results).
-      std::sort(list.index.begin() + list.offset[k], list.index.begin() + end);
+    found_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+    {
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      const auto threads = static_cast<std::size_t>(omp_get_num_threads());
+      const std::size_t k0 = n * t / threads, k1 = n * (t + 1) / threads;
+      std::vector<std::int32_t>& mine = found_[t].index;
+      mine.clear();
+      for (std::size_t k = k0; k < k1; ++k) {
+        const std::size_t start = mine.size();
+        for_each_candidate(queries[k], skipped(static_cast<std::int64_t>(k)),
+                           [&](std::int32_t j) { mine.push_back(j); });
+        // Sorted neighbors give a deterministic order for sums (repeatable results).
+        std::sort(mine.begin() + static_cast<std::ptrdiff_t>(start), mine.end());
+        list.offset[k + 1] = static_cast<std::int64_t>(mine.size() - start);
+      }
+#pragma omp barrier
+#pragma omp single
+      {
+        for (std::size_t k = 0; k < n; ++k)
+          list.offset[k + 1] += list.offset[k];
+        list.index.resize(static_cast<std::size_t>(list.offset[n]));
+      }
+      std::copy(mine.begin(), mine.end(),
+                list.index.begin() + static_cast<std::ptrdiff_t>(list.offset[k0]));
     }
     return list;
   }
@@ -169,6 +184,10 @@ private:
     std::vector<std::int64_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
       sorted_[fill[cell_of_[i]]++] = static_cast<std::int32_t>(i);
+    // The positions in cell order: a cell's candidates are read from one contiguous run.
+    sorted_position_.resize(n);
+    for (std::size_t s = 0; s < n; ++s)
+      sorted_position_[s] = x[static_cast<std::size_t>(sorted_[s])];
   }
 
   CellIndex cell_coords(const Vec<Dim>& p) const {
@@ -188,10 +207,9 @@ private:
     return l;
   }
 
-  /// Calls f(j) for every point j of x within the radius of xi, but skip; returns the count.
+  /// Calls f(j) for every binned point j within the radius of xi, but skip; returns the count.
   template <class F>
-  std::int32_t for_each_candidate(const std::vector<Vec<Dim>>& x, const Vec<Dim>& xi,
-                                  std::int64_t skip, F&& f) const {
+  std::int32_t for_each_candidate(const Vec<Dim>& xi, std::int64_t skip, F&& f) const {
     const CellIndex ci = cell_coords(xi);
     const double r2 = radius_ * radius_;
     std::int32_t count = 0;
@@ -213,7 +231,7 @@ private:
         for (std::int64_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
           const std::int32_t j = sorted_[s];
           if (j == skip) continue;
-          if (box_.separation(xi, x[j]).squaredNorm() < r2) {
+          if (box_.separation(xi, sorted_position_[s]).squaredNorm() < r2) {
             f(j);
             ++count;
           }
@@ -235,6 +253,13 @@ private:
   std::vector<std::int64_t> cell_start_;
   std::vector<std::int64_t> cell_of_;
   std::vector<std::int32_t> sorted_;
+  std::vector<Vec<Dim>> sorted_position_;
+  // Each thread's lists, reused across builds; a cache line each, as every push_back writes
+  // the vector's end (adjacent vectors made the search 25% slower).
+  struct alignas(64) ThreadLists {
+    std::vector<std::int32_t> index;
+  };
+  std::vector<ThreadLists> found_;
 };
 
 } // namespace seep

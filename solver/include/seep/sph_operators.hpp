@@ -24,9 +24,13 @@ namespace seep {
 /// r = x_i - x_j (minimum image), W_ij and grad_i W_ij.
 template <int Dim> struct PairData {
   std::vector<Vec<Dim>> r;
-  std::vector<double> distance;
   std::vector<double> w;
-  std::vector<Vec<Dim>> grad_w;
+  /// W'(|r|) / |r| (0 at |r| = 0): grad W = r W'/|r| is formed where it is read, not stored
+  /// (two fewer numbers a pair to write and read: the pairs are most of a step's memory).
+  std::vector<double> slope;
+
+  Vec<Dim> grad_w(std::int64_t k) const { return r[k] * slope[k]; }
+  double distance(std::int64_t k) const { return r[k].norm(); }
 
   /// With per-particle smoothing lengths h (variable resolution), each pair uses
   /// h_ij = (h_i + h_j)/2, which keeps W_ij = W_ji; empty h: the kernel's own h.
@@ -35,20 +39,17 @@ template <int Dim> struct PairData {
                std::span<const double> h = {}) {
     const std::size_t m = list.index.size();
     r.resize(m);
-    distance.resize(m);
     w.resize(m);
-    grad_w.resize(m);
+    slope.resize(m);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i)
       for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
         const auto j = list.index[k];
         r[k] = box.separation(x[i], x[j]);
-        distance[k] = r[k].norm();
+        const double distance = r[k].norm();
         const double hij = h.empty() ? kernel.h() : 0.5 * (h[i] + h[j]);
-        w[k] = kernel.value(distance[k], hij);
-        grad_w[k] = distance[k] > 0
-                        ? Vec<Dim>(r[k] * (kernel.derivative(distance[k], hij) / distance[k]))
-                        : Vec<Dim>::Zero();
+        w[k] = kernel.value(distance, hij);
+        slope[k] = distance > 0 ? kernel.derivative(distance, hij) / distance : 0.0;
       }
   }
 };
@@ -80,7 +81,7 @@ Mat<Dim> gradient_correction_at(std::int64_t i, const NeighborList& list,
   Mat<Dim> m = Mat<Dim>::Zero();
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
     if (counts(list.index[k]))
-      m -= volume[list.index[k]] * pairs.grad_w[k] * pairs.r[k].transpose();
+      m -= volume[list.index[k]] * pairs.grad_w(k) * pairs.r[k].transpose();
   const double det = m.determinant();
   return (std::abs(det) > 1e-3) ? Mat<Dim>(m.inverse()) : Mat<Dim>::Identity();
 }
@@ -103,7 +104,7 @@ Vec<Dim> difference_gradient_sum(std::int64_t i, const NeighborList& list,
                                  double f_i, NeighborValue f_of) {
   Vec<Dim> g = Vec<Dim>::Zero();
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
-    g += volume[list.index[k]] * (f_of(k) - f_i) * pairs.grad_w[k];
+    g += volume[list.index[k]] * (f_of(k) - f_i) * pairs.grad_w(k);
   return g;
 }
 
@@ -127,7 +128,7 @@ Vec<Dim> symmetric_gradient_sum(std::int64_t i, const NeighborList& list,
   const double ai = f_i / (rho_i * rho_i);
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
     const auto [f_j, rho_j] = sample_of(k);
-    g += mass[list.index[k]] * (ai + f_j / (rho_j * rho_j)) * pairs.grad_w[k];
+    g += mass[list.index[k]] * (ai + f_j / (rho_j * rho_j)) * pairs.grad_w(k);
   }
   return rho_i * g;
 }
@@ -151,7 +152,7 @@ double divergence(std::int64_t i, const NeighborList& list, const PairData<Dim>&
   double s = 0.0;
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
     const auto j = list.index[k];
-    s += volume[j] * (v[j] - v[i]).dot(pairs.grad_w[k]);
+    s += volume[j] * (v[j] - v[i]).dot(pairs.grad_w(k));
   }
   return s;
 }
@@ -160,8 +161,8 @@ double divergence(std::int64_t i, const NeighborList& list, const PairData<Dim>&
 /// lap f_i = -sum_j V_j w_ij (f_i - f_j), w_ij = -2 r.gradW / (r^2 + eta^2), eta = 0.1 h.
 template <int Dim>
 double laplacian_weight(const PairData<Dim>& pairs, std::int64_t k, double eta2) {
-  const double d = pairs.distance[k];
-  return -2.0 * pairs.r[k].dot(pairs.grad_w[k]) / (d * d + eta2);
+  const double d = pairs.distance(k);
+  return -2.0 * pairs.r[k].dot(pairs.grad_w(k)) / (d * d + eta2);
 }
 
 /// Morris Laplacian of a scalar field.
@@ -200,7 +201,7 @@ Mat<Dim> velocity_gradient_sum(std::int64_t i, const NeighborList& list, const P
   Mat<Dim> g = Mat<Dim>::Zero();
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
     const auto j = list.index[k];
-    if (counts(j)) g += volume[j] * pairs.grad_w[k] * (v[j] - v[i]).transpose();
+    if (counts(j)) g += volume[j] * pairs.grad_w(k) * (v[j] - v[i]).transpose();
   }
   return g;
 }
@@ -270,7 +271,7 @@ std::vector<double> least_squares_laplacian_weights(const NeighborList& list,
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
     double s = 0.0;
     for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
-      s = std::max(s, pairs.distance[k]);
+      s = std::max(s, pairs.distance(k));
     Moment m = Moment::Zero();
     for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
       const QuadraticBasis<Dim> p = quadratic_monomials<Dim>(-pairs.r[k] / s);

@@ -244,7 +244,7 @@ public:
           count += pairs_.w[k] > 0;
         } else {
           // The wall stands in for water at i's own resolution: kernel at h_i, not h_ij.
-          const double w = kernel_.value(pairs_.distance[k], hi);
+          const double w = kernel_.value(pairs_.distance(k), hi);
           wall += w;
           count += w > 0;
         }
@@ -302,7 +302,7 @@ public:
           mirror_.visit(
               p, list_, i,
               [&](std::int64_t k) {
-                grad_c_[i] += pairs_.grad_w[k] / (lattice_[list_.index[k]] * s_.n0);
+                grad_c_[i] += pairs_.grad_w(k) / (lattice_[list_.index[k]] * s_.n0);
               },
               [&](std::int64_t j, const Vec<Dim>& r, double d) {
                 grad_c_[i] += r * (kernel_.derivative(d) / (d * lattice_[j] * s_.n0));
@@ -687,22 +687,33 @@ private:
         const auto j = list_.index[k];
         if (!is_fluid(j) && !wall_divergence) continue;
         if (s_.corrected_divergence)
-          grad += volume_[j] * pairs_.grad_w[k] * (vstar[j] - vstar[i]).transpose();
+          grad += volume_[j] * pairs_.grad_w(k) * (vstar[j] - vstar[i]).transpose();
         else
-          div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w[k]);
+          div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w(k));
       }
       div_[i] = s_.corrected_divergence ? (correction_[i] * grad).trace() : div;
     }
     const WallRow<Dim> wall_row{p,       list_, pairs_, vstar, eta2_, s_.laplacian_scale,
                                 s_.rho0, dt,    v0};
-    std::vector<std::vector<Eigen::Triplet<double>>> local(nu);
+    // Row u's entries go to its own slice of one buffer, at most its neighbors and itself
+    // long (row_start_), so the rows fill in parallel with no allocation per row (a vector per
+    // row, grown entry by entry, was 40% of the assembly at 40k unknowns).
+    row_start_.resize(static_cast<std::size_t>(nu) + 1);
+    row_start_[0] = 0;
+    for (int u = 0; u < nu; ++u) {
+      const std::int64_t i = unknown_particle_[u];
+      row_start_[u + 1] = row_start_[u] + (list_.end(i) - list_.begin(i)) + 1;
+    }
+    row_entries_.resize(static_cast<std::size_t>(row_start_[nu]));
+    row_size_.resize(static_cast<std::size_t>(nu));
     b_.resize(nu);
 #pragma omp parallel for schedule(static)
     for (int u = 0; u < nu; ++u) {
       const std::int64_t i = unknown_particle_[u];
       const bool fluid_row = is_fluid(i);
       double diag = 0.0, rhs = 0.0, known = 0.0;
-      auto& row = local[u];
+      RowEntry* row = row_entries_.data() + row_start_[u];
+      int m = 0;
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
         // Water rows couple to the wall unknowns; where there are none (mirrored walls,
@@ -712,7 +723,7 @@ private:
         const double w = pair_weight(i, j, morris);
         diag += w;
         if (unknown_of_[j] >= 0)
-          row.emplace_back(u, unknown_of_[j], -w);
+          row[m++] = {unknown_of_[j], -w};
         else if (is_fluid(j)) // surface: P = P_s, so dP' = P_s - rho g_s.x - theta P^n
           known += w * (surface_pressure_[j] - hydro_[j] - s_.pressure_theta * p.pressure[j]);
       }
@@ -735,8 +746,9 @@ private:
       } else {
         rhs = walls_->row_source(wall_row, i);
       }
-      row.emplace_back(u, u, diag);
+      row[m++] = {u, diag};
       b_[u] = rhs + known;
+      row_size_[u] = m;
     }
     // Closed or periodic water with no free surface: the operator has the constants as null
     // space. Make the source compatible (zero sum, the discrete Gauss theorem), then pin the
@@ -752,36 +764,38 @@ private:
     // through a transposed copy: 201 ms at 160k unknowns, 14x its cost at 40k.)
 #pragma omp parallel for schedule(static)
     for (int u = 0; u < nu; ++u) {
-      auto& r = local[u];
+      RowEntry* r = row_entries_.data() + row_start_[u];
       if (pin && u == 0) {
-        r.assign(1, Eigen::Triplet<double>(0, 0, 1.0));
+        r[0] = {0, 1.0};
+        row_size_[0] = 1;
         continue;
       }
-      std::sort(r.begin(), r.end(), [](const auto& a, const auto& b) { return a.col() < b.col(); });
-      std::size_t m = 0;
-      for (std::size_t q = 0; q < r.size(); ++q) {
-        if (pin && r[q].col() == 0) continue;
-        if (m > 0 && r[m - 1].col() == r[q].col())
-          r[m - 1] = Eigen::Triplet<double>(u, r[q].col(), r[m - 1].value() + r[q].value());
+      std::sort(r, r + row_size_[u],
+                [](const RowEntry& a, const RowEntry& b) { return a.col < b.col; });
+      int m = 0;
+      for (int q = 0; q < row_size_[u]; ++q) {
+        if (pin && r[q].col == 0) continue;
+        if (m > 0 && r[m - 1].col == r[q].col)
+          r[m - 1].value += r[q].value;
         else
           r[m++] = r[q];
       }
-      r.resize(m);
+      row_size_[u] = m;
     }
-    std::vector<int> start(static_cast<std::size_t>(nu) + 1, 0);
-    for (int u = 0; u < nu; ++u)
-      start[u + 1] = start[u] + static_cast<int>(local[u].size());
     A_.resize(nu, nu);
-    A_.resizeNonZeros(start[nu]);
-    std::copy(start.begin(), start.end(), A_.outerIndexPtr());
+    int* outer = A_.outerIndexPtr();
+    outer[0] = 0;
+    for (int u = 0; u < nu; ++u)
+      outer[u + 1] = outer[u] + row_size_[u];
+    A_.resizeNonZeros(outer[nu]);
     int* rows = A_.innerIndexPtr();
     double* values = A_.valuePtr();
 #pragma omp parallel for schedule(static)
     for (int u = 0; u < nu; ++u) {
-      int at = start[u];
-      for (const auto& t : local[u]) {
-        rows[at] = t.col();
-        values[at++] = t.value();
+      const RowEntry* r = row_entries_.data() + row_start_[u];
+      for (int q = 0, at = outer[u]; q < row_size_[u]; ++q, ++at) {
+        rows[at] = r[q].col;
+        values[at] = r[q].value;
       }
     }
   }
@@ -826,6 +840,13 @@ private:
   std::vector<Mat<Dim>> correction_;
   std::vector<int> unknown_of_;
   std::vector<std::int32_t> unknown_particle_;
+  struct RowEntry {
+    int col;
+    double value;
+  };
+  std::vector<std::int64_t> row_start_; // the PPE rows' slices of row_entries_
+  std::vector<RowEntry> row_entries_;
+  std::vector<int> row_size_;
   SparseMatrix A_;
   Eigen::VectorXd b_;
   StepTimings timings_;
