@@ -6,6 +6,8 @@ add_library(seep
   src/run_file.cpp
   src/checkpoint.cpp
   src/metric_records.cpp
+  src/amg_vcycle.cpp
+  src/hypre_system.cpp
   src/ppe_solvers.cpp
   src/simulation.cpp
 )

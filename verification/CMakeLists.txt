@@ -6,6 +6,7 @@ add_executable(seep_unit_tests
   unit/test_sph_operators.cpp
   unit/test_corrected_operators.cpp
   unit/test_ppe.cpp
+  unit/test_amg_vcycle.cpp
   unit/test_scene.cpp
   unit/test_porous_media.cpp
   unit/test_run_file.cpp
@@ -21,6 +22,8 @@ add_executable(seep_unit_tests
   unit/test_scene_fuzz_regressions.cpp
 )
 target_link_libraries(seep_unit_tests PRIVATE seep seep_warnings HDF5::HDF5 GTest::gtest GTest::gtest_main)
+# The solver's own parts that no public header names (the AMG cycle) are tested directly.
+target_include_directories(seep_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)
 target_compile_definitions(seep_unit_tests PRIVATE
   SEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SEEP_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test_output")
 include(GoogleTest)

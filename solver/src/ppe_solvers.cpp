@@ -1,27 +1,12 @@
 #include "seep/ppe_solvers.hpp"
 
+#include "amg_vcycle.hpp"
+#include "hypre_system.hpp"
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/IterativeLinearSolvers>
 
-// The C interface of MPI only (hypre needs no C++ bindings, which would need libmpi_cxx).
-#define OMPI_SKIP_MPICXX 1
-#define MPICH_SKIP_MPICXX 1
-#include <HYPRE.h>
-#include <HYPRE_parcsr_ls.h>
-#include <mpi.h>
-
 #include <dlfcn.h>
-
-#if defined(__SANITIZE_ADDRESS__)
-#define SEEP_ADDRESS_SANITIZER 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SEEP_ADDRESS_SANITIZER 1
-#endif
-#endif
-#ifdef SEEP_ADDRESS_SANITIZER
-#include <sanitizer/lsan_interface.h>
-#endif
 
 #include <cmath>
 #include <cstdlib>
@@ -114,115 +99,6 @@ private:
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, Preconditioner> cg_;
 };
 
-// hypre is built with MPI: one process, MPI_COMM_SELF. MPI and hypre start once, on the first
-// AMG solver, and stop at exit.
-void start_hypre() {
-  static const bool started = [] {
-#ifdef SEEP_ADDRESS_SANITIZER
-    // What MPI and hypre allocate to start is theirs to keep (Open MPI frees little of it, and
-    // in plugins it unloads, so no suppression could name it): not a leak of ours.
-    __lsan_disable();
-#endif
-    int initialised = 0;
-    MPI_Initialized(&initialised);
-    if (!initialised) {
-      MPI_Init(nullptr, nullptr);
-      std::atexit([] {
-        int finalised = 0;
-        MPI_Finalized(&finalised);
-        if (!finalised) MPI_Finalize();
-      });
-#ifdef SEEP_ADDRESS_SANITIZER
-      // The leak check runs before MPI_Finalize (atexit is last in, first out), for the same
-      // reason: what it leaves behind is Open MPI's.
-      std::atexit([] { __lsan_do_leak_check(); });
-#endif
-    }
-    HYPRE_Init();
-#ifdef SEEP_ADDRESS_SANITIZER
-    __lsan_enable();
-#endif
-    return true;
-  }();
-  (void)started;
-}
-
-// BoomerAMG's settings for 2D/3D Poisson-like M-matrices: HMIS coarsening, extended+i
-// interpolation (at most 4 entries per row), one hybrid symmetric Gauss-Seidel sweep
-// (symmetric, as CG needs), strong threshold 0.25; one V-cycle per application.
-void configure_amg(HYPRE_Solver amg) {
-  HYPRE_BoomerAMGSetPrintLevel(amg, 0);
-  HYPRE_BoomerAMGSetCoarsenType(amg, 10); // HMIS
-  HYPRE_BoomerAMGSetInterpType(amg, 6);   // extended+i
-  HYPRE_BoomerAMGSetPMaxElmts(amg, 4);
-  HYPRE_BoomerAMGSetRelaxType(amg, 6); // hybrid symmetric Gauss-Seidel
-  HYPRE_BoomerAMGSetNumSweeps(amg, 1);
-  HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
-  HYPRE_BoomerAMGSetTol(amg, 0.0);
-  HYPRE_BoomerAMGSetMaxIter(amg, 1);
-}
-
-// A symmetric matrix as hypre's ParCSR (its compressed columns are its rows), with the vectors
-// of its size; one process, MPI_COMM_SELF.
-class HypreSystem {
-public:
-  explicit HypreSystem(const SparseMatrix& A)
-      : n_(A.rows()), indices_(static_cast<std::size_t>(n_)) {
-    std::iota(indices_.begin(), indices_.end(), HYPRE_BigInt{0});
-    HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, n_ - 1, 0, n_ - 1, &ij_);
-    HYPRE_IJMatrixSetObjectType(ij_, HYPRE_PARCSR);
-    std::vector<HYPRE_Int> sizes(static_cast<std::size_t>(n_));
-    for (HYPRE_BigInt r = 0; r < n_; ++r)
-      sizes[r] = A.outerIndexPtr()[r + 1] - A.outerIndexPtr()[r];
-    HYPRE_IJMatrixSetRowSizes(ij_, sizes.data());
-    HYPRE_IJMatrixInitialize(ij_);
-    const std::vector<HYPRE_BigInt> cols(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
-    HYPRE_IJMatrixSetValues(ij_, static_cast<HYPRE_Int>(n_), sizes.data(), indices_.data(),
-                            cols.data(), A.valuePtr());
-    HYPRE_IJMatrixAssemble(ij_);
-    HYPRE_IJMatrixGetObject(ij_, reinterpret_cast<void**>(&a_));
-    b_ = make_vector(ij_b_);
-    x_ = make_vector(ij_x_);
-  }
-  HypreSystem(const HypreSystem&) = delete;
-  HypreSystem& operator=(const HypreSystem&) = delete;
-  ~HypreSystem() {
-    HYPRE_IJVectorDestroy(ij_x_);
-    HYPRE_IJVectorDestroy(ij_b_);
-    HYPRE_IJMatrixDestroy(ij_);
-  }
-
-  HYPRE_ParCSRMatrix matrix() const { return a_; }
-  HYPRE_ParVector b() const { return b_; }
-  HYPRE_ParVector x() const { return x_; }
-  void set(HYPRE_IJVector v, const double* values) const {
-    HYPRE_IJVectorSetValues(v, static_cast<HYPRE_Int>(n_), indices_.data(), values);
-  }
-  void set_b(const double* values) const { set(ij_b_, values); }
-  void set_x(const double* values) const { set(ij_x_, values); }
-  void get_x(double* values) const {
-    HYPRE_IJVectorGetValues(ij_x_, static_cast<HYPRE_Int>(n_), indices_.data(), values);
-  }
-
-private:
-  HYPRE_ParVector make_vector(HYPRE_IJVector& v) {
-    HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, n_ - 1, &v);
-    HYPRE_IJVectorSetObjectType(v, HYPRE_PARCSR);
-    HYPRE_IJVectorInitialize(v);
-    HYPRE_IJVectorAssemble(v);
-    HYPRE_ParVector par;
-    HYPRE_IJVectorGetObject(v, reinterpret_cast<void**>(&par));
-    return par;
-  }
-
-  HYPRE_BigInt n_;
-  std::vector<HYPRE_BigInt> indices_;
-  HYPRE_IJMatrix ij_;
-  HYPRE_ParCSRMatrix a_;
-  HYPRE_IJVector ij_b_, ij_x_;
-  HYPRE_ParVector b_, x_;
-};
-
 // Conjugate gradients (hypre's PCG) preconditioned by one V-cycle of BoomerAMG, warm-started,
 // the hierarchy set up on every matrix: the reference for the reused hierarchy below.
 class FreshAmgCgSolver final : public PpeSolver {
@@ -271,18 +147,16 @@ private:
   int max_iterations_;
 };
 
-// A BoomerAMG hierarchy set up on one step's matrix A_s, applied as one V-cycle to the rows of
-// a later matrix that belong to the same particles (rows matched by particle; a row with no
-// match, a particle that has just become an unknown, gets Jacobi, 1 / A_uu). The operator
-// z = E^T M_s^-1 E r + D^-1 (I - E^T E) r, E the injection onto A_s's rows, is symmetric
-// positive definite whenever the V-cycle M_s^-1 is: a valid CG preconditioner for any A.
+// A BoomerAMG hierarchy set up on one step's matrix A_s, applied as one V-cycle (amg_vcycle.hpp,
+// on both threads) to the rows of a later matrix that belong to the same particles (rows
+// matched by particle; a row with no match, a particle that has just become an unknown, gets
+// Jacobi, 1 / A_uu). The operator z = E^T M_s^-1 E r + D^-1 (I - E^T E) r, E the injection onto
+// A_s's rows, is symmetric positive definite whenever the V-cycle M_s^-1 is: a valid CG
+// preconditioner for any A.
 class AmgHierarchy {
 public:
   AmgHierarchy(const SparseMatrix& A, PpeRows rows)
-      : system_(A), layout_(rows.layout), size_(A.rows()) {
-    HYPRE_BoomerAMGCreate(&amg_);
-    configure_amg(amg_);
-    HYPRE_BoomerAMGSetup(amg_, system_.matrix(), system_.b(), system_.x());
+      : setup_matrix_(A), cycle_(A), layout_(rows.layout), size_(A.rows()) {
     for (std::size_t u = 0; u < rows.particle.size(); ++u) {
       const auto i = static_cast<std::size_t>(rows.particle[u]);
       if (i >= row_of_particle_.size()) row_of_particle_.resize(i + 1, -1);
@@ -294,26 +168,9 @@ public:
     std::iota(setup_row_.begin(), setup_row_.end(), 0); // its own matrix: every row matches
     inv_diag_ = A.diagonal().cwiseInverse();
   }
-  AmgHierarchy(const AmgHierarchy&) = delete;
-  AmgHierarchy& operator=(const AmgHierarchy&) = delete;
-  ~AmgHierarchy() { HYPRE_BoomerAMGDestroy(amg_); }
 
-  /// The matrix it was set up on (hypre's copy, read back row by row) and its rows' particles.
-  SparseMatrix setup_matrix() const {
-    std::vector<Eigen::Triplet<double>> entries;
-    for (HYPRE_BigInt r = 0; r < size_; ++r) {
-      HYPRE_Int count = 0;
-      HYPRE_BigInt* cols = nullptr;
-      HYPRE_Complex* values = nullptr;
-      HYPRE_ParCSRMatrixGetRow(system_.matrix(), r, &count, &cols, &values);
-      for (HYPRE_Int q = 0; q < count; ++q)
-        entries.emplace_back(static_cast<int>(cols[q]), static_cast<int>(r), values[q]);
-      HYPRE_ParCSRMatrixRestoreRow(system_.matrix(), r, &count, &cols, &values);
-    }
-    SparseMatrix A(size_, size_);
-    A.setFromTriplets(entries.begin(), entries.end());
-    return A;
-  }
+  /// The matrix it was set up on and its rows' particles.
+  const SparseMatrix& setup_matrix() const { return setup_matrix_; }
   std::vector<std::int32_t> setup_particles() const {
     std::vector<std::int32_t> particles(static_cast<std::size_t>(size_), -1);
     for (std::size_t i = 0; i < row_of_particle_.size(); ++i)
@@ -345,20 +202,17 @@ public:
     r_s_.setZero();
     for (Eigen::Index u = 0; u < r.size(); ++u)
       if (setup_row_[u] >= 0) r_s_[setup_row_[u]] = r[u];
-    system_.set_b(r_s_.data());
-    HYPRE_ParVectorSetConstantValues(system_.x(), 0.0);
-    HYPRE_BoomerAMGSolve(amg_, system_.matrix(), system_.b(), system_.x());
-    system_.get_x(z_s_.data());
+    cycle_.apply(r_s_, z_s_);
     z.resize(r.size());
     for (Eigen::Index u = 0; u < r.size(); ++u)
       z[u] = setup_row_[u] >= 0 ? z_s_[setup_row_[u]] : inv_diag_[u] * r[u];
   }
 
 private:
-  HypreSystem system_;
+  SparseMatrix setup_matrix_; // kept for checkpoints: the same setup, the same hierarchy
+  AmgVCycle cycle_;
   std::uint64_t layout_;
   Eigen::Index size_;
-  HYPRE_Solver amg_;
   std::vector<int> row_of_particle_; // the setup row of each particle, -1 for none
   std::vector<int> setup_row_;       // the setup row of each row last matched, -1 for none
   Eigen::VectorXd inv_diag_, r_s_, z_s_;
@@ -385,13 +239,13 @@ private:
   AmgHierarchy* hierarchy_ = nullptr;
 };
 
-// Conjugate gradients preconditioned by one BoomerAMG V-cycle whose hierarchy is kept across
+// Conjugate gradients preconditioned by one V-cycle on a BoomerAMG hierarchy that is kept across
 // steps (the matrix changes slowly as the particles move) and set up again when it no longer
 // pays: once the iterations beyond those of the solve right after the last setup, summed over
-// the solves since, exceed what a setup costs (about 5 iterations' time: 138 ms against 28 ms
-// an iteration at 160k unknowns; docs/performance.md), so that neither the setups nor the
-// extra iterations cost more than the other; and when the particle numbering changed or under
-// 90% of the rows match. The setup, single-threaded in Debian's hypre, was most of the solve.
+// the solves since, exceed kSetupIterations; and when the particle numbering changed or under
+// 90% of the rows match. A setup (single-threaded in Debian's hypre) costs 10-15 iterations of
+// the threaded cycle at 40k unknowns; 5, 9 and 15 gave the same solve time in the dam break
+// within the runs' spread (docs/performance.md).
 class AmgCgSolver final : public PpeSolver {
 public:
   AmgCgSolver(double tolerance, int max_iterations) : tolerance_(tolerance) {
@@ -447,7 +301,7 @@ private:
   // Lower | Upper: Eigen multiplies the symmetric A row by row, in parallel.
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, AmgPreconditioner> cg_;
   std::unique_ptr<AmgHierarchy> hierarchy_;
-  static constexpr int kSetupIterations = 5;
+  static constexpr int kSetupIterations = 9;
   int fresh_iterations_ = 1, excess_iterations_ = 0; // set up again past kSetupIterations
 };
 

@@ -1,0 +1,177 @@
+#include "amg_vcycle.hpp"
+
+#include "hypre_system.hpp"
+
+// hypre's setup data (the levels' matrices), which its public interface does not give.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpedantic"
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wconversion"
+#pragma GCC diagnostic ignored "-Wsign-conversion"
+#pragma GCC diagnostic ignored "-Wold-style-cast"
+#pragma GCC diagnostic ignored "-Wuseless-cast"
+#include <_hypre_parcsr_ls.h>
+#pragma GCC diagnostic pop
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace seep {
+namespace {
+
+// Gauss-Seidel runs within blocks of this many rows and Jacobi between them. A fixed block
+// size, not one block per thread, so that the cycle, and every result, is the same for any
+// number of threads.
+constexpr int kBlockRows = 4096;
+// Levels below this many rows run on one thread (a parallel region costs more there).
+constexpr int kParallelRows = 8192;
+
+CsrMatrix copy_level(hypre_ParCSRMatrix* M, bool square) {
+  hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(M);
+  if (hypre_CSRMatrixNumCols(hypre_ParCSRMatrixOffd(M)) != 0)
+    throw std::logic_error("AMG level with off-process columns in a one-process run");
+  CsrMatrix c;
+  c.rows = hypre_CSRMatrixNumRows(d);
+  c.cols = hypre_CSRMatrixNumCols(d);
+  const HYPRE_Int* i = hypre_CSRMatrixI(d);
+  const HYPRE_Int* j = hypre_CSRMatrixJ(d);
+  const HYPRE_Complex* a = hypre_CSRMatrixData(d);
+  c.start.assign(i, i + c.rows + 1);
+  c.col.assign(j, j + i[c.rows]);
+  c.value.assign(a, a + i[c.rows]);
+  if (square) {
+    c.inv_diag.assign(static_cast<std::size_t>(c.rows), 0.0);
+    for (int r = 0; r < c.rows; ++r)
+      for (int q = c.start[r]; q < c.start[r + 1]; ++q)
+        if (c.col[q] == r) c.inv_diag[r] = 1.0 / c.value[q];
+    for (int r = 0; r < c.rows; ++r)
+      if (!(c.inv_diag[r] != 0.0))
+        throw std::runtime_error("AMG level " + std::to_string(c.rows) + ": zero diagonal in row " +
+                                 std::to_string(r));
+  }
+  return c;
+}
+
+CsrMatrix transpose(const CsrMatrix& P) {
+  CsrMatrix R;
+  R.rows = P.cols;
+  R.cols = P.rows;
+  R.start.assign(static_cast<std::size_t>(R.rows) + 1, 0);
+  for (int c : P.col)
+    ++R.start[c + 1];
+  for (int r = 0; r < R.rows; ++r)
+    R.start[r + 1] += R.start[r];
+  R.col.resize(P.col.size());
+  R.value.resize(P.value.size());
+  std::vector<int> fill(R.start.begin(), R.start.end() - 1);
+  for (int r = 0; r < P.rows; ++r) // rows in order: each row of R comes out sorted
+    for (int q = P.start[r]; q < P.start[r + 1]; ++q) {
+      const int at = fill[P.col[q]]++;
+      R.col[at] = r;
+      R.value[at] = P.value[q];
+    }
+  return R;
+}
+
+// y = M x (add: y += M x).
+void multiply(const CsrMatrix& M, const Eigen::VectorXd& x, Eigen::VectorXd& y, bool add) {
+#pragma omp parallel for schedule(static) if (M.rows >= kParallelRows)
+  for (int r = 0; r < M.rows; ++r) {
+    double s = 0.0;
+    for (int q = M.start[r]; q < M.start[r + 1]; ++q)
+      s += M.value[q] * x[M.col[q]];
+    y[r] = add ? y[r] + s : s;
+  }
+}
+
+// One Gauss-Seidel sweep over each block, forward or backward, reading the other blocks' x
+// as they were before the sweep (old): Jacobi between blocks.
+void sweep(const CsrMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, Eigen::VectorXd& old,
+           bool forward) {
+  const int blocks = (A.rows + kBlockRows - 1) / kBlockRows;
+  if (blocks > 1) old = x;
+#pragma omp parallel for schedule(static) if (A.rows >= kParallelRows)
+  for (int k = 0; k < blocks; ++k) {
+    const int lo = k * kBlockRows, hi = std::min(A.rows, lo + kBlockRows);
+    auto relax = [&](int r) {
+      double s = b[r];
+      for (int q = A.start[r]; q < A.start[r + 1]; ++q) {
+        const int c = A.col[q];
+        s -= A.value[q] * (c >= lo && c < hi ? x[c] : old[c]);
+      }
+      x[r] += s * A.inv_diag[r];
+    };
+    if (forward)
+      for (int r = lo; r < hi; ++r)
+        relax(r);
+    else
+      for (int r = hi - 1; r >= lo; --r)
+        relax(r);
+  }
+}
+
+} // namespace
+
+AmgVCycle::AmgVCycle(const SparseMatrix& A) {
+  start_hypre();
+  const HypreSystem system(A);
+  HYPRE_Solver amg;
+  HYPRE_BoomerAMGCreate(&amg);
+  configure_amg(amg);
+  HYPRE_BoomerAMGSetup(amg, system.matrix(), system.b(), system.x());
+  auto* data = reinterpret_cast<hypre_ParAMGData*>(amg);
+  const int levels = hypre_ParAMGDataNumLevels(data);
+  hypre_ParCSRMatrix** As = hypre_ParAMGDataAArray(data);
+  hypre_ParCSRMatrix** Ps = hypre_ParAMGDataPArray(data);
+  for (int l = 0; l < levels; ++l) {
+    A_.push_back(copy_level(As[l], true));
+    if (l + 1 < levels) {
+      P_.push_back(copy_level(Ps[l], false));
+      R_.push_back(transpose(P_.back()));
+    }
+  }
+  HYPRE_BoomerAMGDestroy(amg);
+
+  const CsrMatrix& C = A_.back();
+  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(C.rows, C.rows);
+  for (int r = 0; r < C.rows; ++r)
+    for (int q = C.start[r]; q < C.start[r + 1]; ++q)
+      dense(r, C.col[q]) = C.value[q];
+  coarsest_.compute(dense);
+  for (const CsrMatrix& M : A_) {
+    b_.emplace_back(Eigen::VectorXd::Zero(M.rows));
+    x_.emplace_back(Eigen::VectorXd::Zero(M.rows));
+    r_.emplace_back(Eigen::VectorXd::Zero(M.rows));
+    old_.emplace_back(Eigen::VectorXd::Zero(M.rows));
+  }
+}
+
+void AmgVCycle::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+  b_[0] = r;
+  cycle(0);
+  z = x_[0];
+}
+
+void AmgVCycle::cycle(std::size_t l) {
+  const CsrMatrix& A = A_[l];
+  Eigen::VectorXd &b = b_[l], &x = x_[l];
+  if (l + 1 == A_.size()) {
+    x = coarsest_.solve(b);
+    return;
+  }
+  // V(1,1): one forward sweep before the coarse correction, one backward after; the backward
+  // sweep is the forward one's adjoint, so the cycle is symmetric. (Sweeping both ways at both
+  // ends, as hypre's relax type 6 does, took 30% fewer iterations and 17% more CG time here.)
+  x.setZero();
+  sweep(A, b, x, old_[l], true);
+  Eigen::VectorXd& res = r_[l];
+  multiply(A, x, res, false);
+  res = b - res;
+  multiply(R_[l], res, b_[l + 1], false);
+  cycle(l + 1);
+  multiply(P_[l], x_[l + 1], x, true);
+  sweep(A, b, x, old_[l], false);
+}
+
+} // namespace seep

@@ -1,0 +1,47 @@
+// One algebraic-multigrid V-cycle, run by OpenMP threads on a hierarchy that BoomerAMG set up.
+// Debian's hypre is built without threads: its V-cycle ran on one core of two and was most of
+// the PPE solve once the setup was kept across steps. The levels (A_l, P_l) are copied out of
+// hypre's setup; the cycle smooths with block-hybrid Gauss-Seidel (Gauss-Seidel within fixed
+// blocks of rows, Jacobi between them, as hypre's hybrid smoothers are across threads), and the
+// coarsest level is solved exactly.
+#pragma once
+
+#include "seep/ppe_solvers.hpp"
+
+#include <Eigen/Dense>
+
+#include <cstdint>
+#include <vector>
+
+namespace seep {
+
+/// A square or rectangular sparse matrix in compressed rows.
+struct CsrMatrix {
+  int rows = 0, cols = 0;
+  std::vector<int> start; // rows + 1
+  std::vector<int> col;
+  std::vector<double> value;
+  std::vector<double> inv_diag; // square levels: 1 / a_ii
+};
+
+class AmgVCycle {
+public:
+  /// Sets BoomerAMG up on A (symmetric positive definite) and copies its levels.
+  explicit AmgVCycle(const SparseMatrix& A);
+
+  /// z = M^-1 r, one V(1,1)-cycle from z = 0: symmetric positive definite, as a CG
+  /// preconditioner must be (the post-smoother is the pre-smoother's adjoint, the coarsest
+  /// solve exact).
+  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z);
+
+  int levels() const { return static_cast<int>(A_.size()); }
+
+private:
+  void cycle(std::size_t level);
+
+  std::vector<CsrMatrix> A_, P_, R_; // R_l = P_l^T
+  std::vector<Eigen::VectorXd> b_, x_, r_, old_;
+  Eigen::LDLT<Eigen::MatrixXd> coarsest_;
+};
+
+} // namespace seep

@@ -1,0 +1,84 @@
+// The threaded V-cycle on BoomerAMG's hierarchy (solver/src/amg_vcycle.hpp): a CG
+// preconditioner must be a symmetric positive definite operator, and the cycle must give the
+// same numbers for any thread count (its Gauss-Seidel blocks are fixed, not one per thread).
+#include "amg_vcycle.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <vector>
+
+namespace {
+
+// The 5-point Laplacian on an m x m grid with Dirichlet walls, its diagonal raised by up to
+// 10% (still diagonally dominant, as the PPE's rows are):
+// rows enough (m = 150: 22,500) for the parallel path and several Gauss-Seidel blocks.
+seep::SparseMatrix laplacian(int m) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (int y = 0; y < m; ++y)
+    for (int x = 0; x < m; ++x) {
+      const int q = y * m + x;
+      t.emplace_back(q, q, 4.0 + 0.4 * std::abs(std::sin(0.37 * q)));
+      if (x > 0) t.emplace_back(q, q - 1, -1.0);
+      if (x + 1 < m) t.emplace_back(q, q + 1, -1.0);
+      if (y > 0) t.emplace_back(q, q - m, -1.0);
+      if (y + 1 < m) t.emplace_back(q, q + m, -1.0);
+    }
+  seep::SparseMatrix A(m * m, m * m);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+Eigen::VectorXd apply(seep::AmgVCycle& cycle, const Eigen::VectorXd& r) {
+  Eigen::VectorXd z;
+  cycle.apply(r, z);
+  return z;
+}
+
+} // namespace
+
+TEST(AmgVCycle, IsASymmetricPositiveDefiniteOperator) {
+  const seep::SparseMatrix A = laplacian(150);
+  seep::AmgVCycle cycle(A);
+  EXPECT_GE(cycle.levels(), 4);
+  std::srand(3);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd r1 = Eigen::VectorXd::Random(A.rows());
+    const Eigen::VectorXd r2 = Eigen::VectorXd::Random(A.rows());
+    const Eigen::VectorXd z1 = apply(cycle, r1), z2 = apply(cycle, r2);
+    // (M r1, r2) = (r1, M r2) to round-off, and (M r, r) > 0.
+    EXPECT_NEAR(z1.dot(r2), r1.dot(z2), 1e-12 * z1.norm() * r2.norm());
+    EXPECT_GT(z1.dot(r1), 0.0);
+  }
+}
+
+TEST(AmgVCycle, ReducesTheErrorAsAMultigridCycle) {
+  // As a stationary iteration x += M (b - A x): a multigrid cycle cuts the residual by a
+  // factor independent of the grid; for the 5-point Laplacian well under 0.5 a cycle.
+  const seep::SparseMatrix A = laplacian(150);
+  seep::AmgVCycle cycle(A);
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
+  double before = b.norm();
+  for (int k = 0; k < 5; ++k) {
+    x += apply(cycle, b - A * x);
+    const double after = (b - A * x).norm();
+    EXPECT_LT(after, 0.5 * before) << "cycle " << k;
+    before = after;
+  }
+}
+
+TEST(AmgVCycle, SameForOneAndTwoThreads) {
+  const seep::SparseMatrix A = laplacian(150);
+  const Eigen::VectorXd r = Eigen::VectorXd::Random(A.rows());
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  seep::AmgVCycle one(A);
+  const Eigen::VectorXd z1 = apply(one, r);
+  omp_set_num_threads(2);
+  seep::AmgVCycle two(A);
+  const Eigen::VectorXd z2 = apply(two, r);
+  omp_set_num_threads(threads);
+  EXPECT_EQ((z1 - z2).cwiseAbs().maxCoeff(), 0.0);
+}
