@@ -15,6 +15,7 @@ add_executable(seep_unit_tests
   unit/test_body_force.cpp
   unit/test_time_scheme.cpp
   unit/test_flume.cpp
+  unit/test_piping_criteria.cpp
   unit/test_shifting.cpp
   unit/test_checkpoint.cpp
   unit/test_divergence_checks.cpp

@@ -19,7 +19,8 @@ namespace {
 using hdf5::Checker;
 using hdf5::Handle;
 
-constexpr std::int64_t format_version = 3; // 2: the level zones' trims; 3: the PPE's state
+constexpr std::int64_t format_version = 4; // 2: the level zones' trims; 3: the PPE's state;
+                                           // 4: the markers' exit heads
 constexpr const char* version_attribute = "seepsph_checkpoint_version";
 
 // Every field of a checkpoint with its name in the file; C is Checkpoint or const Checkpoint.
@@ -80,6 +81,7 @@ template <class C, class Visitor> void visit_fields(C& c, Visitor&& v) {
     v((prefix + "permeability").c_str(), f->permeability);
     v((prefix + "movable").c_str(), f->movable);
     v((prefix + "onset").c_str(), f->onset);
+    v((prefix + "exit_head").c_str(), f->exit_head);
   }
 }
 

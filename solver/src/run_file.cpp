@@ -218,8 +218,10 @@ struct RunFile::Impl {
     const auto ud = static_cast<hsize_t>(dim);
     c.attr_string(g.get(), "interpolation", ms.interpolation, "/markers");
     c.attr_string(g.get(), "gradient", ms.gradient, "/markers");
+    c.attr_string(g.get(), "criterion", ms.criterion, "/markers");
     c.attr_double(g.get(), "head_datum", ms.datum, "/markers");
     c.attr_double(g.get(), "averaging_time", ms.averaging_time, "/markers");
+    c.attr_double(g.get(), "judged_from", ms.judged_from, "/markers");
     Handle str = c.string_type("/markers/names");
     std::vector<const char*> names;
     for (const auto& s : ms.names)
@@ -235,6 +237,9 @@ struct RunFile::Impl {
     c.dataset(g.get(), "critical_gradient", "/markers/critical_gradient", f64, mem, m_dims,
               ms.critical_gradient.data());
     c.dataset(g.get(), "area", "/markers/area", f64, mem, m_dims, ms.area.data());
+    if (ms.prism_depth.size() == ms.size())
+      c.dataset(g.get(), "prism_depth", "/markers/prism_depth", f64, mem, m_dims,
+                ms.prism_depth.data());
     const std::array<hsize_t, 1> t_dims{nt};
     c.dataset(g.get(), "time", "/markers/time", f64, mem, t_dims, ms.times.data());
     std::vector<std::int64_t> ids(ms.size());
@@ -250,7 +255,7 @@ struct RunFile::Impl {
       const std::array<hsize_t, 3> v_dims{nt, m, ud};
       c.dataset(fg.get(), "head", base + "/head", f64, mem, s_dims, f->head.data());
       c.dataset(fg.get(), "gradient", base + "/gradient", f64, mem, v_dims, f->gradient.data());
-      // |i| as its own array: the quantity the state is judged on, and a scalar to colour by.
+      // |i| as its own array: the quantity the paper's state is judged on, a scalar to colour by.
       std::vector<double> norm(f->head.size());
       for (std::size_t q = 0; q < norm.size(); ++q) {
         double s2 = 0.0;
@@ -264,6 +269,9 @@ struct RunFile::Impl {
       c.dataset(fg.get(), "movable", base + "/movable", H5T_STD_I8LE, H5T_NATIVE_INT8, s_dims,
                 f->movable.data());
       c.dataset(fg.get(), "onset", base + "/onset", f64, mem, m_dims, f->onset.data());
+      if (f->exit_head.size() == f->head.size())
+        c.dataset(fg.get(), "exit_head", base + "/exit_head", f64, mem, s_dims,
+                  f->exit_head.data());
     }
   }
 
@@ -587,10 +595,13 @@ void RunFile::finish(const ProbeSeries& probes, const RunMetadata& metadata,
               markers.is_gauge.size() == nm && markers.area.size() == nm,
           "marker positions, critical gradients, gauge flags and areas need one entry per marker");
   for (const MarkerFields* f : {&markers.eq14, &markers.shepard})
-    require(nm == 0 || (f->head.size() == nm * mt && f->gradient.size() == nm * mt * nd &&
-                        f->permeability.size() == nm * mt && f->movable.size() == nm * mt &&
-                        f->onset.size() == nm),
+    require(nm == 0 ||
+                (f->head.size() == nm * mt && f->gradient.size() == nm * mt * nd &&
+                 f->permeability.size() == nm * mt && f->movable.size() == nm * mt &&
+                 f->onset.size() == nm && (f->exit_head.empty() || f->exit_head.size() == nm * mt)),
             "marker fields need one value per marker and time");
+  require(markers.prism_depth.empty() || markers.prism_depth.size() == nm,
+          "marker prism depths need one entry per marker");
   std::set<std::string> timing_names;
   for (const auto& [name, seconds] : metadata.timings) {
     require(!name.empty(), "timing names must be non-empty");

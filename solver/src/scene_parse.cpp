@@ -846,6 +846,7 @@ private:
     s.markers.porous = static_cast<int>(value(markers, "markers.porous").as_integer()->get());
     s.markers.interpolation = choice<MarkerInterpolation>(markers, "markers.interpolation");
     s.markers.gradient = choice<MarkerGradient>(markers, "markers.gradient");
+    s.markers.criterion = choice<PipingCriterion>(markers, "markers.criterion");
     if (const toml::node* v = markers ? markers->get("specific_gravity") : nullptr)
       s.markers.specific_gravity = real_of(*v);
     s.markers.interval = real_of(value(markers, "markers.interval"));

@@ -676,6 +676,17 @@ std::vector<SchemaKey> make_keys() {
           .describe("Hydraulic gradient on the water particles: \"symmetric\", the paper's eq. 12, "
                     "or \"corrected\", the kernel-gradient-corrected difference (exact for a "
                     "linear head)."),
+      key("markers.criterion", string, "-")
+          .defaults("\"magnitude\"")
+          .choices(choice_names<PipingCriterion>())
+          .describe("Which gradient decides piping (a marker is movable when it exceeds i_c = "
+                    "(Gs - 1)(1 - eps)): \"magnitude\", the paper's |i| in any direction; "
+                    "\"upward\", Terzaghi's reading, the upward component -dh/dz of the seepage "
+                    "gradient (the vertical seepage force against the grains' buoyant weight); "
+                    "\"heave_prism\", Terzaghi's heave of a prism: the mean upward gradient "
+                    "(h - h_exit)/d over the vertical of depth d from the marker to its region's "
+                    "top, h_exit the head of the open water beyond it (a factor of safety below "
+                    "1); no reading under a solid (docs/method.md, section 13)."),
       key("markers.specific_gravity", real, "-")
           .optional()
           .range(above(1))

@@ -488,6 +488,95 @@ TEST(MoundMarkers, AveragingRemovesAStepToStepOscillationAndDecidesTheStateOnThe
   }
 }
 
+TEST(MoundMarkers, TheSceneCriterionDecidesTheState) {
+  // A horizontal gradient of 0.8 (> i_c) flags G1 under the paper's |i| and not under the
+  // upward reading; an upward one of 0.8 flags it under both.
+  for (const std::string criterion : {"magnitude", "upward"}) {
+    const seep::Scene s = seep::parse_scene(
+        replaced(kFlume, "specific_gravity = 2.03",
+                 "specific_gravity = 2.03\ngradient = \"corrected\"\ncriterion = \"" + criterion +
+                     "\""),
+        "flume.toml");
+    FlumeStart<2> start(s);
+    auto& p = start.particles;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p.density[i] = s.rho;
+    seep::MoundMarkers<2> markers(s, start.kernel, seep::periodic_box<2>(s));
+    const auto& m = markers.series();
+    EXPECT_EQ(m.criterion, criterion);
+    set_head(p, s, 0.8, 0.0);
+    markers.sample(p, 0.5);
+    set_head(p, s, 0.0, -0.8);
+    markers.sample(p, 1.0);
+    EXPECT_EQ(m.shepard.movable[0], criterion == "magnitude" ? 1 : 0) << criterion;
+    EXPECT_EQ(m.shepard.movable[m.size()], 1) << criterion;
+    EXPECT_EQ(m.shepard.onset[0], criterion == "magnitude" ? 0.5 : 1.0) << criterion;
+  }
+}
+
+TEST(MoundMarkers, TheHeavePrismReachesFromTheMarkerToTheOpenWaterAboveTheMound) {
+  // Head 0.05 - 0.8 z in the mound (z < 0.1, the crest) and constant above: the water above
+  // the mound is still. The marker at (0.41, 0.05) under the free crest: depth 0.05, exit in the
+  // water; (h - h_exit)/d = 0.8, exact (Shepard is exact for the linear and the constant head
+  // it sees). G1 (0.5, 0.05) is under the caisson: no exit, no reading, fixed.
+  const seep::Scene s = seep::parse_scene(
+      replaced(kFlume, "specific_gravity = 2.03",
+               "specific_gravity = 2.03\ngradient = \"corrected\"\ncriterion = \"heave_prism\""),
+      "flume.toml");
+  FlumeStart<2> start(s);
+  auto& p = start.particles;
+  const double rho_g = s.rho * 9.81;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.density[i] = s.rho;
+    const double z = p.position[i][1];
+    p.pressure[i] = rho_g * (0.05 - 0.8 * std::min(z, 0.1) - z + s.head_datum);
+  }
+  seep::MoundMarkers<2> markers(s, start.kernel, seep::periodic_box<2>(s));
+  markers.sample(p, 1.0);
+  const auto& m = markers.series();
+  std::size_t crest = m.size();
+  for (std::size_t j = 0; j < m.size(); ++j)
+    if (std::abs(m.positions[2 * j] - 0.41) < 1e-9 &&
+        std::abs(m.positions[2 * j + 1] - 0.05) < 1e-9)
+      crest = j;
+  ASSERT_LT(crest, m.size());
+  EXPECT_NEAR(m.prism_depth[crest], 0.05, 1e-9);
+  EXPECT_TRUE(std::isnan(m.prism_depth[0])); // G1, under the caisson: no prism
+  EXPECT_NEAR(m.shepard.head[crest] - m.shepard.exit_head[crest], 0.8 * 0.05, 1e-9);
+  EXPECT_TRUE(std::isnan(m.shepard.exit_head[0]));
+  EXPECT_EQ(m.shepard.movable[crest], 1);
+  EXPECT_EQ(m.shepard.movable[0], 0);
+  EXPECT_EQ(m.criterion, "heave_prism");
+}
+
+TEST(MoundMarkers, TheHeadCountsTheBodyForcesPotential) {
+  // Water at rest under gravity and an extra uniform body force f = (0.3, 2.0): its pressure
+  // is that of the body acceleration b = g + f, P = rho b.x + c, and its head (P/rho - b.x)/g
+  // is uniform: no gradient, although P/(rho g) + z alone has one of (0.3, 2.0)/g.
+  const seep::Scene s =
+      seep::parse_scene(replaced(kFlume, "specific_gravity = 2.03",
+                                 "specific_gravity = 2.03\ngradient = \"corrected\""),
+                        "flume.toml");
+  FlumeStart<2> start(s);
+  auto& p = start.particles;
+  const Vec2 f(0.3, 2.0), b = Vec2(0.0, -9.81) + f;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.density[i] = s.rho;
+    p.pressure[i] = s.rho * (b.dot(p.position[i]) + 5.0);
+  }
+  seep::MoundMarkers<2> markers(s, start.kernel, seep::periodic_box<2>(s));
+  markers.sample(p, 0.5);
+  markers.set_body_force([f](const Vec2&, double) { return f; });
+  markers.sample(p, 1.0);
+  const auto& m = markers.series();
+  const std::size_t nm = m.size();
+  EXPECT_NEAR(m.shepard.gradient[0], 0.3 / 9.81, 1e-9);
+  EXPECT_NEAR(m.shepard.gradient[1], 2.0 / 9.81, 1e-9);
+  EXPECT_NEAR(m.shepard.gradient[nm * 2], 0.0, 1e-9);
+  EXPECT_NEAR(m.shepard.gradient[nm * 2 + 1], 0.0, 1e-9);
+  EXPECT_NEAR(m.shepard.head[nm], 5.0 / 9.81 - s.head_datum, 1e-9);
+}
+
 TEST(SceneErrors, FlumeKeys) {
   EXPECT_NE(error_of(replaced(kFlume, "level = 0.24", "level = 0.5"))
                 .find("level_zones[0].level = 0.5: must lie inside the zone's height"),
@@ -515,6 +604,9 @@ TEST(SceneErrors, FlumeKeys) {
             std::string::npos);
   EXPECT_NE(error_of(replaced(kFlume, "spacing = 0.02", "spacing = 0.02\nporous = 3"))
                 .find("markers.porous = 3: no such porous region"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(kFlume, "spacing = 0.02", "spacing = 0.02\ncriterion = \"up\""))
+                .find("markers.criterion = \"up\""),
             std::string::npos);
 }
 

@@ -1,18 +1,21 @@
 // Mound markers (Goda & Asai, section 4): fixed points in a porous region, not SPH particles,
 // at which the piezometric head, the hydraulic gradient, the permeability and the fixed/movable
 // state are observed. The quantities are computed on the water particles and interpolated to
-// the markers with the kernel (paper eq. 14, and its Shepard-normalised variant).
+// the markers with the kernel (paper eq. 14, and its Shepard-normalised variant). Which
+// gradient decides the state is the scene's piping criterion (piping_criteria.hpp).
 #pragma once
 
 #include "seep/kernels.hpp"
 #include "seep/neighbor_search.hpp"
 #include "seep/particles.hpp"
+#include "seep/piping_criteria.hpp"
 #include "seep/run_file.hpp"
 #include "seep/scene.hpp"
 #include "seep/scene_builder.hpp"
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -33,9 +36,14 @@ public:
     series_.dim = Dim;
     series_.interpolation = name_of(s.markers.interpolation); // the run file names them
     series_.gradient = name_of(s.markers.gradient);
+    series_.criterion = name_of(s.markers.criterion);
     series_.datum = s.head_datum;
     series_.averaging_time = s.markers.averaging_time;
-    if (!s.has_markers()) return;
+    series_.judged_from = tau_; // at the latest; observe() sets it
+    if (!s.has_markers()) {
+      criterion_ = make_piping_criterion(s.markers.criterion, series_);
+      return;
+    }
     const double gs = *s.markers.specific_gravity;
     // Terzaghi: i_c = (Gs - 1)/(1 + e), e = eps/(1 - eps), so i_c = (Gs - 1)(1 - eps).
     auto critical = [&](const Vec<Dim>& x) {
@@ -73,8 +81,47 @@ public:
                          ": no marker lattice point lies inside porous[" +
                          std::to_string(s.markers.porous) + "]");
     }
+    // Each marker's exit (the heave prism's top, piping_criteria.hpp): straight up to the top
+    // of its region, then two kernel supports on into the open water, past the smoothed
+    // resistance's and the interpolation's reach, where the head is that of the water the
+    // seepage leaves into. A solid there (the caisson on the crest) or the domain's end: none.
+    const int up = Dim - 1;
+    for (std::size_t j = 0; j < size(); ++j) {
+      const Region* holding = nullptr;
+      for (const PorousRegion& r : s.porous)
+        if (!holding && region_contains<Dim>(r.region, positions_[j])) holding = &r.region;
+      Vec<Dim> top = positions_[j];
+      if (holding) {
+        const double step = 0.25 * s.dx;
+        Vec<Dim> above = top;
+        while (above[up] < s.domain_hi[up] && region_contains<Dim>(*holding, above))
+          top = above, above[up] += step;
+        for (int k = 0; k < 40; ++k) { // the face between top (inside) and above (outside)
+          Vec<Dim> mid = 0.5 * (top + above);
+          (region_contains<Dim>(*holding, mid) ? top : above) = mid;
+        }
+      }
+      Vec<Dim> exit = top;
+      exit[up] += 2.0 * kernel.support();
+      bool open = holding && exit[up] <= s.domain_hi[up];
+      for (const Region& solid : s.solids)
+        open = open && !region_contains<Dim>(solid, exit);
+      exits_.push_back(exit);
+      has_exit_.push_back(open);
+      series_.prism_depth.push_back(open ? top[up] - positions_[j][up]
+                                         : std::numeric_limits<double>::quiet_NaN());
+    }
     series_.eq14.onset.assign(size(), std::numeric_limits<double>::quiet_NaN());
     series_.shepard.onset = series_.eq14.onset;
+    criterion_ = make_piping_criterion(s.markers.criterion, series_);
+  }
+
+  /// A body force per unit mass f(x, t) beside gravity (Simulation::set_body_force). The head
+  /// is then that of the whole body acceleration b = g + f, h = (P/rho - b.x)/|g| - datum,
+  /// which is P/(rho g) + z - datum for gravity alone: a uniform f (the driving of a periodic
+  /// column) has the potential -f.x, and the grains' buoyant weight stays that of g.
+  void set_body_force(std::function<Vec<Dim>(const Vec<Dim>&, double)> f) {
+    body_force_ = std::move(f);
   }
 
   std::size_t size() const { return positions_.size(); }
@@ -87,10 +134,11 @@ public:
   /// passed: until then the average is mostly the start-up's first pressures.
   void observe(const ParticleStore<Dim>& p, double t, double dt) {
     if (empty() || !(tau_ > 0)) return;
-    const Fields now = interpolate(p);
+    const Fields now = interpolate(p, t);
     if (!mean_) {
       mean_ = now;
       formed_at_ = t + tau_;
+      series_.judged_from = formed_at_;
       return;
     }
     const double a = 1.0 - std::exp(-dt / tau_);
@@ -99,6 +147,7 @@ public:
         // A dry marker's average restarts when it is wet again.
         auto blend = [&](double& m, double f) { m = std::isnan(m) ? f : m + a * (f - m); };
         blend(mean_->head[v][k], now.head[v][k]);
+        blend(mean_->exit_head[v][k], now.exit_head[v][k]);
         for (int d = 0; d < Dim; ++d) {
           blend(mean_->gradient[v][k][d], now.gradient[v][k][d]);
           blend(mean_->velocity[v][k][d], now.velocity[v][k][d]);
@@ -111,7 +160,8 @@ public:
     const std::size_t m = size(), nt = times.size();
     for (const MarkerFields* f : {&eq14, &shepard})
       if (f->head.size() != nt * m || f->gradient.size() != nt * m * Dim ||
-          f->permeability.size() != nt * m || f->movable.size() != nt * m || f->onset.size() != m)
+          f->permeability.size() != nt * m || f->movable.size() != nt * m || f->onset.size() != m ||
+          f->exit_head.size() != nt * m)
         throw SceneError("checkpoint marker samples do not fit the scene's " + std::to_string(m) +
                          " markers at " + std::to_string(nt) + " times");
     series_.times = std::move(times);
@@ -119,13 +169,15 @@ public:
     series_.shepard = std::move(shepard);
   }
 
-  /// The running averages flattened for a checkpoint (per interpolation: head [m], gradient
-  /// and velocity [m x dim]; empty before the first observe()), and when they were formed.
+  /// The running averages flattened for a checkpoint (per interpolation: head and exit head
+  /// [m], gradient and velocity [m x dim]; empty before the first observe()), and when they
+  /// were formed.
   std::vector<double> averages() const {
     std::vector<double> out;
     if (!mean_) return out;
     for (int v = 0; v < 2; ++v) {
       out.insert(out.end(), mean_->head[v].begin(), mean_->head[v].end());
+      out.insert(out.end(), mean_->exit_head[v].begin(), mean_->exit_head[v].end());
       for (const auto* field : {&mean_->gradient[v], &mean_->velocity[v]})
         for (const Vec<Dim>& x : *field)
           out.insert(out.end(), x.data(), x.data() + Dim);
@@ -138,14 +190,16 @@ public:
   void restore_averages(const std::vector<double>& flat, double formed_at) {
     const std::size_t m = size();
     if (flat.empty()) return;
-    if (flat.size() != 2 * m * (1 + 2 * Dim))
+    if (flat.size() != 2 * m * (2 + 2 * Dim))
       throw SceneError("checkpoint marker averages do not fit the scene's " + std::to_string(m) +
                        " markers");
     Fields f;
     auto at = flat.begin();
     for (int v = 0; v < 2; ++v) {
-      f.head[v].assign(at, at + static_cast<std::ptrdiff_t>(m));
-      at += static_cast<std::ptrdiff_t>(m);
+      for (auto* field : {&f.head[v], &f.exit_head[v]}) {
+        field->assign(at, at + static_cast<std::ptrdiff_t>(m));
+        at += static_cast<std::ptrdiff_t>(m);
+      }
       for (auto* field : {&f.gradient[v], &f.velocity[v]}) {
         field->resize(m);
         for (Vec<Dim>& x : *field)
@@ -155,24 +209,25 @@ public:
     }
     mean_ = std::move(f);
     formed_at_ = formed_at;
+    series_.judged_from = formed_at;
   }
 
   /// Records every marker at time t: the instant's fields from the water particles, or with
   /// averaging their running averages (the instant's before the first observe()).
   void sample(const ParticleStore<Dim>& p, double t) {
     if (empty()) return;
-    record(mean_ ? *mean_ : interpolate(p), t, !(tau_ > 0) || (mean_ && t >= formed_at_));
+    record(mean_ ? *mean_ : interpolate(p, t), t, !(tau_ > 0) || (mean_ && t >= formed_at_));
   }
 
 private:
   // Per marker, for the two interpolations (0: eq. 14, 1: Shepard): head, hydraulic gradient
-  // and Darcy velocity; NaN where no water reaches the marker.
+  // and Darcy velocity, and the head at its exit; NaN where no water reaches the point.
   struct Fields {
-    std::array<std::vector<double>, 2> head;
+    std::array<std::vector<double>, 2> head, exit_head;
     std::array<std::vector<Vec<Dim>>, 2> gradient, velocity;
   };
 
-  Fields interpolate(const ParticleStore<Dim>& p) {
+  Fields interpolate(const ParticleStore<Dim>& p, double t) {
     const std::size_t n = p.size(), m = size();
     // The markers' neighbors, then those of the water particles among them: only those carry a
     // gradient to a marker (the mound and a support around it, not the whole flume).
@@ -193,6 +248,7 @@ private:
     std::vector<double> head(n), volume(n), rho(n);
     for (std::size_t i = 0; i < n; ++i) {
       head[i] = p.pressure[i] / rho_g_ + p.position[i][Dim - 1] - series_.datum;
+      if (body_force_) head[i] -= body_force_(p.position[i], t).dot(p.position[i]) * rho_ / rho_g_;
       const bool fluid = p.type[i] == ParticleType::fluid;
       rho[i] = fluid ? p.density[i] : rho_;
       volume[i] = p.mass[i] / rho[i];
@@ -232,6 +288,7 @@ private:
     Fields out;
     for (int v = 0; v < 2; ++v) {
       out.head[v].assign(m, nan);
+      out.exit_head[v].assign(m, nan);
       out.gradient[v].assign(m, Vec<Dim>::Constant(nan));
       out.velocity[v].assign(m, Vec<Dim>::Constant(nan));
     }
@@ -257,6 +314,23 @@ private:
         out.velocity[v][a] = vsum * scale;
       }
     }
+    // The head beyond each exit, by the same two interpolations.
+    const NeighborList beyond = search_.query(p.position, exits_);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t a = 0; a < static_cast<std::int64_t>(m); ++a) {
+      if (!has_exit_[a]) continue;
+      double wsum = 0.0, hsum = 0.0;
+      for (std::int64_t q = beyond.begin(a); q < beyond.end(a); ++q) {
+        const auto j = static_cast<std::size_t>(beyond.index[q]);
+        if (p.type[j] != ParticleType::fluid) continue;
+        const double w = kernel_.value(box.separation(exits_[a], p.position[j]).norm()) * volume[j];
+        wsum += w;
+        hsum += w * head[j];
+      }
+      if (!(wsum > 0)) continue;
+      out.exit_head[0][a] = hsum;
+      out.exit_head[1][a] = hsum / wsum;
+    }
     return out;
   }
 
@@ -267,6 +341,7 @@ private:
     for (int v = 0; v < 2; ++v) {
       MarkerFields& out = v == 0 ? series_.eq14 : series_.shepard;
       out.head.resize((k0 + 1) * m);
+      out.exit_head.resize((k0 + 1) * m);
       out.gradient.resize((k0 + 1) * m * Dim);
       out.permeability.resize((k0 + 1) * m);
       out.movable.resize((k0 + 1) * m);
@@ -275,15 +350,18 @@ private:
         const double h = f.head[v][a];
         const Vec<Dim>& g = f.gradient[v][a];
         out.head[at] = h;
+        out.exit_head[at] = f.exit_head[v][a];
         for (int d = 0; d < Dim; ++d)
           out.gradient[at * Dim + d] = g[d];
         const double gnorm = g.norm();
         out.permeability[at] = std::isnan(h) || !(gnorm > 0)
                                    ? std::numeric_limits<double>::quiet_NaN()
                                    : f.velocity[v][a].norm() / gnorm;
-        const bool movable = judge_state && !std::isnan(h) && gnorm > series_.critical_gradient[a];
-        out.movable[at] = movable;
-        if (movable && std::isnan(out.onset[a])) out.onset[a] = t;
+      }
+      const std::vector<std::int8_t> movable = movable_under(*criterion_, series_, out, k0);
+      for (std::size_t a = 0; a < m; ++a) {
+        out.movable[k0 * m + a] = judge_state && movable[a];
+        if (out.movable[k0 * m + a] && std::isnan(out.onset[a])) out.onset[a] = t;
       }
     }
   }
@@ -305,8 +383,12 @@ private:
   double tau_ = 0.0;       // averaging time constant; 0: instantaneous samples
   double formed_at_ = 0.0; // the first time the average has seen one time constant
   std::vector<Vec<Dim>> positions_;
+  std::vector<Vec<Dim>> exits_; // per marker: two kernel supports above its region's top
+  std::vector<char> has_exit_;  // false: a solid or the domain's end there
   std::optional<Fields> mean_;
   MarkerSeries series_;
+  std::shared_ptr<const PipingCriterionRule> criterion_; // markers.criterion
+  std::function<Vec<Dim>(const Vec<Dim>&, double)> body_force_;
 };
 
 } // namespace seep

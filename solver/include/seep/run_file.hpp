@@ -50,8 +50,10 @@ struct MarkerFields {
   std::vector<double> head;         // [k * m + j]
   std::vector<double> gradient;     // [(k * m + j) * dim + d]
   std::vector<double> permeability; // [k * m + j], |v_D| / |i|
-  std::vector<std::int8_t> movable; // [k * m + j], |i| > i_c
+  std::vector<std::int8_t> movable; // [k * m + j], the criterion's gradient > i_c
   std::vector<double> onset;        // [j], first time movable; NaN: never
+  std::vector<double> exit_head;    // [k * m + j], the head beyond the marker's exit (the open
+                                    // water above its region's top); NaN: none (a solid above)
 };
 
 struct MarkerSeries {
@@ -62,10 +64,14 @@ struct MarkerSeries {
   std::vector<double> critical_gradient; // [j], i_c = (Gs - 1)/(1 + e)
   std::vector<double> area;              // [j]: the share of the region a lattice marker
                                          // stands for (spacing^dim), 0 for gauges
+  std::vector<double> prism_depth;       // [j]: from the marker up to its region's top (m);
+                                         // NaN: a solid caps it, no exit (piping_criteria.hpp)
   std::string interpolation = "shepard"; // the one that decides the state
   std::string gradient = "symmetric";    // how i is computed on the water particles
+  std::string criterion = "magnitude";   // which gradient decides the state (piping_criteria.hpp)
   double datum = 0.0;                    // head datum
   double averaging_time = 0.0;           // s; > 0: samples are running averages over steps
+  double judged_from = 0.0;              // s: samples before it decide no state (averaging)
   std::vector<double> times;
   MarkerFields eq14, shepard;
 

@@ -74,12 +74,14 @@ struct LevelGauge {
 };
 
 /// Mound markers (paper section 4): fixed points in a porous region carrying piezometric head,
-/// hydraulic gradient, permeability and the fixed/movable state |i| > i_c. Not SPH particles.
+/// hydraulic gradient, permeability and the fixed/movable state (the criterion's gradient > i_c).
+/// Not SPH particles.
 struct MarkerSettings {
   std::optional<double> spacing; // lattice of markers in the region; unset: gauges only
   int porous = 0;                // index of the [[porous]] region they fill
   MarkerInterpolation interpolation = MarkerInterpolation::shepard; // eq14: the paper's
   MarkerGradient gradient = MarkerGradient::symmetric;              // paper eq. 12
+  PipingCriterion criterion = PipingCriterion::magnitude;           // the paper's |i| > i_c
   std::optional<double> specific_gravity; // Gs of the grains: i_c = (Gs - 1)/(1 + e)
   double interval = 0.05;                 // s between samples
   double averaging_time = 0.0;            // s; > 0: fields averaged over every step (EMA)

@@ -58,6 +58,7 @@ enum class LevelRole { inflow, outflow, both };
 // [markers]
 enum class MarkerInterpolation { shepard, eq14 };
 enum class MarkerGradient { symmetric, corrected };
+enum class PipingCriterion { magnitude, upward, heave_prism };
 
 // --- the names; found by argument-dependent lookup from the templates below ---
 
@@ -178,6 +179,11 @@ constexpr ChoiceTable<MarkerInterpolation, 2> choice_table(MarkerInterpolation) 
 }
 constexpr ChoiceTable<MarkerGradient, 2> choice_table(MarkerGradient) {
   return {{{MarkerGradient::symmetric, "symmetric"}, {MarkerGradient::corrected, "corrected"}}};
+}
+constexpr ChoiceTable<PipingCriterion, 3> choice_table(PipingCriterion) {
+  return {{{PipingCriterion::magnitude, "magnitude"},
+           {PipingCriterion::upward, "upward"},
+           {PipingCriterion::heave_prism, "heave_prism"}}};
 }
 
 // --- name <-> value ---

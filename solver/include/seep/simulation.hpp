@@ -59,10 +59,12 @@ public:
   /// Runs to t_end (or until divergence). Never throws for a diverged run: the summary says so.
   RunSummary run(const RunOptions& options = {});
 
-  /// A body force per unit mass f(x, t) beside gravity, for manufactured solutions: run()
-  /// applies it at the middle of each step, f(x, t + dt/2).
+  /// A body force per unit mass f(x, t) beside gravity, for manufactured solutions and driven
+  /// columns: run() applies it at the middle of each step, f(x, t + dt/2); the markers' head
+  /// counts its potential (MoundMarkers::set_body_force).
   void set_body_force(std::function<Vec<Dim>(const Vec<Dim>&, double)> f) {
     body_force_ = std::move(f);
+    markers_->set_body_force(body_force_);
   }
 
   /// One step of size dt outside run(): for tests and studies that drive the stepper.
