@@ -57,3 +57,21 @@ add_test(NAME verification.riccati_box_2d.long_run
                  --set output.interval=0 --set output.probe_interval=0.1 --checkpoint-every 10000)
 set_tests_properties(verification.riccati_box_2d.long_run PROPERTIES
                      LABELS "verification;nightly" TIMEOUT 1800 ENVIRONMENT OMP_NUM_THREADS=1)
+
+# The quick condition (issue 36): upward seepage through a column of the Kasama mound's
+# material, ramped through i_c; the markers' gradient, onset and share flagged at once under
+# each piping criterion. Quick: dx = 2 cm; nightly: 2, 1, 0.5 cm (observed orders).
+add_executable(quick_condition_case quick_condition_case.cpp)
+target_link_libraries(quick_condition_case PRIVATE seep seep_warnings CLI11::CLI11)
+add_test(NAME verification.quick_condition_column_2d
+         COMMAND quick_condition_case ${PROJECT_SOURCE_DIR}/scenes/quick_condition_column_2d.toml
+                 --dx 0.02 --case quick_condition_column_2d --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.quick_condition_column_2d PROPERTIES
+                     LABELS "verification;quick" TIMEOUT 900 ENVIRONMENT OMP_NUM_THREADS=1)
+add_test(NAME verification.quick_condition_column_2d.fine
+         COMMAND quick_condition_case ${PROJECT_SOURCE_DIR}/scenes/quick_condition_column_2d.toml
+                 --dx 0.02 0.01 0.005 --case quick_condition_column_2d
+                 --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.quick_condition_column_2d.fine PROPERTIES
+                     LABELS "verification;nightly" TIMEOUT 3600 ENVIRONMENT OMP_NUM_THREADS=1)
+
