@@ -75,3 +75,22 @@ add_test(NAME verification.quick_condition_column_2d.fine
 set_tests_properties(verification.quick_condition_column_2d.fine PROPERTIES
                      LABELS "verification;nightly" TIMEOUT 3600 ENVIRONMENT OMP_NUM_THREADS=1)
 
+# The falling-head permeameter (issue 36): a soil column drains under its standpipe's falling
+# level; the level against the column's ODE (Darcy: its closed form's quasi-steady limit).
+# Quick: Darcy at dx = 2 cm; nightly: Darcy and Forchheimer at 2, 1, 0.5 cm (observed orders).
+add_executable(falling_head_case falling_head_case.cpp)
+target_link_libraries(falling_head_case PRIVATE seep seep_warnings CLI11::CLI11)
+add_test(NAME verification.falling_head_2d
+         COMMAND falling_head_case ${PROJECT_SOURCE_DIR}/scenes/falling_head_darcy_2d.toml
+                 --dx 0.02 --case falling_head_2d --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.falling_head_2d PROPERTIES
+                     LABELS "verification;quick" TIMEOUT 900 ENVIRONMENT OMP_NUM_THREADS=1)
+add_test(NAME verification.falling_head_2d.fine
+         COMMAND falling_head_case ${PROJECT_SOURCE_DIR}/scenes/falling_head_darcy_2d.toml
+                 --dx 0.02 0.01 0.005 --case falling_head_2d --results ${SEEP_RESULTS_DIR})
+add_test(NAME verification.falling_head_2d.forchheimer
+         COMMAND falling_head_case ${PROJECT_SOURCE_DIR}/scenes/falling_head_forchheimer_2d.toml
+                 --dx 0.02 0.01 0.005 --case falling_head_2d --results ${SEEP_RESULTS_DIR})
+set_tests_properties(verification.falling_head_2d.fine verification.falling_head_2d.forchheimer
+                     PROPERTIES LABELS "verification;nightly" TIMEOUT 3600
+                     ENVIRONMENT OMP_NUM_THREADS=1)
