@@ -8,7 +8,11 @@ Convention (all in one case's records):
   and `area=<m²>` (the part of the mound the marker stands for; unless every marker has
   one, each stands for an equal share).
 - `reference_piping:<marker>`: 1 when the independent reference solver predicts |i| > i_c
-  at the marker, else 0; message `x=<m>,z=<m>`; any variant (the newest record wins).
+  at the marker, else 0; message `x=<m>,z=<m>`; any variant (the newest record wins) with
+  the same `criterion=` key as the map's, or none when the map's variant has none.
+- A variant key `criterion=<name>` (validation/kasama) names the piping criterion a map and
+  its reference were read under (`markers.criterion`: magnitude, upward, heave_prism); a map
+  without it is under the run's own criterion.
 A marker whose record has a status other than ok has no result: it is neither movable nor
 fixed and is left out of the counts.
 
@@ -97,7 +101,7 @@ def piping_maps(df):
         if not marker or name not in (PIPING_ONSET, REFERENCE_PIPING):
             continue
         x, z, tok = _xz(r["message"])
-        key = (r["suite"], r["case"])
+        key = (r["suite"], r["case"], tokens(r["variant"]).get("criterion"))
         if name == REFERENCE_PIPING:
             # Sorted by time, so the newest reference record of a marker overwrites older ones.
             v = _value(r["value"]) if r["status"] == "ok" else None
@@ -108,7 +112,7 @@ def piping_maps(df):
             if r["variant"] not in ref["variants"]:
                 ref["variants"].append(r["variant"])
             continue
-        m = maps.setdefault((*key, r["variant"]), PipingMap(*key, r["variant"]))
+        m = maps.setdefault((*key, r["variant"]), PipingMap(*key[:2], r["variant"]))
         first[id(m)] = min(first.get(id(m), r["_seq"]), r["_seq"])
         ok = r["status"] == "ok"
         m.markers[marker] = Marker(marker, x, z, _value(r["value"]) if ok else None, ok,
@@ -120,7 +124,7 @@ def piping_maps(df):
     # In the order the variants were first written, as the other sections do.
     out = sorted(maps.values(), key=lambda m: first[id(m)])
     for m in out:
-        ref = refs.get((m.suite, m.case))
+        ref = refs.get((m.suite, m.case, tokens(m.variant).get("criterion")))
         if ref:
             m.reference, m.ref_xz = dict(ref["values"]), dict(ref["xz"])
             m.ref_variant = ", ".join(v or "(default)" for v in ref["variants"])

@@ -87,6 +87,22 @@ class Parsing(unittest.TestCase):
         self.assertIsNone(m.reference["M2"])
         self.assertTrue(m.reference["M3"])
 
+    def test_a_criterion_maps_reference_is_the_one_under_that_criterion(self):
+        # The same run read under "upward": its reference is the upward one, the plain map's
+        # the plain reference.
+        recs = records() + records(variant=VARIANT + ",criterion=upward", onset={"M4": 2.5},
+                                   reference=None)
+        for n in range(1, 21):
+            x, z = position(f"M{n}")
+            recs.append(synthetic.record(CASE, "reference,criterion=upward",
+                                         f"reference_piping:M{n}", 1.0 if n == 4 else 0.0,
+                                         suite="validation", message=f"x={x},z={z}"))
+        plain, upward = piping.piping_maps(pd.DataFrame(recs))
+        self.assertEqual(upward.variant, VARIANT + ",criterion=upward")
+        self.assertEqual({n for n, v in upward.reference.items() if v}, {"M4"})
+        self.assertEqual({n for n, v in plain.reference.items() if v}, REFERENCE)
+        self.assertEqual(piping.summary(upward).both, 1)
+
     def test_piping_records_are_no_gauges(self):
         self.assertEqual(gauges.gauge_sets(pd.DataFrame(records())), [])
 

@@ -23,6 +23,7 @@
 // dimension).
 #include "../../verification/common/case_records.hpp"
 #include "../../verification/common/number_text.hpp"
+#include "piping_by_criterion.hpp"
 #include "seep/reference/cvfe_solver.hpp"
 #include "seep/reference/problem_file.hpp"
 #include "seep/reference/triangulation.hpp"
@@ -55,8 +56,8 @@ struct Reference {
   ref::SeepageSolution solution;
   double critical_gradient = kNaN;
 
-  /// |grad h| of the triangle holding (x, z), or NaN outside the mound.
-  double gradient_at(double x, double z) const {
+  /// grad h of the triangle holding (x, z), or NaN outside the mound.
+  Eigen::Vector2d gradient_vector_at(double x, double z) const {
     const ref::Point p(x, z);
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
       const auto& tri = mesh.triangles[t];
@@ -64,7 +65,25 @@ struct Reference {
       const double tol = -1e-12;
       if (ref::orientation(a, b, p) >= tol && ref::orientation(b, c, p) >= tol &&
           ref::orientation(c, a, p) >= tol)
-        return solution.element_gradient[t].norm();
+        return solution.element_gradient[t];
+    }
+    return Eigen::Vector2d::Constant(kNaN);
+  }
+  /// |grad h| there.
+  double gradient_at(double x, double z) const { return gradient_vector_at(x, z).norm(); }
+  /// The P1 head at (x, z), or NaN outside the mound.
+  double head_at(double x, double z) const {
+    const ref::Point p(x, z);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      const auto& tri = mesh.triangles[t];
+      const ref::Point &a = mesh.nodes[tri[0]], &b = mesh.nodes[tri[1]], &c = mesh.nodes[tri[2]];
+      const double tol = -1e-12;
+      const double wa = ref::orientation(b, c, p), wb = ref::orientation(c, a, p),
+                   wc = ref::orientation(a, b, p);
+      if (wa >= tol && wb >= tol && wc >= tol)
+        return (wa * solution.head[tri[0]] + wb * solution.head[tri[1]] +
+                wc * solution.head[tri[2]]) /
+               (wa + wb + wc);
     }
     return kNaN;
   }
@@ -440,6 +459,79 @@ int main(int argc, char** argv) {
             first.empty() ? "no marker became movable" : "first movable: " + first;
         // No onset is a result, not a failed number (a NaN would be written as status failed).
         if (first.empty()) records.last().value.reset();
+
+        // Which gradient decides piping (markers.criterion, docs/method.md section 13): the same
+        // series read under each criterion, beside the reference's gradient under it. The maps
+        // go to the marker records with the variant key criterion=.
+        seep::validation::ReferenceAtMarkers ref_at;
+        for (std::size_t j = 0; j < nm; ++j) {
+          const double x = m.positions[D * j], z = m.positions[D * j + D - 1];
+          const Eigen::Vector2d gr = reference.gradient_vector_at(x, z);
+          for (int d = 0; d < D; ++d)
+            ref_at.gradient.push_back(d == 0 ? gr[0] : d == D - 1 ? gr[1] : 0.0);
+          ref_at.head.push_back(reference.head_at(x, z));
+          const double depth = m.prism_depth.size() == nm ? m.prism_depth[j] : kNaN;
+          ref_at.exit_head.push_back(std::isnan(depth) ? kNaN : reference.head_at(x, z + depth));
+        }
+        for (const auto& c : seep::choices_of<seep::PipingCriterion>()) {
+          const std::string crit(c.name);
+          const seep::validation::PipingZone zone =
+              seep::validation::piping_zone(c.value, m, f, ref_at);
+          const double union_area = zone.area + zone.reference_area - zone.both_area;
+          records.add_metric(base_record, "piping_area_fraction:" + crit,
+                             zone.total_area > 0 ? zone.area / zone.total_area : kNaN,
+                             std::nullopt);
+          records.last().message = "reference " +
+                                   number_text(zone.reference_area / zone.total_area) + ", both " +
+                                   number_text(zone.both_area / zone.total_area) +
+                                   (crit == m.criterion ? "; the scene's criterion" : "");
+          records.add_metric(base_record, "reference_piping_area_fraction:" + crit,
+                             zone.total_area > 0 ? zone.reference_area / zone.total_area : kNaN,
+                             std::nullopt);
+          // Overlap of the two zones: the shared area over the area either flags.
+          records.add_metric(base_record, "piping_overlap:" + crit,
+                             union_area > 0 ? zone.both_area / union_area : 0.0, std::nullopt);
+          if (!(union_area > 0)) {
+            records.last().value.reset();
+            records.last().message = "neither flags a marker";
+          }
+          records.add_metric(base_record, "piping_onset_s:" + crit, zone.earliest, std::nullopt);
+          records.last().message =
+              std::isnan(zone.earliest)
+                  ? "no marker became movable"
+                  : "first movable: " + m.names[zone.earliest_marker] +
+                        " x=" + number_text(m.positions[D * zone.earliest_marker]) +
+                        ",z=" + number_text(m.positions[D * zone.earliest_marker + D - 1]);
+          if (std::isnan(zone.earliest)) records.last().value.reset();
+          if (crit == m.criterion) {
+            // The criterion read again must give the state the markers recorded.
+            double mismatches = 0;
+            for (std::size_t j = 0; j < nm; ++j) {
+              const bool both_nan = std::isnan(zone.onset[j]) && std::isnan(f.onset[j]);
+              mismatches += !both_nan && !(zone.onset[j] == f.onset[j]);
+              mismatches += !m.times.empty() && zone.movable_end[j] != f.movable[last * nm + j];
+            }
+            records.add_metric(base_record, "piping_state_mismatches", mismatches, 0.0);
+          }
+          for (std::size_t j = 0; j < nm; ++j) {
+            if (m.is_gauge[j]) continue;
+            MetricRecord r = base_record;
+            r.variant += ",criterion=" + crit;
+            const std::string where = "x=" + number_text(m.positions[D * j]) +
+                                      ",z=" + number_text(m.positions[D * j + D - 1]);
+            r.metric = "piping_onset:" + m.names[j];
+            r.value = ok && !std::isnan(zone.onset[j]) ? std::optional<double>(zone.onset[j])
+                                                       : std::nullopt;
+            r.message = where + ",i_max=" + number_text(zone.peak_ratio[j]) +
+                        ",area=" + number_text(m.area[j]);
+            marker_records.push_back(r);
+            r.metric = "reference_piping:" + m.names[j];
+            r.value = zone.reference[j] ? 1.0 : 0.0;
+            r.status = "ok";
+            r.message = where;
+            marker_records.push_back(r);
+          }
+        }
         // The slab against the section, once both have run at this dh and dx.
         if (const auto& by_dim = heads_of[{dh, dx}]; by_dim.contains(2) && by_dim.contains(3)) {
           // Beside the raw difference, each model's heads taken at its own held levels,
