@@ -485,7 +485,9 @@ int main(int argc, char** argv) {
                                    number_text(zone.reference_area / zone.total_area) + ", both " +
                                    number_text(zone.both_area / zone.total_area) +
                                    (crit == m.criterion ? "; the scene's criterion" : "");
-          records.add_metric(base_record, "reference_piping_area_fraction:" + crit,
+          // Not reference_...: a `reference_<quantity>:<name>` record is a gauge's reference
+          // value to the report (reports/metric_kinds.py).
+          records.add_metric(base_record, "piping_area_fraction_reference:" + crit,
                              zone.total_area > 0 ? zone.reference_area / zone.total_area : kNaN,
                              std::nullopt);
           // Overlap of the two zones: the shared area over the area either flags.
