@@ -1,7 +1,9 @@
 // The Kasama-type breakwater (shared/docs/kasama-type-scene.md): the 25 steady gauge heads in the
 // rubble mound against the independent seepage solver (validation/reference), the water levels
 // held by the level zones, the time to a steady state, and the piping zone (markers with
-// |i| > i_c) beside the reference solver's.
+// |i| > i_c) beside the reference solver's, and the zone under each piping criterion
+// (markers.criterion: the one run's series read under magnitude, upward and heave_prism) beside
+// the reference's under the same criterion (recorded, not judged: docs/method.md section 13).
 //
 // Per scene (one dh) and particle spacing: the run goes to t_end; the steady values are the
 // means over the last --window seconds. dh is the sea zone's level minus the head datum (the
