@@ -409,6 +409,13 @@ void set_head(seep::ParticleStore<2>& p, const seep::Scene& s, double gx, double
   }
 }
 
+// The flume's markers, its water at the lattice's summation density (a full support's).
+seep::MoundMarkers<2> markers_of(const seep::Scene& s, FlumeStart<2>& start) {
+  for (double& rho : start.particles.density)
+    rho = s.rho;
+  return seep::MoundMarkers<2>(s, start.kernel, seep::periodic_box<2>(s));
+}
+
 TEST(MoundMarkers, ReadALinearHeadAndItsGradientAndFlagTheCriticalGradient) {
   for (const std::string gradient : {"corrected", "symmetric"}) {
     const std::string text = replaced(kFlume, "specific_gravity = 2.03",
@@ -457,9 +464,7 @@ TEST(MoundMarkers, AveragingRemovesAStepToStepOscillationAndDecidesTheStateOnThe
         "flume.toml");
     FlumeStart<2> start(s);
     auto& p = start.particles;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      p.density[i] = s.rho;
-    seep::MoundMarkers<2> markers(s, start.kernel, seep::periodic_box<2>(s));
+    seep::MoundMarkers<2> markers = markers_of(s, start);
     const double dt = 0.01;
     int movable = 0;
     for (int step = 1; step <= 400; ++step) {
@@ -499,9 +504,7 @@ TEST(MoundMarkers, TheSceneCriterionDecidesTheState) {
         "flume.toml");
     FlumeStart<2> start(s);
     auto& p = start.particles;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      p.density[i] = s.rho;
-    seep::MoundMarkers<2> markers(s, start.kernel, seep::periodic_box<2>(s));
+    seep::MoundMarkers<2> markers = markers_of(s, start);
     const auto& m = markers.series();
     EXPECT_EQ(m.criterion, criterion);
     set_head(p, s, 0.8, 0.0);
