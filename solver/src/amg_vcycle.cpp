@@ -147,6 +147,18 @@ AmgVCycle::AmgVCycle(const SparseMatrix& A) {
   }
 }
 
+SparseMatrix AmgVCycle::finest() const {
+  const CsrMatrix& A = A_.front();
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(A.value.size());
+  for (int r = 0; r < A.rows; ++r) // symmetric: its rows are the compressed columns
+    for (int q = A.start[r]; q < A.start[r + 1]; ++q)
+      entries.emplace_back(A.col[q], r, A.value[q]);
+  SparseMatrix M(A.rows, A.cols);
+  M.setFromTriplets(entries.begin(), entries.end());
+  return M;
+}
+
 void AmgVCycle::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
   b_[0] = r;
   cycle(0);

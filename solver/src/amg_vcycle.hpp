@@ -35,6 +35,8 @@ public:
   void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z);
 
   int levels() const { return static_cast<int>(A_.size()); }
+  /// The matrix it was set up on (hypre's copy of it, the finest level).
+  SparseMatrix finest() const;
 
 private:
   void cycle(std::size_t level);

@@ -156,7 +156,7 @@ private:
 class AmgHierarchy {
 public:
   AmgHierarchy(const SparseMatrix& A, PpeRows rows)
-      : setup_matrix_(A), cycle_(A), layout_(rows.layout), size_(A.rows()) {
+      : cycle_(A), layout_(rows.layout), size_(A.rows()) {
     for (std::size_t u = 0; u < rows.particle.size(); ++u) {
       const auto i = static_cast<std::size_t>(rows.particle[u]);
       if (i >= row_of_particle_.size()) row_of_particle_.resize(i + 1, -1);
@@ -169,8 +169,9 @@ public:
     inv_diag_ = A.diagonal().cwiseInverse();
   }
 
-  /// The matrix it was set up on and its rows' particles.
-  const SparseMatrix& setup_matrix() const { return setup_matrix_; }
+  /// The matrix it was set up on and its rows' particles (for checkpoints: the same setup, the
+  /// same hierarchy).
+  SparseMatrix setup_matrix() const { return cycle_.finest(); }
   std::vector<std::int32_t> setup_particles() const {
     std::vector<std::int32_t> particles(static_cast<std::size_t>(size_), -1);
     for (std::size_t i = 0; i < row_of_particle_.size(); ++i)
@@ -209,7 +210,6 @@ public:
   }
 
 private:
-  SparseMatrix setup_matrix_; // kept for checkpoints: the same setup, the same hierarchy
   AmgVCycle cycle_;
   std::uint64_t layout_;
   Eigen::Index size_;
