@@ -695,16 +695,20 @@ private:
     }
     const WallRow<Dim> wall_row{p,       list_, pairs_, vstar, eta2_, s_.laplacian_scale,
                                 s_.rho0, dt,    v0};
-    // Row u's entries go to its own slice of one buffer, at most its neighbors and itself
+    // Row u's entries go straight into A's arrays, to a slice at most its neighbors and itself
     // long (row_start_), so the rows fill in parallel with no allocation per row (a vector per
-    // row, grown entry by entry, was 40% of the assembly at 40k unknowns).
+    // row, grown entry by entry, was 40% of the assembly at 40k unknowns) and no second copy
+    // of the matrix (a buffer was 0.3 KiB per particle of peak memory); compacted below.
     row_start_.resize(static_cast<std::size_t>(nu) + 1);
     row_start_[0] = 0;
     for (int u = 0; u < nu; ++u) {
       const std::int64_t i = unknown_particle_[u];
       row_start_[u + 1] = row_start_[u] + (list_.end(i) - list_.begin(i)) + 1;
     }
-    row_entries_.resize(static_cast<std::size_t>(row_start_[nu]));
+    A_.resize(nu, nu);
+    A_.resizeNonZeros(static_cast<Eigen::Index>(row_start_[nu]));
+    int* cols = A_.innerIndexPtr();
+    double* values = A_.valuePtr();
     row_size_.resize(static_cast<std::size_t>(nu));
     b_.resize(nu);
 #pragma omp parallel for schedule(static)
@@ -712,7 +716,8 @@ private:
       const std::int64_t i = unknown_particle_[u];
       const bool fluid_row = is_fluid(i);
       double diag = 0.0, rhs = 0.0, known = 0.0;
-      RowEntry* row = row_entries_.data() + row_start_[u];
+      int* row_col = cols + row_start_[u];
+      double* row_value = values + row_start_[u];
       int m = 0;
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
@@ -722,9 +727,10 @@ private:
         const double morris = s_.laplacian_scale * laplacian_weight(pairs_, k, eta2_);
         const double w = pair_weight(i, j, morris);
         diag += w;
-        if (unknown_of_[j] >= 0)
-          row[m++] = {unknown_of_[j], -w};
-        else if (is_fluid(j)) // surface: P = P_s, so dP' = P_s - rho g_s.x - theta P^n
+        if (unknown_of_[j] >= 0) {
+          row_col[m] = unknown_of_[j];
+          row_value[m++] = -w;
+        } else if (is_fluid(j)) // surface: P = P_s, so dP' = P_s - rho g_s.x - theta P^n
           known += w * (surface_pressure_[j] - hydro_[j] - s_.pressure_theta * p.pressure[j]);
       }
       if (fluid_row) {
@@ -746,7 +752,8 @@ private:
       } else {
         rhs = walls_->row_source(wall_row, i);
       }
-      row[m++] = {u, diag};
+      row_col[m] = u;
+      row_value[m++] = diag;
       b_[u] = rhs + known;
       row_size_[u] = m;
     }
@@ -764,40 +771,50 @@ private:
     // through a transposed copy: 201 ms at 160k unknowns, 14x its cost at 40k.)
 #pragma omp parallel for schedule(static)
     for (int u = 0; u < nu; ++u) {
-      RowEntry* r = row_entries_.data() + row_start_[u];
+      int* c = cols + row_start_[u];
+      double* v = values + row_start_[u];
       if (pin && u == 0) {
-        r[0] = {0, 1.0};
+        c[0] = 0;
+        v[0] = 1.0;
         row_size_[0] = 1;
         continue;
       }
-      std::sort(r, r + row_size_[u],
-                [](const RowEntry& a, const RowEntry& b) { return a.col < b.col; });
+      // Insertion sort by column: a row is a few tens of entries.
+      for (int q = 1; q < row_size_[u]; ++q) {
+        const int cq = c[q];
+        const double vq = v[q];
+        int at = q;
+        for (; at > 0 && c[at - 1] > cq; --at) {
+          c[at] = c[at - 1];
+          v[at] = v[at - 1];
+        }
+        c[at] = cq;
+        v[at] = vq;
+      }
       int m = 0;
       for (int q = 0; q < row_size_[u]; ++q) {
-        if (pin && r[q].col == 0) continue;
-        if (m > 0 && r[m - 1].col == r[q].col)
-          r[m - 1].value += r[q].value;
-        else
-          r[m++] = r[q];
+        if (pin && c[q] == 0) continue;
+        if (m > 0 && c[m - 1] == c[q]) {
+          v[m - 1] += v[q];
+        } else {
+          c[m] = c[q];
+          v[m++] = v[q];
+        }
       }
       row_size_[u] = m;
     }
-    A_.resize(nu, nu);
+    // Compact the slices in place (each row moves down, never past a row not yet moved).
     int* outer = A_.outerIndexPtr();
     outer[0] = 0;
-    for (int u = 0; u < nu; ++u)
-      outer[u + 1] = outer[u] + row_size_[u];
-    A_.resizeNonZeros(outer[nu]);
-    int* rows = A_.innerIndexPtr();
-    double* values = A_.valuePtr();
-#pragma omp parallel for schedule(static)
     for (int u = 0; u < nu; ++u) {
-      const RowEntry* r = row_entries_.data() + row_start_[u];
-      for (int q = 0, at = outer[u]; q < row_size_[u]; ++q, ++at) {
-        rows[at] = r[q].col;
-        values[at] = r[q].value;
+      const auto from = static_cast<std::ptrdiff_t>(row_start_[u]);
+      if (from != outer[u]) {
+        std::copy(cols + from, cols + from + row_size_[u], cols + outer[u]);
+        std::copy(values + from, values + from + row_size_[u], values + outer[u]);
       }
+      outer[u + 1] = outer[u] + row_size_[u];
     }
+    A_.resizeNonZeros(outer[nu]);
   }
 
   // What the gradient forms read at the current geometry.
@@ -840,12 +857,7 @@ private:
   std::vector<Mat<Dim>> correction_;
   std::vector<int> unknown_of_;
   std::vector<std::int32_t> unknown_particle_;
-  struct RowEntry {
-    int col;
-    double value;
-  };
-  std::vector<std::int64_t> row_start_; // the PPE rows' slices of row_entries_
-  std::vector<RowEntry> row_entries_;
+  std::vector<std::int64_t> row_start_; // the PPE rows' slices of A_ while it is assembled
   std::vector<int> row_size_;
   SparseMatrix A_;
   Eigen::VectorXd b_;
