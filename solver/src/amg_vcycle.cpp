@@ -14,8 +14,10 @@
 #pragma GCC diagnostic pop
 
 #include <algorithm>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace seep {
 namespace {
@@ -111,16 +113,31 @@ void sweep(const CsrMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, Eig
   }
 }
 
+// A symmetric level as Eigen's compressed columns (its rows are its columns).
+SparseMatrix to_sparse(const CsrMatrix& A) {
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(A.value.size());
+  for (int r = 0; r < A.rows; ++r)
+    for (int q = A.start[r]; q < A.start[r + 1]; ++q)
+      entries.emplace_back(A.col[q], r, A.value[q]);
+  SparseMatrix M(A.rows, A.cols);
+  M.setFromTriplets(entries.begin(), entries.end());
+  return M;
+}
+
 } // namespace
 
 AmgVCycle::AmgVCycle(const SparseMatrix& A) {
   start_hypre();
   const HypreSystem system(A);
-  HYPRE_Solver amg;
-  HYPRE_BoomerAMGCreate(&amg);
-  configure_amg(amg);
-  HYPRE_BoomerAMGSetup(amg, system.matrix(), system.b(), system.x());
-  auto* data = reinterpret_cast<hypre_ParAMGData*>(amg);
+  HYPRE_Solver solver;
+  HYPRE_BoomerAMGCreate(&solver);
+  // Destroyed however the copy below ends.
+  const std::unique_ptr<std::remove_pointer_t<HYPRE_Solver>, decltype(&HYPRE_BoomerAMGDestroy)> amg(
+      solver, &HYPRE_BoomerAMGDestroy);
+  configure_amg(amg.get());
+  HYPRE_BoomerAMGSetup(amg.get(), system.matrix(), system.b(), system.x());
+  auto* data = reinterpret_cast<hypre_ParAMGData*>(amg.get());
   const int levels = hypre_ParAMGDataNumLevels(data);
   hypre_ParCSRMatrix** As = hypre_ParAMGDataAArray(data);
   hypre_ParCSRMatrix** Ps = hypre_ParAMGDataPArray(data);
@@ -131,14 +148,12 @@ AmgVCycle::AmgVCycle(const SparseMatrix& A) {
       R_.push_back(transpose(P_.back()));
     }
   }
-  HYPRE_BoomerAMGDestroy(amg);
-
-  const CsrMatrix& C = A_.back();
-  Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(C.rows, C.rows);
-  for (int r = 0; r < C.rows; ++r)
-    for (int q = C.start[r]; q < C.start[r + 1]; ++q)
-      dense(r, C.col[q]) = C.value[q];
-  coarsest_.compute(dense);
+  // The coarsest level is a handful of rows (hypre coarsens to 9), but a sparse factorisation
+  // stays cheap whatever it is.
+  coarsest_.compute(to_sparse(A_.back()));
+  if (coarsest_.info() != Eigen::Success)
+    throw std::runtime_error("AMG coarsest level (" + std::to_string(A_.back().rows) +
+                             " rows): factorisation failed");
   for (const CsrMatrix& M : A_) {
     b_.emplace_back(Eigen::VectorXd::Zero(M.rows));
     x_.emplace_back(Eigen::VectorXd::Zero(M.rows));
@@ -148,15 +163,7 @@ AmgVCycle::AmgVCycle(const SparseMatrix& A) {
 }
 
 SparseMatrix AmgVCycle::finest() const {
-  const CsrMatrix& A = A_.front();
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(A.value.size());
-  for (int r = 0; r < A.rows; ++r) // symmetric: its rows are the compressed columns
-    for (int q = A.start[r]; q < A.start[r + 1]; ++q)
-      entries.emplace_back(A.col[q], r, A.value[q]);
-  SparseMatrix M(A.rows, A.cols);
-  M.setFromTriplets(entries.begin(), entries.end());
-  return M;
+  return to_sparse(A_.front());
 }
 
 void AmgVCycle::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {

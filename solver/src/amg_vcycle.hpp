@@ -8,7 +8,7 @@
 
 #include "seep/ppe_solvers.hpp"
 
-#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 
 #include <cstdint>
 #include <vector>
@@ -43,7 +43,7 @@ private:
 
   std::vector<CsrMatrix> A_, P_, R_; // R_l = P_l^T
   std::vector<Eigen::VectorXd> b_, x_, r_, old_;
-  Eigen::LDLT<Eigen::MatrixXd> coarsest_;
+  Eigen::SimplicialLDLT<SparseMatrix> coarsest_;
 };
 
 } // namespace seep
