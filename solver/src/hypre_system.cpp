@@ -49,8 +49,10 @@ void start_hypre() {
 }
 
 // BoomerAMG's settings for 2D/3D Poisson-like M-matrices: HMIS coarsening, extended+i
-// interpolation (at most 4 entries per row), one hybrid symmetric Gauss-Seidel sweep
-// (symmetric, as CG needs), strong threshold 0.25; one V-cycle per application.
+// interpolation (at most 4 entries per row), strong threshold 0.25 (the fastest of eight
+// settings measured, docs/performance.md); for hypre's own cycle (amg_cg_fresh), one hybrid
+// symmetric Gauss-Seidel sweep (symmetric, as CG needs) and one V-cycle per application.
+// amg_cg runs its own cycle on the hierarchy (amg_vcycle.cpp).
 void configure_amg(HYPRE_Solver amg) {
   HYPRE_BoomerAMGSetPrintLevel(amg, 0);
   HYPRE_BoomerAMGSetCoarsenType(amg, 10); // HMIS
