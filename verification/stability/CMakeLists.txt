@@ -97,15 +97,15 @@ set_tests_properties(verification.stability_expect_rejects_bad_form PROPERTIES
   LABELS "verification;quick" TIMEOUT 60
   PASS_REGULAR_EXPRESSION "expected VARIANT:stable\\|degraded\\|unstable or VARIANT:within=METRIC")
 
-# The wall rows' flux along the face normal (docs/method.md, section 4) at the paper's settings:
-# under cholmod the dam break at L/20 ran to t_end (degraded: drift 9.8%) where the full r_ij
-# diverges; under the default amg_cg it diverges too, at the impact on the right wall (t = 0.33
-# s): whether it survives turns on the solvers' 1e-8 differences. At L/25 it diverged under
-# cholmod as well (t = 0.32 s).
+# The wall rows' flux along the face normal (docs/method.md, section 4): at the paper's settings
+# the dam break then runs to t_end at L/20 (degraded: drift 9.8%) where the full r_ij diverges,
+# and still diverges at L/25 (t = 0.32 s). Under amg_cg instead of the scene's cholmod it
+# diverges at L/20 too (t = 0.33 s, at the impact on the right wall): its survival turns on the
+# solvers' 1e-8 differences.
 set(wall_flux_dam_break ${dam_break} --study dam_break --sweep solver.alpha=0.01
     --sweep solver.wall_flux=radial,normal --expect wall_flux=radial:unstable)
 seep_stability_sweep(stability_wall_flux_dam_break quick 600 ${wall_flux_dam_break}
-                     --expect wall_flux=normal:unstable)
+                     --expect wall_flux=normal:degraded)
 seep_stability_sweep(stability_wall_flux_dam_break.full nightly 1800 ${wall_flux_dam_break}
                      --expect wall_flux=normal:unstable --set discretisation.dx=0.00584)
 # 2. The time step: cfl for each PPE form (alpha = 0 divergence-free, 0.01 the paper's, 1 the
