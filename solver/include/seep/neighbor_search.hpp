@@ -207,12 +207,10 @@ private:
     return l;
   }
 
-  /// Calls f(j) for every binned point j within the radius of xi, but skip; returns the count.
-  template <class F>
-  std::int32_t for_each_candidate(const Vec<Dim>& xi, std::int64_t skip, F&& f) const {
+  /// Calls f(j) for every binned point j within the radius of xi, but skip.
+  template <class F> void for_each_candidate(const Vec<Dim>& xi, std::int64_t skip, F&& f) const {
     const CellIndex ci = cell_coords(xi);
     const double r2 = radius_ * radius_;
-    std::int32_t count = 0;
     std::array<int, Dim> off;
     off.fill(-1);
     while (true) {
@@ -231,10 +229,7 @@ private:
         for (std::int64_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
           const std::int32_t j = sorted_[s];
           if (j == skip) continue;
-          if (box_.separation(xi, sorted_position_[s]).squaredNorm() < r2) {
-            f(j);
-            ++count;
-          }
+          if (box_.separation(xi, sorted_position_[s]).squaredNorm() < r2) f(j);
         }
       }
       int d = 0;
@@ -242,7 +237,6 @@ private:
         off[d++] = -1;
       if (d == Dim) break;
     }
-    return count;
   }
 
   double radius_;
