@@ -29,6 +29,20 @@ constexpr int kBlockRows = 4096;
 // Levels below this many rows run on one thread (a parallel region costs more there).
 constexpr int kParallelRows = 8192;
 
+// 1 / a_ii of a square level, with its diagonal first in each row (as hypre keeps it).
+void set_inverse_diagonal(CsrMatrix& c) {
+  c.inv_diag.assign(static_cast<std::size_t>(c.rows), 0.0);
+  for (int r = 0; r < c.rows; ++r)
+    for (int q = c.start[r]; q < c.start[r + 1]; ++q)
+      if (c.col[q] == r) c.inv_diag[r] = 1.0 / c.value[q];
+  for (int r = 0; r < c.rows; ++r)
+    if (!(c.inv_diag[r] != 0.0))
+      throw std::runtime_error("AMG level " + std::to_string(c.rows) + ": zero diagonal in row " +
+                               std::to_string(r));
+}
+
+// A level copied out of hypre's setup (which is then destroyed, so a level is held twice only
+// while it is copied).
 CsrMatrix copy_level(hypre_ParCSRMatrix* M, bool square) {
   hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(M);
   if (hypre_CSRMatrixNumCols(hypre_ParCSRMatrixOffd(M)) != 0)
@@ -42,17 +56,86 @@ CsrMatrix copy_level(hypre_ParCSRMatrix* M, bool square) {
   c.start.assign(i, i + c.rows + 1);
   c.col.assign(j, j + i[c.rows]);
   c.value.assign(a, a + i[c.rows]);
-  if (square) {
-    c.inv_diag.assign(static_cast<std::size_t>(c.rows), 0.0);
-    for (int r = 0; r < c.rows; ++r)
-      for (int q = c.start[r]; q < c.start[r + 1]; ++q)
-        if (c.col[q] == r) c.inv_diag[r] = 1.0 / c.value[q];
-    for (int r = 0; r < c.rows; ++r)
-      if (!(c.inv_diag[r] != 0.0))
-        throw std::runtime_error("AMG level " + std::to_string(c.rows) + ": zero diagonal in row " +
-                                 std::to_string(r));
-  }
+  if (square) set_inverse_diagonal(c);
   return c;
+}
+
+// A's rows as hypre's IJ interface stores them (the diagonal first, where BoomerAMG reads it;
+// the others in A's order), so that the hierarchy is the one the IJ copy gave. They are level
+// 0 of the cycle, and hypre's setup reads them in place: the finest level, the largest, is
+// held once beside A instead of three times.
+CsrMatrix diagonal_first(const SparseMatrix& A) {
+  CsrMatrix c;
+  c.rows = c.cols = static_cast<int>(A.rows());
+  c.start.resize(static_cast<std::size_t>(c.rows) + 1);
+  c.col.resize(static_cast<std::size_t>(A.nonZeros()));
+  c.value.resize(c.col.size());
+  c.start[0] = 0;
+  for (int r = 0; r < c.rows; ++r)
+    c.start[r + 1] = c.start[r] + static_cast<int>(A.innerVector(r).nonZeros());
+  std::vector<char> has_diagonal(static_cast<std::size_t>(c.rows), 0);
+#pragma omp parallel for schedule(static) if (c.rows >= kParallelRows)
+  for (int r = 0; r < c.rows; ++r) {
+    int at = c.start[r] + 1;
+    for (SparseMatrix::InnerIterator it(A, r); it; ++it) {
+      const bool on = it.index() == r;
+      const int q = on ? c.start[r] : at++;
+      has_diagonal[r] |= on;
+      if (q < c.start[r + 1]) { // a row with no diagonal is refused below
+        c.col[q] = static_cast<int>(it.index());
+        c.value[q] = it.value();
+      }
+    }
+  }
+  const auto missing = std::find(has_diagonal.begin(), has_diagonal.end(), 0);
+  if (missing != has_diagonal.end())
+    throw std::runtime_error("AMG level " + std::to_string(c.rows) + ": no diagonal entry in row " +
+                             std::to_string(missing - has_diagonal.begin()));
+  set_inverse_diagonal(c);
+  return c;
+}
+
+// hypre's view of a level that seepsph owns, for the setup: a ParCSR matrix (one process, so
+// all of it in the diagonal block) over the level's arrays, owning none of them.
+class ParCsrView {
+public:
+  explicit ParCsrView(CsrMatrix& M) {
+    HYPRE_BigInt starts[2] = {0, M.rows};
+    m_ = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, M.rows, M.cols, starts, starts, 0,
+                                  M.start[static_cast<std::size_t>(M.rows)], 0);
+    hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(m_);
+    hypre_CSRMatrixI(d) = M.start.data();
+    hypre_CSRMatrixJ(d) = M.col.data();
+    hypre_CSRMatrixData(d) = M.value.data();
+    hypre_CSRMatrixOwnsData(d) = 0;
+    hypre_CSRMatrixInitialize(hypre_ParCSRMatrixOffd(m_)); // its row starts: all 0
+    hypre_ParCSRMatrixSetNumNonzeros(m_);
+  }
+  ParCsrView(const ParCsrView&) = delete;
+  ParCsrView& operator=(const ParCsrView&) = delete;
+  ~ParCsrView() {
+    // The arrays are the level's: detached before hypre frees what is its own.
+    hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(m_);
+    hypre_CSRMatrixI(d) = nullptr;
+    hypre_CSRMatrixJ(d) = nullptr;
+    hypre_CSRMatrixData(d) = nullptr;
+    hypre_ParCSRMatrixDestroy(m_);
+  }
+  hypre_ParCSRMatrix* get() const { return m_; }
+
+private:
+  hypre_ParCSRMatrix* m_;
+};
+
+// A vector of hypre's of n entries (the setup's right-hand side and solution, which it only sizes).
+using ParVector =
+    std::unique_ptr<std::remove_pointer_t<HYPRE_ParVector>, decltype(&HYPRE_ParVectorDestroy)>;
+ParVector make_vector(int n) {
+  HYPRE_BigInt starts[2] = {0, n};
+  HYPRE_ParVector v;
+  HYPRE_ParVectorCreate(MPI_COMM_SELF, n, starts, &v);
+  HYPRE_ParVectorInitialize(v);
+  return {v, &HYPRE_ParVectorDestroy};
 }
 
 CsrMatrix transpose(const CsrMatrix& P) {
@@ -129,23 +212,35 @@ SparseMatrix to_sparse(const CsrMatrix& A) {
 
 AmgVCycle::AmgVCycle(const SparseMatrix& A) {
   start_hypre();
-  const HypreSystem system(A);
-  HYPRE_Solver solver;
-  HYPRE_BoomerAMGCreate(&solver);
-  // Destroyed however the copy below ends.
-  const std::unique_ptr<std::remove_pointer_t<HYPRE_Solver>, decltype(&HYPRE_BoomerAMGDestroy)> amg(
-      solver, &HYPRE_BoomerAMGDestroy);
-  configure_amg(amg.get());
-  HYPRE_BoomerAMGSetup(amg.get(), system.matrix(), system.b(), system.x());
-  auto* data = reinterpret_cast<hypre_ParAMGData*>(amg.get());
-  const int levels = hypre_ParAMGDataNumLevels(data);
-  hypre_ParCSRMatrix** As = hypre_ParAMGDataAArray(data);
-  hypre_ParCSRMatrix** Ps = hypre_ParAMGDataPArray(data);
-  for (int l = 0; l < levels; ++l) {
-    A_.push_back(copy_level(As[l], true));
-    if (l + 1 < levels) {
-      P_.push_back(copy_level(Ps[l], false));
+  static_assert(std::is_same_v<HYPRE_Int, int> && std::is_same_v<HYPRE_Complex, double>,
+                "the levels' arrays are hypre's own types");
+  A_.push_back(diagonal_first(A));
+  {
+    const ParCsrView finest(A_.front());
+    const ParVector b = make_vector(A_.front().rows), x = make_vector(A_.front().rows);
+    HYPRE_Solver solver;
+    HYPRE_BoomerAMGCreate(&solver);
+    // Destroyed however the copy below ends.
+    const std::unique_ptr<std::remove_pointer_t<HYPRE_Solver>, decltype(&HYPRE_BoomerAMGDestroy)>
+        amg(solver, &HYPRE_BoomerAMGDestroy);
+    configure_amg(amg.get());
+    HYPRE_BoomerAMGSetup(amg.get(), reinterpret_cast<HYPRE_ParCSRMatrix>(finest.get()), b.get(),
+                         x.get());
+    auto* data = reinterpret_cast<hypre_ParAMGData*>(amg.get());
+    const int levels = hypre_ParAMGDataNumLevels(data);
+    hypre_ParCSRMatrix** As = hypre_ParAMGDataAArray(data);
+    hypre_ParCSRMatrix** Ps = hypre_ParAMGDataPArray(data);
+    // Each of hypre's levels is destroyed once copied (its destroy skips what is gone).
+    auto take = [](hypre_ParCSRMatrix*& M, bool square) {
+      CsrMatrix c = copy_level(M, square);
+      hypre_ParCSRMatrixDestroy(M);
+      M = nullptr;
+      return c;
+    };
+    for (int l = 0; l + 1 < levels; ++l) {
+      P_.push_back(take(Ps[l], false));
       R_.push_back(transpose(P_.back()));
+      A_.push_back(take(As[l + 1], true));
     }
   }
   // The coarsest level is a handful of rows (hypre coarsens to 9), but a sparse factorisation
