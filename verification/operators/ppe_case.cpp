@@ -96,7 +96,7 @@ System assemble(int nx, double h_over_dx, double volume_factor) {
     double diag = 0, rhs = -exact_lap(x[i]);
     for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
       const auto j = list.index[k];
-      const double w = V * seep::laplacian_weight(pairs, k, eta2);
+      const double w = V * seep::laplacian_weight(pairs, i, k, eta2);
       diag += w;
       if (unknown[j] >= 0)
         t.emplace_back(u, unknown[j], -w);

@@ -142,7 +142,7 @@ TEST(Shifting, TaylorVelocityIsTheLinearFieldAtTheShiftedPosition) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       volume[i] = 1.0 / n[i];
       for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
-        grad_c[i] += pairs.grad_w(k) / n0;
+        grad_c[i] += pairs.grad_w(i, k) / n0;
     }
     const std::vector<std::uint8_t> surface(p.size(), 0);
     const auto before = p.position;

@@ -46,7 +46,7 @@ PressureSample neighbor_sample(const GradientState<Dim>& s, std::int64_t i, std:
   const auto j = s.list.index[k];
   const PressureSample at_j{P[j], p.density[j]};
   if (p.type[j] == ParticleType::fluid) return at_j;
-  return s.walls.seen({P[i], p.density[i]}, at_j, s.pairs.r[k], hydrostatic, s.surface[i]);
+  return s.walls.seen({P[i], p.density[i]}, at_j, s.pairs.r(i, k), hydrostatic, s.surface[i]);
 }
 
 /// sum_j V_j (P_j - P_i) grad W_ij (sph_operators.hpp), the wall model's P_j at boundary

@@ -22,36 +22,57 @@ namespace seep {
 
 /// Kernel data for every neighbor entry k of a NeighborList (k indexes list.index):
 /// r = x_i - x_j (minimum image), W_ij and grad_i W_ij.
-template <int Dim> struct PairData {
-  std::vector<Vec<Dim>> r;
+template <int Dim> class PairData {
+public:
+  PairData() = default;
+  // A copy would read the original's list; a move keeps the list's buffer, as the list's own
+  // move does.
+  PairData(const PairData&) = delete;
+  PairData& operator=(const PairData&) = delete;
+  PairData(PairData&&) noexcept = default;
+  PairData& operator=(PairData&&) noexcept = default;
+
   std::vector<double> w;
-  /// W'(|r|) / |r| (0 at |r| = 0): grad W = r W'/|r| is formed where it is read, not stored
-  /// (two fewer numbers a pair to write and read: the pairs are most of a step's memory).
+  /// W'(|r|) / |r| (0 at |r| = 0): grad W = r W'/|r| is formed where it is read, not stored.
   std::vector<double> slope;
 
-  Vec<Dim> grad_w(std::int64_t k) const { return r[k] * slope[k]; }
-  double distance(std::int64_t k) const { return r[k].norm(); }
+  /// r_ij = x_i - x_j (minimum image) of entry k of particle i's list, from the positions the
+  /// pairs were computed at. Formed where it is read, not stored: the pairs were the largest
+  /// part of a run's memory (a pair kept 4 numbers in 2D, 5 in 3D; now 2), and the positions
+  /// it reads stay in cache where the stored separations streamed from memory.
+  Vec<Dim> r(std::int64_t i, std::int64_t k) const {
+    return box_.separation(x_[static_cast<std::size_t>(i)], x_[static_cast<std::size_t>(j_[k])]);
+  }
+  Vec<Dim> grad_w(std::int64_t i, std::int64_t k) const { return r(i, k) * slope[k]; }
+  double distance(std::int64_t i, std::int64_t k) const { return r(i, k).norm(); }
 
   /// With per-particle smoothing lengths h (variable resolution), each pair uses
-  /// h_ij = (h_i + h_j)/2, which keeps W_ij = W_ji; empty h: the kernel's own h.
+  /// h_ij = (h_i + h_j)/2, which keeps W_ij = W_ji; empty h: the kernel's own h. The pairs
+  /// read list's entries until they are computed again: list must outlive them unchanged.
   void compute(const NeighborList& list, const std::vector<Vec<Dim>>& x,
                const PeriodicBox<Dim>& box, const Kernel<Dim>& kernel,
                std::span<const double> h = {}) {
     const std::size_t m = list.index.size();
-    r.resize(m);
+    x_ = x;
+    box_ = box;
+    j_ = list.index.data();
     w.resize(m);
     slope.resize(m);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i)
       for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
         const auto j = list.index[k];
-        r[k] = box.separation(x[i], x[j]);
-        const double distance = r[k].norm();
+        const double distance = r(i, k).norm();
         const double hij = h.empty() ? kernel.h() : 0.5 * (h[i] + h[j]);
         w[k] = kernel.value(distance, hij);
         slope[k] = distance > 0 ? kernel.derivative(distance, hij) / distance : 0.0;
       }
   }
+
+private:
+  std::vector<Vec<Dim>> x_;
+  PeriodicBox<Dim> box_;
+  const std::int32_t* j_ = nullptr; // the list's entries
 };
 
 /// Number density n_i = sum_j W_ij (including i itself).
@@ -81,7 +102,7 @@ Mat<Dim> gradient_correction_at(std::int64_t i, const NeighborList& list,
   Mat<Dim> m = Mat<Dim>::Zero();
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
     if (counts(list.index[k]))
-      m -= volume[list.index[k]] * pairs.grad_w(k) * pairs.r[k].transpose();
+      m -= volume[list.index[k]] * pairs.grad_w(i, k) * pairs.r(i, k).transpose();
   const double det = m.determinant();
   return (std::abs(det) > 1e-3) ? Mat<Dim>(m.inverse()) : Mat<Dim>::Identity();
 }
@@ -104,7 +125,7 @@ Vec<Dim> difference_gradient_sum(std::int64_t i, const NeighborList& list,
                                  double f_i, NeighborValue f_of) {
   Vec<Dim> g = Vec<Dim>::Zero();
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
-    g += volume[list.index[k]] * (f_of(k) - f_i) * pairs.grad_w(k);
+    g += volume[list.index[k]] * (f_of(k) - f_i) * pairs.grad_w(i, k);
   return g;
 }
 
@@ -128,7 +149,7 @@ Vec<Dim> symmetric_gradient_sum(std::int64_t i, const NeighborList& list,
   const double ai = f_i / (rho_i * rho_i);
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
     const auto [f_j, rho_j] = sample_of(k);
-    g += mass[list.index[k]] * (ai + f_j / (rho_j * rho_j)) * pairs.grad_w(k);
+    g += mass[list.index[k]] * (ai + f_j / (rho_j * rho_j)) * pairs.grad_w(i, k);
   }
   return rho_i * g;
 }
@@ -152,7 +173,7 @@ double divergence(std::int64_t i, const NeighborList& list, const PairData<Dim>&
   double s = 0.0;
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
     const auto j = list.index[k];
-    s += volume[j] * (v[j] - v[i]).dot(pairs.grad_w(k));
+    s += volume[j] * (v[j] - v[i]).dot(pairs.grad_w(i, k));
   }
   return s;
 }
@@ -160,9 +181,10 @@ double divergence(std::int64_t i, const NeighborList& list, const PairData<Dim>&
 /// Morris (1997) Laplacian weight: the pair coefficient w_ij >= 0 with
 /// lap f_i = -sum_j V_j w_ij (f_i - f_j), w_ij = -2 r.gradW / (r^2 + eta^2), eta = 0.1 h.
 template <int Dim>
-double laplacian_weight(const PairData<Dim>& pairs, std::int64_t k, double eta2) {
-  const double d = pairs.distance(k);
-  return -2.0 * pairs.r[k].dot(pairs.grad_w(k)) / (d * d + eta2);
+double laplacian_weight(const PairData<Dim>& pairs, std::int64_t i, std::int64_t k, double eta2) {
+  const Vec<Dim> r = pairs.r(i, k);
+  const double d = r.norm();
+  return -2.0 * r.dot(r * pairs.slope[k]) / (d * d + eta2);
 }
 
 /// Morris Laplacian of a scalar field.
@@ -172,7 +194,7 @@ double laplacian(std::int64_t i, const NeighborList& list, const PairData<Dim>& 
   double s = 0.0;
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
     const auto j = list.index[k];
-    s -= volume[j] * laplacian_weight(pairs, k, eta2) * (f[i] - f[j]);
+    s -= volume[j] * laplacian_weight(pairs, i, k, eta2) * (f[i] - f[j]);
   }
   return s;
 }
@@ -184,7 +206,7 @@ Vec<Dim> laplacian(std::int64_t i, const NeighborList& list, const PairData<Dim>
   Vec<Dim> s = Vec<Dim>::Zero();
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
     const auto j = list.index[k];
-    s -= volume[j] * laplacian_weight(pairs, k, eta2) * (f[i] - f[j]);
+    s -= volume[j] * laplacian_weight(pairs, i, k, eta2) * (f[i] - f[j]);
   }
   return s;
 }
@@ -201,7 +223,7 @@ Mat<Dim> velocity_gradient_sum(std::int64_t i, const NeighborList& list, const P
   Mat<Dim> g = Mat<Dim>::Zero();
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
     const auto j = list.index[k];
-    if (counts(j)) g += volume[j] * pairs.grad_w(k) * (v[j] - v[i]).transpose();
+    if (counts(j)) g += volume[j] * pairs.grad_w(i, k) * (v[j] - v[i]).transpose();
   }
   return g;
 }
@@ -271,10 +293,10 @@ std::vector<double> least_squares_laplacian_weights(const NeighborList& list,
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
     double s = 0.0;
     for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
-      s = std::max(s, pairs.distance(k));
+      s = std::max(s, pairs.distance(i, k));
     Moment m = Moment::Zero();
     for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
-      const QuadraticBasis<Dim> p = quadratic_monomials<Dim>(-pairs.r[k] / s);
+      const QuadraticBasis<Dim> p = quadratic_monomials<Dim>(-pairs.r(i, k) / s);
       m += pairs.w[k] * p * p.transpose();
     }
     // trace(H) = e . c with e selecting H_aa; c = m^{-1} sum_k W_k p_k (f_j - f_i) (scaled), so
@@ -290,7 +312,7 @@ std::vector<double> least_squares_laplacian_weights(const NeighborList& list,
     const QuadraticBasis<Dim> z =
         ok ? QuadraticBasis<Dim>(llt.solve(e) / (s * s)) : QuadraticBasis<Dim>::Zero();
     for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
-      a[k] = ok ? pairs.w[k] * z.dot(quadratic_monomials<Dim>(-pairs.r[k] / s))
+      a[k] = ok ? pairs.w[k] * z.dot(quadratic_monomials<Dim>(-pairs.r(i, k) / s))
                 : std::numeric_limits<double>::quiet_NaN();
   }
   return a;

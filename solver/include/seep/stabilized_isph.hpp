@@ -215,6 +215,7 @@ public:
           }
         }
     }
+    list_ = {}; // the old lists freed before the new are built (they were the run's peak)
     list_ = search_.build(p.position);
     if (!porosity_.empty() && pore) {
       // Pore water is eps times sparser (spacing dx eps^(-1/dim)); h_i = h eps_W^(-1/dim) keeps
@@ -244,7 +245,7 @@ public:
           count += pairs_.w[k] > 0;
         } else {
           // The wall stands in for water at i's own resolution: kernel at h_i, not h_ij.
-          const double w = kernel_.value(pairs_.distance(k), hi);
+          const double w = kernel_.value(pairs_.distance(i, k), hi);
           wall += w;
           count += w > 0;
         }
@@ -302,7 +303,7 @@ public:
           mirror_.visit(
               p, list_, i,
               [&](std::int64_t k) {
-                grad_c_[i] += pairs_.grad_w(k) / (lattice_[list_.index[k]] * s_.n0);
+                grad_c_[i] += pairs_.grad_w(i, k) / (lattice_[list_.index[k]] * s_.n0);
               },
               [&](std::int64_t j, const Vec<Dim>& r, double d) {
                 grad_c_[i] += r * (kernel_.derivative(d) / (d * lattice_[j] * s_.n0));
@@ -462,7 +463,7 @@ private:
         // 5 mm; docs/method.md, section 14).
         const double nu_ij =
             0.5 * (nu[i] + nu[j]) + (p.type[j] == ParticleType::fluid ? s_.artificial_nu : 0.0);
-        visc -= volume_[j] * nu_ij * s_.laplacian_scale * laplacian_weight(pairs_, k, eta2_) *
+        visc -= volume_[j] * nu_ij * s_.laplacian_scale * laplacian_weight(pairs_, i, k, eta2_) *
                 (v[i] - v[j]);
       }
       return visc;
@@ -687,9 +688,9 @@ private:
         const auto j = list_.index[k];
         if (!is_fluid(j) && !wall_divergence) continue;
         if (s_.corrected_divergence)
-          grad += volume_[j] * pairs_.grad_w(k) * (vstar[j] - vstar[i]).transpose();
+          grad += volume_[j] * pairs_.grad_w(i, k) * (vstar[j] - vstar[i]).transpose();
         else
-          div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w(k));
+          div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w(i, k));
       }
       div_[i] = s_.corrected_divergence ? (correction_[i] * grad).trace() : div;
     }
@@ -724,7 +725,7 @@ private:
         // Water rows couple to the wall unknowns; where there are none (mirrored walls,
         // P'_w = P'_i) the pair adds nothing to the Laplacian of P'.
         if (!is_fluid(j) && (!fluid_row || !wall_unknowns)) continue;
-        const double morris = s_.laplacian_scale * laplacian_weight(pairs_, k, eta2_);
+        const double morris = s_.laplacian_scale * laplacian_weight(pairs_, i, k, eta2_);
         const double w = pair_weight(i, j, morris);
         diag += w;
         if (unknown_of_[j] >= 0) {

@@ -41,7 +41,7 @@ public:
       if (p.type[i] != ParticleType::fluid) continue;
       for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
         if (p.type[list.index[k]] == ParticleType::fluid) continue;
-        const Vec<Dim>& r = pairs.r[k]; // x_i - x_j: from the wall particle to the water
+        const Vec<Dim> r = pairs.r(i, k); // x_i - x_j: from the wall particle to the water
         for (int axis = 0; axis < Dim; ++axis) {
           if (std::abs(r[axis]) >= reach_) continue;
           bool facing = true;

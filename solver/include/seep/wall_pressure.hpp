@@ -73,9 +73,9 @@ public:
     for (std::int64_t k = s.list.begin(i); k < s.list.end(i); ++k) {
       const auto j = s.list.index[k];
       if (p.type[j] != ParticleType::fluid) continue; // no boundary-boundary couplings
-      const double morris = s.laplacian_scale * laplacian_weight(s.pairs, k, s.eta2);
+      const double morris = s.laplacian_scale * laplacian_weight(s.pairs, i, k, s.eta2);
       rhs += s.rho0 / s.dt * s.v0 * morris *
-             (s.vstar[j] - p.velocity[i]).dot(flux_arm(face, s.pairs.r[k]));
+             (s.vstar[j] - p.velocity[i]).dot(flux_arm(face, s.pairs.r(i, k)));
     }
     return rhs;
   }
@@ -156,7 +156,7 @@ private:
       for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
         const auto j = list.index[k];
         if (p.type[j] != ParticleType::fluid) continue;
-        sum += pairs.w[k] * (P[j] + hydrostatic * rho0_ * g_static_.dot(pairs.r[k]));
+        sum += pairs.w[k] * (P[j] + hydrostatic * rho0_ * g_static_.dot(pairs.r(i, k)));
         weight += pairs.w[k];
       }
       P[i] = weight > 0.0 ? sum / weight : 0.0;
