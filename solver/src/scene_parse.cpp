@@ -831,6 +831,15 @@ private:
                                  real_of(value(zone, "level_zones[].sensor_time"))});
       }
     }
+    if (const toml::node* outlets = root_.get("outlets")) {
+      for (const auto& entry : *outlets->as_array()) {
+        const toml::table* outlet = entry.as_table();
+        s.outlets.push_back({value(outlet, "outlets[].name").as_string()->get(),
+                             reals_of(value(outlet, "outlets[].lo")),
+                             reals_of(value(outlet, "outlets[].hi")),
+                             choice<OutletPressure>(outlet, "outlets[].pressure")});
+      }
+    }
     if (const toml::node* gauges = root_.get("level_gauges")) {
       for (const auto& entry : *gauges->as_array()) {
         const toml::table* gauge = entry.as_table();
@@ -1001,6 +1010,28 @@ private:
                  reference(prefix + ".hi") + ")");
       if (!names.insert(z.name).second)
         fail(prefix + ".name", &node_at(prefix + ".name"), "duplicate level zone name");
+    }
+    names.clear();
+    for (std::size_t i = 0; i < s.outlets.size(); ++i) {
+      const Outlet& o = s.outlets[i];
+      const std::string prefix = "outlets[" + std::to_string(i) + "]";
+      for (int d = 0; d < s.dim; ++d)
+        if (!(o.hi[d] > o.lo[d]))
+          fail(prefix + ".hi", &node_at(prefix + ".hi"),
+               "must be greater than lo = " + written(node_at(prefix + ".lo")) +
+                   " in every direction");
+      if (!inside_domain(s, o.lo, eps)) fail(prefix + ".lo", &node_at(prefix + ".lo"), inside);
+      if (!inside_domain(s, o.hi, eps)) fail(prefix + ".hi", &node_at(prefix + ".hi"), inside);
+      // The rows above the face read a kernel support below it: a thinner buffer leaves them a
+      // cut-off support, the free surface the outlet is there to remove.
+      const int up = s.dim - 1;
+      const double support = 2.0 * s.h_over_dx * s.dx;
+      if (o.hi[up] - o.lo[up] < support - eps)
+        fail(prefix + ".hi", &node_at(prefix + ".hi"),
+             "the buffer must be at least a kernel support (2 h = " + format_number(support) +
+                 " m) high; it is " + format_number(o.hi[up] - o.lo[up]) + " m");
+      if (!names.insert(o.name).second)
+        fail(prefix + ".name", &node_at(prefix + ".name"), "duplicate outlet name");
     }
     names.clear();
     for (std::size_t i = 0; i < s.level_gauges.size(); ++i) {

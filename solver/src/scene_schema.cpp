@@ -83,6 +83,13 @@ std::vector<SchemaSection> make_sections() {
        "water particles are added at rest on top of its lowest columns, or its highest ones "
        "removed, until they differ by less than one particle. The particle count changes during "
        "the run."},
+      {"outlets", true, 0,
+       "Outlets: water leaves the model downward through the top face of a box, a drained face at "
+       "atmospheric pressure (the base of a soil column draining into air). The water in the box "
+       "is a buffer, not a free surface: its particles carry the face's pressure condition and "
+       "move with the water just above the face, so the rows above it keep a full support; the "
+       "box's water must be in the scene at t = 0 (a [[fluid]] region filling it), and a level "
+       "zone below it takes the water away (docs/method.md, section 10)."},
       {"level_gauges", true, 0,
        "Water-level gauges: the level of the water column at x from its water volume or its "
        "surface (`measure`), seen "
@@ -637,6 +644,26 @@ std::vector<SchemaKey> make_keys() {
           .describe("With `sensor`: the trim's integral time. Longer than the time a change in "
                     "the zone takes to reach the gauge (a long wave's transit), or the loop "
                     "overshoots; shorter than the time to steady state."),
+
+      key("outlets[].name", string, "-")
+          .required()
+          .pattern(name_pattern)
+          .describe("Outlet name, unique among the outlets."),
+      key("outlets[].lo", real_vector, "m")
+          .required()
+          .describe("Lower corner of the buffer; inside the domain."),
+      key("outlets[].hi", real_vector, "m")
+          .required()
+          .describe("Upper corner of the buffer, greater than lo; its last coordinate is the "
+                    "face the water leaves through, at least a kernel support (2 h) above lo."),
+      key("outlets[].pressure", string, "-")
+          .defaults("\"extrapolated\"")
+          .choices(choice_names<OutletPressure>())
+          .describe("Pressure of the buffer's water: \"extrapolated\", the pressure above the "
+                    "face continued linearly through it (its slope fitted over a kernel support "
+                    "above the face, the last step's), so that P = 0 sits on the face; "
+                    "\"zero\", P = 0 in the whole buffer, which puts the zero about half a "
+                    "spacing below the face."),
 
       key("level_gauges[].name", string, "-")
           .required()

@@ -119,6 +119,9 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
   s.project_at_predicted = scene.projection_positions == ProjectionPositions::predicted;
   s.corrected_divergence = scene.velocity_divergence == VelocityDivergence::corrected;
   s.surface_pressure = scene.surface_pressure;
+  for (const Outlet& o : scene.outlets)
+    s.outlets.push_back({to_vec<Dim>(o.lo), to_vec<Dim>(o.hi), o.pressure});
+  outlets_ = s.outlets;
   s.midpoint_time = scene.time_scheme == TimeScheme::midpoint;
   s.pressure_theta = s.midpoint_time ? 0.5 : 0.0;
   s.pore_velocity_advection = scene.mound_advection == MoundAdvection::pore;
@@ -384,6 +387,7 @@ template <int Dim> RunSummary Simulation<Dim>::run(const RunOptions& options) {
       for (std::size_t i = 0; i < particles_.size(); ++i)
         if (particles_.type[i] == ParticleType::fluid)
           sum.max_speed = std::max(sum.max_speed, particles_.velocity[i].norm());
+      if (!outlets_.empty()) sum.particles_removed += remove_outflow(particles_, outlets_);
       if (!levels_control_->empty()) {
         for (const LevelAction& a : levels_control_->apply(particles_, t, dt, scene_.rho / n0_)) {
           sum.particles_added += a.added;

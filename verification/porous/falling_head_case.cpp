@@ -1,7 +1,7 @@
-// Falling-head permeameter: seepage with a moving free surface. A soil column (porous box, base
-// z_b, top z_t, length Ls) in a channel periodic across, water above it to H0; the soil's base
-// drains freely (P = 0 below it: a seepage face) and a drain zone takes the drops away. The
-// standpipe's level H(t) (the scene's first level gauge) falls as the column drains.
+// Falling-head permeameter: seepage with a moving free surface. A soil column (porous box, top
+// z_t) in a channel periodic across, water above it to H0; its base z_b drains freely (P = 0: the
+// top face of the scene's outlet, whose buffer the soil continues through). The standpipe's level
+// H(t) (the scene's first level gauge) falls as the column drains; Ls = z_t - z_b.
 //
 // Exact (scenes/falling_head_*_2d.toml): the Darcy velocity v (downward) is one number in the
 // standpipe and the soil (continuity, one width), and dH/dt = -v. Momentum integrated from the
@@ -18,7 +18,7 @@
 // Recorded per dx, over the level gauge's samples to t_end (the level 10 cm above the soil, past
 // a kernel's reach of its top): level_rms_error_over_h0, the RMS of H_sph - H_exact over h0 =
 // H0 - z_b, the head that drives the drainage; tolerance 1% (issue 36). level_max_error_over_h0
-// recorded. With >= 3 spacings, the observed order of the RMS error (recorded).
+// recorded. With >= 3 spacings, the observed order of the RMS error, judged >= 0.7.
 #include "../common/case_options.hpp"
 #include "../common/case_records.hpp"
 #include "../common/number_text.hpp"
@@ -97,12 +97,13 @@ int main(int argc, char** argv) {
   try {
     const seep::Scene base = seep::load_scene(scene_path, o.overrides);
     if (base.dim != 2 || base.porous.size() != 1 || base.fluid.size() != 1 ||
-        base.level_gauges.empty())
+        base.level_gauges.empty() || base.outlets.size() != 1)
       throw seep::SceneError(scene_path + ": the falling-head case needs a 2D scene with one "
-                                          "porous column, one water region and a level gauge");
+                                          "porous column, one water region, a level gauge and "
+                                          "an outlet at the column's base");
     if (dxs.empty()) dxs.push_back(base.dx);
     const auto& soil = base.porous[0];
-    const double z_b = soil.region.lo[1], z_t = soil.region.hi[1];
+    const double z_b = base.outlets[0].hi[1], z_t = soil.region.hi[1];
     const double H0 = base.fluid[0].hi[1];
     const double h0 = H0 - z_b;
     const double g = std::abs(base.gravity[1]);
@@ -165,8 +166,10 @@ int main(int argc, char** argv) {
       r.suite = "verification";
       r.case_name = o.label;
       r.variant = "drag=" + std::string(coef.b > 0 ? "forchheimer" : "darcy") + ",order";
-      records.add(seep::verification::observed_order_record(
-          r, "observed_order_level_rms_error", dxs, rms_errors, dxs.size(), std::nullopt));
+      // Judged from the extrapolated outlet on: first order expected (1.18 Darcy, 1.40
+      // Forchheimer measured; docs/method.md section 10), 0.7 the riccati case's margin.
+      records.add(seep::verification::observed_order_record(r, "observed_order_level_rms_error",
+                                                            dxs, rms_errors, dxs.size(), 0.7));
     }
   } catch (const seep::SceneError& e) {
     std::fprintf(stderr, "falling_head_case: %s\n", e.what());

@@ -63,6 +63,15 @@ struct LevelZone {
   double sensor_time = 1.0;         // s: the trim's integral time
 };
 
+/// An outlet: water leaves the model downward through the top face of the box (a drained face
+/// at atmospheric pressure); the water in the box is a buffer carrying the face's pressure
+/// condition (outlet_buffer.hpp).
+struct Outlet {
+  std::string name;
+  std::vector<double> lo, hi; // the buffer, size dim; hi's last coordinate is the face
+  OutletPressure pressure = OutletPressure::extrapolated;
+};
+
 /// A water-level gauge: the level of the water column over x in [x - width/2, x + width/2]
 /// (the whole domain across the other horizontal directions), from its water volume or its
 /// surface particles.
@@ -186,6 +195,7 @@ struct Scene {
   std::vector<Probe> probes; // [[probes]]
 
   std::vector<LevelZone> level_zones;   // [[level_zones]]
+  std::vector<Outlet> outlets;          // [[outlets]]
   std::vector<LevelGauge> level_gauges; // [[level_gauges]]
   MarkerSettings markers;               // [markers]
   std::vector<Gauge> gauges;            // [[gauges]]

@@ -55,6 +55,9 @@ enum class PpeBackend { cholmod, cg_jacobi, cg_ichol, amg_cg, amg_cg_fresh }; //
 enum class LevelMeasure { volume, surface, fraction, hydraulic };
 enum class LevelRole { inflow, outflow, both };
 
+// [[outlets]]
+enum class OutletPressure { extrapolated, zero };
+
 // [markers]
 enum class MarkerInterpolation { shepard, eq14 };
 enum class MarkerGradient { symmetric, corrected };
@@ -173,6 +176,9 @@ constexpr ChoiceTable<LevelMeasure, 4> choice_table(LevelMeasure) {
 constexpr ChoiceTable<LevelRole, 3> choice_table(LevelRole) {
   return {
       {{LevelRole::inflow, "inflow"}, {LevelRole::outflow, "outflow"}, {LevelRole::both, "both"}}};
+}
+constexpr ChoiceTable<OutletPressure, 2> choice_table(OutletPressure) {
+  return {{{OutletPressure::extrapolated, "extrapolated"}, {OutletPressure::zero, "zero"}}};
 }
 constexpr ChoiceTable<MarkerInterpolation, 2> choice_table(MarkerInterpolation) {
   return {{{MarkerInterpolation::shepard, "shepard"}, {MarkerInterpolation::eq14, "eq14"}}};

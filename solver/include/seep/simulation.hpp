@@ -112,6 +112,7 @@ private:
   std::unique_ptr<StabilizedIsph<Dim>> stepper_;
   std::function<Vec<Dim>(const Vec<Dim>&, double)> body_force_;
   std::unique_ptr<LevelController<Dim>> levels_control_;
+  std::vector<OutletBox<Dim>> outlets_; // [[outlets]]: the water leaving them is removed
   std::unique_ptr<MoundMarkers<Dim>> markers_;
   ProbeSeries probes_;
   LevelSeries levels_;

@@ -7,6 +7,7 @@
 #include "seep/lattice_remeshing.hpp"
 #include "seep/near_surface_density.hpp"
 #include "seep/neighbor_search.hpp"
+#include "seep/outlet_buffer.hpp"
 #include "seep/particle_shifting.hpp"
 #include "seep/particles.hpp"
 #include "seep/porous_media.hpp"
@@ -115,6 +116,9 @@ template <int Dim> struct IsphSettings {
   // water's edge (docs/method.md, section 3).
   using SurfacePressureCondition = seep::SurfacePressureCondition;
   SurfacePressureCondition surface_pressure = SurfacePressureCondition::zero;
+  // Outlets (outlet_buffer.hpp): buffers under drained faces, Dirichlet water that moves with
+  // the water above the face.
+  std::vector<OutletBox<Dim>> outlets; // Simulation removes the water leaving their bottoms
 };
 
 /// Seconds spent in each part of the step, accumulated over the run.
@@ -141,7 +145,8 @@ public:
                                         : 1.0),
                 box),
         solver_(std::move(solver)), porosity_(std::move(porosity)),
-        eta2_(0.01 * kernel.h() * kernel.h()), mirror_(settings.wall_faces, kernel.support()) {
+        eta2_(0.01 * kernel.h() * kernel.h()), mirror_(settings.wall_faces, kernel.support()),
+        outlets_(settings.outlets, kernel.support()) {
     if (settings.wall_contact == IsphSettings<Dim>::WallContactRule::no_penetration)
       contact_.emplace(settings.dx);
     using Test = typename IsphSettings<Dim>::SurfaceDetection;
@@ -285,6 +290,7 @@ public:
     for (std::size_t i = 0; i < n; ++i)
       if (p.type[i] == ParticleType::fluid && neighbors_[i] < s_.surface_min_neighbors)
         surface_[i] = 1;
+    outlets_.update(p, surface_);
     // grad C_i = sum_j V0_j grad W_ij on water, the walls' faces mirrored as in the surface
     // test (a wall counts as filled only where it stands in for water: at a water line on a
     // wall the normal points up, not off the wall): the surface normal of the half-spacing
@@ -323,7 +329,9 @@ public:
     solve_pressure(p, dt, report);
     auto t3 = clock::now();
     apply_tension_rule(p, report);
+    outlets_.restore(p, increment_, surface_pressure_);
     correct(p, dt);
+    outlets_.carry_velocity(p);
     move(p, dt);
     timings_.update += seconds(t3, clock::now());
     return report;
@@ -665,6 +673,7 @@ private:
     surface_condition_->compute(
         {surface_, n_, target_, lattice_, grad_c_, s_.n0, s_.dx, s_.rho0, s_.gravity},
         surface_pressure_);
+    outlets_.set_pressure(p, surface_pressure_);
     const double v0 = 1.0 / s_.n0;
     const std::span<const Vec<Dim>> vstar(vdyn_);
     auto pair_weight = [&](std::int64_t i, std::int64_t j, double w) {
@@ -829,6 +838,7 @@ private:
   PorosityField<Dim> porosity_;
   double eta2_;
   WallMirror<Dim> mirror_; // the water mirrored across walled faces (surface test, grad C)
+  Outlets<Dim> outlets_;   // [[outlets]]: the buffers under drained faces
   std::optional<WallContact<Dim>> contact_;
   std::unique_ptr<FreeSurfaceTest<Dim>> surface_test_;
   std::unique_ptr<SurfacePressure<Dim>> surface_condition_;
