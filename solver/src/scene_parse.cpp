@@ -858,6 +858,8 @@ private:
     s.markers.criterion = choice<PipingCriterion>(markers, "markers.criterion");
     if (const toml::node* v = markers ? markers->get("specific_gravity") : nullptr)
       s.markers.specific_gravity = real_of(*v);
+    if (const toml::node* v = markers ? markers->get("min_prism_depth") : nullptr)
+      s.markers.min_prism_depth = real_of(*v);
     s.markers.interval = real_of(value(markers, "markers.interval"));
     s.markers.averaging_time = real_of(value(markers, "markers.averaging_time"));
     if (const toml::node* gauges = root_.get("gauges")) {
@@ -1065,6 +1067,15 @@ private:
       fail("markers.porous", &node_at("markers.porous"),
            "no such porous region (the scene has " + std::to_string(s.porous.size()) +
                " [[porous]] entries)");
+    if (s.markers.spacing && s.markers.min_prism_depth) {
+      // No marker of a region lower than the least depth could have a prism reading.
+      const Region& r = s.porous[s.markers.porous].region;
+      const double height = r.hi[s.dim - 1] - r.lo[s.dim - 1];
+      if (!(*s.markers.min_prism_depth < height))
+        fail("markers.min_prism_depth", &node_at("markers.min_prism_depth"),
+             "must be less than the height of porous[" + std::to_string(s.markers.porous) + "] (" +
+                 format_number(height) + " m): no marker would have a prism reading");
+    }
     names.clear();
     for (std::size_t i = 0; i < s.gauges.size(); ++i) {
       const std::string prefix = "gauges[" + std::to_string(i) + "]";

@@ -686,6 +686,15 @@ std::vector<SchemaKey> make_keys() {
           .range(above(0))
           .describe("Spacing of the marker lattice filling the porous region; unset: no lattice "
                     "(gauges only)."),
+      key("markers.min_prism_depth", real, "m")
+          .optional()
+          .range(above(0))
+          .describe("The heave prism's least depth: a marker whose prism (from it up to its "
+                    "region's top) is shallower has no prism reading and stays fixed. A layer "
+                    "thinner than a grain is loose grains at the face, not a body of soil whose "
+                    "buoyant weight the seepage force must lift (Terzaghi's prism is D deep, D/2 "
+                    "wide); there the pointwise criteria judge. Unset: the D50 of the marker's "
+                    "porous region (one grain). Less than the markers' region's height."),
       key("markers.porous", integer, "-")
           .defaults("0")
           .range(closed(0, int_max))

@@ -14,6 +14,7 @@
 #include <limits>
 #include <map>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -550,6 +551,75 @@ TEST(MoundMarkers, TheHeavePrismReachesFromTheMarkerToTheOpenWaterAboveTheMound)
   EXPECT_EQ(m.shepard.movable[crest], 1);
   EXPECT_EQ(m.shepard.movable[0], 0);
   EXPECT_EQ(m.criterion, "heave_prism");
+}
+
+TEST(MoundMarkers, APrismShallowerThanTheLeastDepthHasNoReading) {
+  // The head of the test above, which flags the crest marker (depth 0.05, reading 0.8 > i_c =
+  // 0.567). Below a least depth of 0.06 its prism is no body of soil: no prism, fixed; at 0.04
+  // it keeps its prism and its flag. Unset, the least depth is the region's D50 (0.01): the
+  // top row (depth 0.01 at spacing 0.02) keeps its prism, as deep as one grain.
+  const double rho_g = 1000.0 * 9.81;
+  auto crest_state = [&](const std::string& least) {
+    const std::string extra = least.empty() ? "" : "\nmin_prism_depth = " + least;
+    const seep::Scene s =
+        seep::parse_scene(replaced(kFlume, "specific_gravity = 2.03",
+                                   "specific_gravity = 2.03\ngradient = \"corrected\"\ncriterion = "
+                                   "\"heave_prism\"" +
+                                       extra),
+                          "flume.toml");
+    FlumeStart<2> start(s);
+    auto& p = start.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.density[i] = s.rho;
+      const double z = p.position[i][1];
+      p.pressure[i] = rho_g * (0.05 - 0.8 * std::min(z, 0.1) - z + s.head_datum);
+    }
+    seep::MoundMarkers<2> markers(s, start.kernel, seep::periodic_box<2>(s));
+    markers.sample(p, 1.0);
+    const auto& m = markers.series();
+    std::size_t crest = m.size(), top = m.size();
+    for (std::size_t j = 0; j < m.size(); ++j) {
+      if (std::abs(m.positions[2 * j] - 0.41) < 1e-9) {
+        if (std::abs(m.positions[2 * j + 1] - 0.05) < 1e-9) crest = j;
+        if (std::abs(m.positions[2 * j + 1] - 0.09) < 1e-9) top = j;
+      }
+    }
+    EXPECT_LT(crest, m.size());
+    EXPECT_LT(top, m.size());
+    return std::tuple{m.prism_depth[crest], m.shepard.movable[crest], m.prism_depth[top]};
+  };
+  const auto [deep_depth, deep_movable, deep_top] = crest_state("0.06");
+  EXPECT_TRUE(std::isnan(deep_depth));
+  EXPECT_EQ(deep_movable, 0);
+  EXPECT_TRUE(std::isnan(deep_top));
+  const auto [shallow_depth, shallow_movable, shallow_top] = crest_state("0.04");
+  EXPECT_NEAR(shallow_depth, 0.05, 1e-9);
+  EXPECT_EQ(shallow_movable, 1);
+  EXPECT_TRUE(std::isnan(shallow_top)); // depth 0.01 < 0.04
+  const auto [grain_depth, grain_movable, grain_top] = crest_state("");
+  EXPECT_NEAR(grain_depth, 0.05, 1e-9);
+  EXPECT_EQ(grain_movable, 1);
+  EXPECT_NEAR(grain_top, 0.01, 1e-9);
+}
+
+TEST(MoundMarkers, ALeastPrismDepthOutsideTheRegionIsASceneError) {
+  auto error_of = [](const std::string& least) -> std::string {
+    try {
+      seep::parse_scene(replaced(kFlume, "specific_gravity = 2.03",
+                                 "specific_gravity = 2.03\nmin_prism_depth = " + least),
+                        "flume.toml");
+    } catch (const seep::SceneError& e) {
+      return e.what();
+    }
+    return "parsed";
+  };
+  for (const std::string bad : {"0.1", "0.25", "0.0", "-0.01"}) {
+    const std::string message = error_of(bad);
+    EXPECT_NE(message.find("markers.min_prism_depth"), std::string::npos) << message;
+    EXPECT_NE(message.find(bad), std::string::npos) << message;
+  }
+  EXPECT_NE(error_of("0.25").find("less than the height of porous[0] (0.1 m)"), std::string::npos);
+  EXPECT_EQ(error_of("0.02"), "parsed");
 }
 
 TEST(MoundMarkers, TheHeadCountsTheBodyForcesPotential) {

@@ -85,11 +85,17 @@ public:
     // of its region, then two kernel supports on into the open water, past the smoothed
     // resistance's and the interpolation's reach, where the head is that of the water the
     // seepage leaves into. A solid there (the caisson on the crest) or the domain's end: none.
+    // A prism shallower than the least depth (markers.min_prism_depth, else the region's D50:
+    // one grain) is loose grains at the face, not a body of soil: no prism reading.
     const int up = Dim - 1;
     for (std::size_t j = 0; j < size(); ++j) {
       const Region* holding = nullptr;
+      double least_depth = 0.0;
       for (const PorousRegion& r : s.porous)
-        if (!holding && region_contains<Dim>(r.region, positions_[j])) holding = &r.region;
+        if (!holding && region_contains<Dim>(r.region, positions_[j])) {
+          holding = &r.region;
+          least_depth = s.markers.min_prism_depth.value_or(r.d50);
+        }
       Vec<Dim> top = positions_[j];
       if (holding) {
         const double step = 0.25 * s.dx;
@@ -108,8 +114,11 @@ public:
         open = open && !region_contains<Dim>(solid, exit);
       exits_.push_back(exit);
       has_exit_.push_back(open);
-      series_.prism_depth.push_back(open ? top[up] - positions_[j][up]
-                                         : std::numeric_limits<double>::quiet_NaN());
+      const double depth = top[up] - positions_[j][up];
+      // (A marker exactly one least depth deep keeps its prism: the face's bisection rounds.)
+      series_.prism_depth.push_back(open && depth >= least_depth * (1.0 - 1e-9)
+                                        ? depth
+                                        : std::numeric_limits<double>::quiet_NaN());
     }
     series_.eq14.onset.assign(size(), std::numeric_limits<double>::quiet_NaN());
     series_.shepard.onset = series_.eq14.onset;

@@ -91,6 +91,8 @@ struct MarkerSettings {
   MarkerInterpolation interpolation = MarkerInterpolation::shepard; // eq14: the paper's
   MarkerGradient gradient = MarkerGradient::symmetric;              // paper eq. 12
   PipingCriterion criterion = PipingCriterion::magnitude;           // the paper's |i| > i_c
+  // heave_prism: a prism shallower than this has no reading (m; unset: its region's D50)
+  std::optional<double> min_prism_depth;
   std::optional<double> specific_gravity; // Gs of the grains: i_c = (Gs - 1)/(1 + e)
   double interval = 0.05;                 // s between samples
   double averaging_time = 0.0;            // s; > 0: fields averaged over every step (EMA)
