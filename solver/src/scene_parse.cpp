@@ -831,6 +831,15 @@ private:
                                  real_of(value(zone, "level_zones[].sensor_time"))});
       }
     }
+    if (const toml::node* outlets = root_.get("outlets")) {
+      for (const auto& entry : *outlets->as_array()) {
+        const toml::table* outlet = entry.as_table();
+        s.outlets.push_back({value(outlet, "outlets[].name").as_string()->get(),
+                             reals_of(value(outlet, "outlets[].lo")),
+                             reals_of(value(outlet, "outlets[].hi")),
+                             choice<OutletPressure>(outlet, "outlets[].pressure")});
+      }
+    }
     if (const toml::node* gauges = root_.get("level_gauges")) {
       for (const auto& entry : *gauges->as_array()) {
         const toml::table* gauge = entry.as_table();
@@ -849,6 +858,8 @@ private:
     s.markers.criterion = choice<PipingCriterion>(markers, "markers.criterion");
     if (const toml::node* v = markers ? markers->get("specific_gravity") : nullptr)
       s.markers.specific_gravity = real_of(*v);
+    if (const toml::node* v = markers ? markers->get("min_prism_depth") : nullptr)
+      s.markers.min_prism_depth = real_of(*v);
     s.markers.interval = real_of(value(markers, "markers.interval"));
     s.markers.averaging_time = real_of(value(markers, "markers.averaging_time"));
     if (const toml::node* gauges = root_.get("gauges")) {
@@ -1003,6 +1014,28 @@ private:
         fail(prefix + ".name", &node_at(prefix + ".name"), "duplicate level zone name");
     }
     names.clear();
+    for (std::size_t i = 0; i < s.outlets.size(); ++i) {
+      const Outlet& o = s.outlets[i];
+      const std::string prefix = "outlets[" + std::to_string(i) + "]";
+      for (int d = 0; d < s.dim; ++d)
+        if (!(o.hi[d] > o.lo[d]))
+          fail(prefix + ".hi", &node_at(prefix + ".hi"),
+               "must be greater than lo = " + written(node_at(prefix + ".lo")) +
+                   " in every direction");
+      if (!inside_domain(s, o.lo, eps)) fail(prefix + ".lo", &node_at(prefix + ".lo"), inside);
+      if (!inside_domain(s, o.hi, eps)) fail(prefix + ".hi", &node_at(prefix + ".hi"), inside);
+      // The rows above the face read a kernel support below it: a thinner buffer leaves them a
+      // cut-off support, the free surface the outlet is there to remove.
+      const int up = s.dim - 1;
+      const double support = 2.0 * s.h_over_dx * s.dx;
+      if (o.hi[up] - o.lo[up] < support - eps)
+        fail(prefix + ".hi", &node_at(prefix + ".hi"),
+             "the buffer must be at least a kernel support (2 h = " + format_number(support) +
+                 " m) high; it is " + format_number(o.hi[up] - o.lo[up]) + " m");
+      if (!names.insert(o.name).second)
+        fail(prefix + ".name", &node_at(prefix + ".name"), "duplicate outlet name");
+    }
+    names.clear();
     for (std::size_t i = 0; i < s.level_gauges.size(); ++i) {
       const LevelGauge& g = s.level_gauges[i];
       const std::string prefix = "level_gauges[" + std::to_string(i) + "]";
@@ -1034,6 +1067,15 @@ private:
       fail("markers.porous", &node_at("markers.porous"),
            "no such porous region (the scene has " + std::to_string(s.porous.size()) +
                " [[porous]] entries)");
+    if (s.markers.spacing && s.markers.min_prism_depth) {
+      // No marker of a region lower than the least depth could have a prism reading.
+      const Region& r = s.porous[s.markers.porous].region;
+      const double height = r.hi[s.dim - 1] - r.lo[s.dim - 1];
+      if (!(*s.markers.min_prism_depth < height))
+        fail("markers.min_prism_depth", &node_at("markers.min_prism_depth"),
+             "must be less than the height of porous[" + std::to_string(s.markers.porous) + "] (" +
+                 format_number(height) + " m): no marker would have a prism reading");
+    }
     names.clear();
     for (std::size_t i = 0; i < s.gauges.size(); ++i) {
       const std::string prefix = "gauges[" + std::to_string(i) + "]";

@@ -63,6 +63,15 @@ struct LevelZone {
   double sensor_time = 1.0;         // s: the trim's integral time
 };
 
+/// An outlet: water leaves the model downward through the top face of the box (a drained face
+/// at atmospheric pressure); the water in the box is a buffer carrying the face's pressure
+/// condition (outlet_buffer.hpp).
+struct Outlet {
+  std::string name;
+  std::vector<double> lo, hi; // the buffer, size dim; hi's last coordinate is the face
+  OutletPressure pressure = OutletPressure::extrapolated;
+};
+
 /// A water-level gauge: the level of the water column over x in [x - width/2, x + width/2]
 /// (the whole domain across the other horizontal directions), from its water volume or its
 /// surface particles.
@@ -82,6 +91,8 @@ struct MarkerSettings {
   MarkerInterpolation interpolation = MarkerInterpolation::shepard; // eq14: the paper's
   MarkerGradient gradient = MarkerGradient::symmetric;              // paper eq. 12
   PipingCriterion criterion = PipingCriterion::magnitude;           // the paper's |i| > i_c
+  // heave_prism: a prism shallower than this has no reading (m; unset: its region's D50)
+  std::optional<double> min_prism_depth;
   std::optional<double> specific_gravity; // Gs of the grains: i_c = (Gs - 1)/(1 + e)
   double interval = 0.05;                 // s between samples
   double averaging_time = 0.0;            // s; > 0: fields averaged over every step (EMA)
@@ -186,6 +197,7 @@ struct Scene {
   std::vector<Probe> probes; // [[probes]]
 
   std::vector<LevelZone> level_zones;   // [[level_zones]]
+  std::vector<Outlet> outlets;          // [[outlets]]
   std::vector<LevelGauge> level_gauges; // [[level_gauges]]
   MarkerSettings markers;               // [markers]
   std::vector<Gauge> gauges;            // [[gauges]]
