@@ -85,6 +85,7 @@ public:
   /// The geometry of this step: which water is in a buffer (a Dirichlet particle) and which is
   /// in the band above its face, and each band's slope dP/dz (least squares, P^n).
   void update(const ParticleStore<Dim>& p, std::vector<std::uint8_t>& surface) {
+    if (boxes_.empty()) return; // no per-particle state in scenes without outlets
     const std::size_t n = p.size();
     buffer_of_.assign(n, -1);
     band_of_.assign(n, -1);
