@@ -112,8 +112,11 @@ private:
 
   /// The lists of the queries over the binned points, each skipping skip[k] (none when skip
   /// is empty), or itself (self: the queries are x). One pass: each thread gathers the lists
-  /// of its contiguous share of the queries into its own buffer, which is then copied to its
-  /// place (counting first and gathering again tested every candidate twice).
+  /// of its contiguous share of the queries (counting first and gathering again tested every
+  /// candidate twice). The first thread's buffer, reserved for the whole list, becomes the
+  /// list, the others' shares copied after its own; their buffers are reserved for their share
+  /// of the last list and some (grown by doubling and kept, they had held up to twice the list
+  /// again: in 3D 0.37 KiB a particle).
   NeighborList lists(const std::vector<Vec<Dim>>& queries, const std::vector<std::int64_t>& skip,
                      bool self) {
     const std::size_t n = queries.size();
@@ -121,13 +124,26 @@ private:
     NeighborList list;
     list.offset.assign(n + 1, 0);
     found_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+    // Entries a query, from the last list (and a start for the first): 5% over, as the
+    // neighbor count drifts from step to step.
+    const double per_query = last_queries_ > 0 ? 1.05 * static_cast<double>(last_entries_) /
+                                                     static_cast<double>(last_queries_)
+                                               : 0.0;
+    std::vector<std::int32_t>& first = found_[0].index;
+    first.clear();
+    first.reserve(static_cast<std::size_t>(per_query * static_cast<double>(n)));
 #pragma omp parallel
     {
       const auto t = static_cast<std::size_t>(omp_get_thread_num());
       const auto threads = static_cast<std::size_t>(omp_get_num_threads());
       const std::size_t k0 = n * t / threads, k1 = n * (t + 1) / threads;
       std::vector<std::int32_t>& mine = found_[t].index;
-      mine.clear();
+      if (t > 0) {
+        const auto share = static_cast<std::size_t>(per_query * static_cast<double>(k1 - k0));
+        if (mine.capacity() > 2 * share + 1024) std::vector<std::int32_t>().swap(mine);
+        mine.clear();
+        mine.reserve(share);
+      }
       for (std::size_t k = k0; k < k1; ++k) {
         const std::size_t start = mine.size();
         for_each_candidate(queries[k], skipped(static_cast<std::int64_t>(k)),
@@ -141,11 +157,15 @@ private:
       {
         for (std::size_t k = 0; k < n; ++k)
           list.offset[k + 1] += list.offset[k];
-        list.index.resize(static_cast<std::size_t>(list.offset[n]));
+        first.resize(static_cast<std::size_t>(list.offset[n])); // its own share kept
       }
-      std::copy(mine.begin(), mine.end(),
-                list.index.begin() + static_cast<std::ptrdiff_t>(list.offset[k0]));
+      if (t > 0)
+        std::copy(mine.begin(), mine.end(),
+                  first.begin() + static_cast<std::ptrdiff_t>(list.offset[k0]));
     }
+    list.index = std::move(first);
+    last_queries_ = n;
+    last_entries_ = list.index.size();
     return list;
   }
 
@@ -253,7 +273,8 @@ private:
   struct alignas(64) ThreadLists {
     std::vector<std::int32_t> index;
   };
-  std::vector<ThreadLists> found_;
+  std::vector<ThreadLists> found_; // [0] becomes each list
+  std::size_t last_queries_ = 0, last_entries_ = 0;
 };
 
 } // namespace seep
