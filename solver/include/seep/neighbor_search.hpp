@@ -140,7 +140,7 @@ private:
       std::vector<std::int32_t>& mine = found_[t].index;
       if (t > 0) {
         const auto share = static_cast<std::size_t>(per_query * static_cast<double>(k1 - k0));
-        if (mine.capacity() > 2 * share + 1024) std::vector<std::int32_t>().swap(mine);
+        if (mine.capacity() > share + share / 4 + 1024) std::vector<std::int32_t>().swap(mine);
         mine.clear();
         mine.reserve(share);
       }
