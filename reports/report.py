@@ -15,10 +15,12 @@ or is missing; 1 report written and something did (or a --problem was given); 2 
 (a records file missing or malformed, unless --keep-going) or the report cannot be written.
 """
 import argparse
+import multiprocessing
 import os
 import shutil
 import subprocess
 import sys
+from concurrent.futures import ProcessPoolExecutor
 from datetime import datetime, timezone
 
 import pandas as pd
@@ -151,20 +153,25 @@ def build(args, argv=()):
         sections.append(Section("failures", "What failed", [
             accuracy.failure_table(table, problems)]))
     sections.append(frontpage.overview(records, df, table, superseded, ctx))
-    # Accuracy versus cost leads (the report's question: which method and setting gives
-    # what for what it costs), before the pictures of the flows, which judge nothing.
-    sections.append(cost_section.section(df, peer_section.read_runs(args.peer)))
     runs = args.runs if args.runs is not None else os.path.join(
         os.path.dirname(os.path.abspath(args.records[0])), "runs")
-    flows = flow_section.section(df, runs)
-    if flows is not None:
-        sections.append(flows)
-    sections.append(accuracy.section(table, superseded))
-    sections.append(convergence_section.section(df))
-    for optional in (stability_section.section(df), gauge_section.section(df),
-                     piping_section.section(df)):
-        if optional is not None:
-            sections.append(optional)
+    # The chart sections are independent and draw most of the report's ~170 charts (0.3-0.4 s
+    # each, most of its time): one process per core draws them, the largest first.
+    with ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, 4)),
+                             mp_context=multiprocessing.get_context("fork")) as pool:
+        cost = pool.submit(cost_section.section, df, peer_section.read_runs(args.peer))
+        convergence = pool.submit(convergence_section.section, df)
+        flows = pool.submit(flow_section.section, df, runs)
+        optional = [pool.submit(f, df) for f in (stability_section.section,
+                                                 gauge_section.section, piping_section.section)]
+        # Accuracy versus cost leads (the report's question: which method and setting gives
+        # what for what it costs), before the pictures of the flows, which judge nothing.
+        sections.append(cost.result())
+        if flows.result() is not None:
+            sections.append(flows.result())
+        sections.append(accuracy.section(table, superseded))
+        sections.append(convergence.result())
+        sections.extend(s for s in (o.result() for o in optional) if s is not None)
     if args.history:
         sections.append(history.section(args.history))
     if args.benchmarks:
