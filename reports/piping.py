@@ -8,7 +8,8 @@ Convention (all in one case's records):
   and `area=<m²>` (the part of the mound the marker stands for; unless every marker has
   one, each stands for an equal share).
 - `reference_piping:<marker>`: 1 when the independent reference solver predicts |i| > i_c
-  at the marker, else 0; message `x=<m>,z=<m>`; any variant (the newest record wins) with
+  at the marker, else 0; message `x=<m>,z=<m>` (under a `criterion=` key also `i_ref=<the
+  reference's reading / i_c>`, not read here); any variant (the newest record wins) with
   the same `criterion=` key as the map's, or none when the map's variant has none.
 - A variant key `criterion=<name>` (validation/kasama) names the piping criterion a map and
   its reference were read under (`markers.criterion`: magnitude, upward, heave_prism); a map

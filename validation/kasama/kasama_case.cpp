@@ -532,7 +532,9 @@ int main(int argc, char** argv) {
             r.metric = "reference_piping:" + m.names[j];
             r.value = zone.reference[j] ? 1.0 : 0.0;
             r.status = "ok";
-            r.message = where;
+            // How near the reference comes to i_c there, beside the ISPH's i_max: a state alone
+            // cannot tell a marker just below i_c from one far below it.
+            r.message = where + ",i_ref=" + number_text(zone.reference_ratio[j]);
             marker_records.push_back(r);
           }
         }

@@ -15,10 +15,11 @@
 namespace seep::validation {
 
 struct PipingZone {
-  std::vector<double> onset;      // [j] s, NaN: never movable
-  std::vector<double> peak_ratio; // [j] the largest driving gradient over i_c, judged samples
-  std::vector<char> movable_end;  // [j] at the last sample
-  std::vector<char> reference;    // [j] the reference's state
+  std::vector<double> onset;           // [j] s, NaN: never movable
+  std::vector<double> peak_ratio;      // [j] the largest driving gradient over i_c, judged samples
+  std::vector<char> movable_end;       // [j] at the last sample
+  std::vector<char> reference;         // [j] the reference's state
+  std::vector<double> reference_ratio; // [j] the reference's driving gradient over i_c
   double area = 0, reference_area = 0, both_area = 0, total_area = 0; // lattice markers
   double earliest = std::numeric_limits<double>::quiet_NaN();         // over the lattice markers
   std::size_t earliest_marker = 0;
@@ -58,6 +59,10 @@ inline PipingZone piping_zone(PipingCriterion criterion, const MarkerSeries& m,
   ref.exit_head = reference.exit_head;
   const std::vector<std::int8_t> ref_movable = movable_under(*rule, m, ref, 0);
   z.reference.assign(ref_movable.begin(), ref_movable.end());
+  const std::vector<double> ref_driving = rule->driving_gradient(ref, 0);
+  z.reference_ratio.resize(nm);
+  for (std::size_t j = 0; j < nm; ++j)
+    z.reference_ratio[j] = ref_driving[j] / m.critical_gradient[j];
   for (std::size_t j = 0; j < nm; ++j) {
     if (m.is_gauge[j]) continue;
     if (!std::isnan(z.onset[j]) && !(z.onset[j] >= z.earliest))
