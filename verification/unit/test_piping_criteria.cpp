@@ -1,6 +1,7 @@
 // The piping criteria (piping_criteria.hpp) on a hand-made marker series: a 3 x 4 lattice of
 // spacing 0.1 (cells centred at x 0.05..0.25, z 0.05..0.35) and a gauge, with prescribed
 // gradients; what each criterion compares with i_c and the state it gives.
+#include "../../validation/kasama/piping_by_criterion.hpp"
 #include "seep/piping_criteria.hpp"
 
 #include <gtest/gtest.h>
@@ -124,6 +125,39 @@ TEST(PipingCriteria, ReadTheSampleAskedFor) {
     EXPECT_NEAR(rule->driving_gradient(f, 1)[3], 0.6, 1e-12) << seep::name_of(c);
     EXPECT_EQ(seep::movable_under(*rule, s, f, 0)[3], 0) << seep::name_of(c);
     EXPECT_EQ(seep::movable_under(*rule, s, f, 1)[3], 1) << seep::name_of(c);
+  }
+}
+
+// validation/kasama's zone of the reference (one sample): its reading over i_c at every marker
+// beside its state, the state movable exactly where that ratio exceeds 1.
+TEST(PipingCriteria, TheReferenceZoneGivesItsReadingBesideItsState) {
+  seep::MarkerSeries s = lattice_series();
+  const std::size_t m = s.size();
+  s.prism_depth.assign(m, 0.5);
+  // Upward gradient 0.8 at M1 (index 1), 0.3 at M2, downward 0.8 at M3; exit heads for a drop
+  // of the same gradient over the 0.5 prism.
+  std::vector<std::pair<double, double>> g(m, {0.0, 0.0});
+  g[1] = {0.0, -0.8};
+  g[2] = {0.0, -0.3};
+  g[3] = {0.0, 0.8};
+  const seep::MarkerFields f = one_sample(g);
+  seep::validation::ReferenceAtMarkers ref;
+  ref.head = f.head;
+  ref.gradient = f.gradient;
+  ref.exit_head.assign(m, 0.0);
+  ref.exit_head[1] = -0.4, ref.exit_head[2] = -0.15, ref.exit_head[3] = 0.4;
+  const seep::MarkerFields none; // no ISPH samples: the reference alone
+  for (seep::PipingCriterion c : {seep::PipingCriterion::magnitude, seep::PipingCriterion::upward,
+                                  seep::PipingCriterion::heave_prism}) {
+    const seep::validation::PipingZone z = seep::validation::piping_zone(c, s, none, ref);
+    const double at_m3 = c == seep::PipingCriterion::magnitude ? 0.8 : -0.8;
+    EXPECT_NEAR(z.reference_ratio[1], 0.8 / kIc, 1e-12) << seep::name_of(c);
+    EXPECT_NEAR(z.reference_ratio[2], 0.3 / kIc, 1e-12) << seep::name_of(c);
+    EXPECT_NEAR(z.reference_ratio[3], at_m3 / kIc, 1e-12) << seep::name_of(c);
+    for (std::size_t j = 0; j < m; ++j)
+      EXPECT_EQ(z.reference[j] != 0, z.reference_ratio[j] > 1.0) << seep::name_of(c) << " " << j;
+    EXPECT_NEAR(z.reference_area, c == seep::PipingCriterion::magnitude ? 0.02 : 0.01, 1e-12)
+        << seep::name_of(c);
   }
 }
 
