@@ -138,7 +138,10 @@ public:
       double div_r = 0.0;
       mirror_.visit(
           g.particles, g.list, i,
-          [&](std::int64_t k) { div_r -= g.pairs.r(i, k).dot(g.pairs.grad_w(i, k)); },
+          [&](std::int64_t k) {
+            const Vec<Dim> r = g.pairs.r(i, k); // formed once: the pairs do not store it
+            div_r -= r.dot(r * g.pairs.slope[k]);
+          },
           [&](std::int64_t, const Vec<Dim>&, double d) { div_r -= d * g.kernel.derivative(d); });
       open[i] = div_r / (g.target[i] * g.n0) < threshold_;
     }
@@ -171,8 +174,9 @@ public:
       Vec<Dim> grad_c = Vec<Dim>::Zero();
       for (std::int64_t k = g.list.begin(i); k < g.list.end(i); ++k) {
         const double v = 1.0 / (g.lattice[g.list.index[k]] * g.n0);
-        M -= v * g.pairs.r(i, k) * g.pairs.grad_w(i, k).transpose();
-        grad_c += v * g.pairs.grad_w(i, k);
+        const Vec<Dim> r = g.pairs.r(i, k), grad = r * g.pairs.slope[k];
+        M -= v * r * grad.transpose();
+        grad_c += v * grad;
       }
       M /= lattice_ * g.target[i] / g.lattice[i];
       Eigen::SelfAdjointEigenSolver<Mat<Dim>> eig;
@@ -196,7 +200,7 @@ public:
       bool occupied = false;
       for (std::int64_t k = g.list.begin(i); k < g.list.end(i) && !occupied; ++k) {
         const Vec<Dim> x = -g.pairs.r(i, k); // x_j - x_i
-        const double d = g.pairs.distance(i, k);
+        const double d = x.norm();
         if (d == 0.0) continue;
         const Vec<Dim> y = x - T;
         if (d >= far) {

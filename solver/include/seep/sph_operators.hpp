@@ -101,8 +101,10 @@ Mat<Dim> gradient_correction_at(std::int64_t i, const NeighborList& list,
                                 Admit counts = {}) {
   Mat<Dim> m = Mat<Dim>::Zero();
   for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
-    if (counts(list.index[k]))
-      m -= volume[list.index[k]] * pairs.grad_w(i, k) * pairs.r(i, k).transpose();
+    if (counts(list.index[k])) {
+      const Vec<Dim> r = pairs.r(i, k); // formed once: the pairs do not store it
+      m -= volume[list.index[k]] * (r * pairs.slope[k]) * r.transpose();
+    }
   const double det = m.determinant();
   return (std::abs(det) > 1e-3) ? Mat<Dim>(m.inverse()) : Mat<Dim>::Identity();
 }
