@@ -518,14 +518,13 @@ TEST(MoundMarkers, TheSceneCriterionDecidesTheState) {
   }
 }
 
-TEST(MoundMarkers, TheHeavePrismReachesFromTheMarkerToTheOpenWaterAboveTheMound) {
-  // Head 0.05 - 0.8 z in the mound (z < 0.1, the crest) and constant above: the water above
-  // the mound is still. The marker at (0.41, 0.05) under the free crest: depth 0.05, exit in the
-  // water; (h - h_exit)/d = 0.8, exact (Shepard is exact for the linear and the constant head
-  // it sees). G1 (0.5, 0.05) is under the caisson: no exit, no reading, fixed.
+// The flume's markers under the heave prism (with `extra` scene lines under [markers]),
+// sampled once on a head of 0.05 - 0.8 z in the mound (z < 0.1, the crest) and constant above.
+seep::MarkerSeries heave_prism_markers(const std::string& extra = "") {
   const seep::Scene s = seep::parse_scene(
       replaced(kFlume, "specific_gravity = 2.03",
-               "specific_gravity = 2.03\ngradient = \"corrected\"\ncriterion = \"heave_prism\""),
+               "specific_gravity = 2.03\ngradient = \"corrected\"\ncriterion = \"heave_prism\"" +
+                   extra),
       "flume.toml");
   FlumeStart<2> start(s);
   auto& p = start.particles;
@@ -537,7 +536,15 @@ TEST(MoundMarkers, TheHeavePrismReachesFromTheMarkerToTheOpenWaterAboveTheMound)
   }
   seep::MoundMarkers<2> markers(s, start.kernel, seep::periodic_box<2>(s));
   markers.sample(p, 1.0);
-  const auto& m = markers.series();
+  return markers.series();
+}
+
+TEST(MoundMarkers, TheHeavePrismReachesFromTheMarkerToTheOpenWaterAboveTheMound) {
+  // Head 0.05 - 0.8 z in the mound (z < 0.1, the crest) and constant above: the water above
+  // the mound is still. The marker at (0.41, 0.05) under the free crest: depth 0.05, exit in the
+  // water; (h - h_exit)/d = 0.8, exact (Shepard is exact for the linear and the constant head
+  // it sees). G1 (0.5, 0.05) is under the caisson: no exit, no reading, fixed.
+  const seep::MarkerSeries m = heave_prism_markers();
   std::size_t crest = m.size();
   for (std::size_t j = 0; j < m.size(); ++j)
     if (std::abs(m.positions[2 * j] - 0.41) < 1e-9 &&
@@ -558,25 +565,9 @@ TEST(MoundMarkers, APrismShallowerThanTheLeastDepthHasNoReading) {
   // 0.567). Below a least depth of 0.06 its prism is no body of soil: no prism, fixed; at 0.04
   // it keeps its prism and its flag. Unset, the least depth is the region's D50 (0.01): the
   // top row (depth 0.01 at spacing 0.02) keeps its prism, as deep as one grain.
-  const double rho_g = 1000.0 * 9.81;
   auto crest_state = [&](const std::string& least) {
-    const std::string extra = least.empty() ? "" : "\nmin_prism_depth = " + least;
-    const seep::Scene s =
-        seep::parse_scene(replaced(kFlume, "specific_gravity = 2.03",
-                                   "specific_gravity = 2.03\ngradient = \"corrected\"\ncriterion = "
-                                   "\"heave_prism\"" +
-                                       extra),
-                          "flume.toml");
-    FlumeStart<2> start(s);
-    auto& p = start.particles;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      p.density[i] = s.rho;
-      const double z = p.position[i][1];
-      p.pressure[i] = rho_g * (0.05 - 0.8 * std::min(z, 0.1) - z + s.head_datum);
-    }
-    seep::MoundMarkers<2> markers(s, start.kernel, seep::periodic_box<2>(s));
-    markers.sample(p, 1.0);
-    const auto& m = markers.series();
+    const seep::MarkerSeries m =
+        heave_prism_markers(least.empty() ? "" : "\nmin_prism_depth = " + least);
     std::size_t crest = m.size(), top = m.size();
     for (std::size_t j = 0; j < m.size(); ++j) {
       if (std::abs(m.positions[2 * j] - 0.41) < 1e-9) {
