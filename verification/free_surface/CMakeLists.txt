@@ -25,10 +25,11 @@ set_tests_properties(verification.standing_wave_2d.fine verification.standing_wa
 # A solitary wave on a flat bed (a / H = 0.1, Grimshaw's third-order start, crest 10 H from the
 # left wall of a 40 H tank), measured over 10 depths after 10 of settling (the start's lag lasts
 # about 8: solitary_wave_case.cpp): amplitude within 2 % and speed within 1 % of sqrt(g (H + a)),
-# judged at the finest resolution of the nightly run. Measured (H/40 under cholmod, two threads,
-# 2978 s; the others this quick run, 89 s): speed -2.1 % (H/10), -1.6 % (H/14), -0.62 % (H/20), -0.50 % (H/40); A / a after
-# settling 0.975-0.993 at H/40 (the amplitude's 2 % open: docs/method.md, section 4), so the
-# quick run records both.
+# the surface read as the water's depth over each column, judged at the finest resolution of the
+# nightly run. Measured (amg_cg, two threads; H/40 332 s, the quick run 76 s): speed -1.84 %
+# (H/10), -1.08 % (H/14), -0.48 % (H/20), -0.60 % (H/40); A / a over depths 10-20 0.992-1.009
+# at H/40, 1.030-1.043 at H/20 (its start's staircase: docs/method.md, section 4), so the quick
+# run records both.
 add_executable(solitary_wave_case solitary_wave_case.cpp)
 target_link_libraries(solitary_wave_case PRIVATE seep seep_warnings CLI11::CLI11)
 set(solitary_wave ${PROJECT_SOURCE_DIR}/scenes/solitary_wave_2d.toml --case solitary_wave_2d
