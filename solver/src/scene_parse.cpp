@@ -828,7 +828,8 @@ private:
                                  real_of(value(zone, "level_zones[].filter_time")),
                                  choice<LevelRole>(zone, "level_zones[].role"),
                                  value(zone, "level_zones[].sensor").as_string()->get(),
-                                 real_of(value(zone, "level_zones[].sensor_time"))});
+                                 real_of(value(zone, "level_zones[].sensor_time")),
+                                 choice<LevelSensorTrim>(zone, "level_zones[].sensor_trim")});
       }
     }
     if (const toml::node* outlets = root_.get("outlets")) {

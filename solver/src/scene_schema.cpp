@@ -634,16 +634,30 @@ std::vector<SchemaKey> make_keys() {
           .defaults("\"\"")
           .describe("A [[level_gauges]] name: the level the zone holds is the one that gauge "
                     "reads, not its own reading. From ramp_time on, the zone steers its own "
-                    "reading to level + trim, trim += (dt / sensor_time) (level - gauge); the "
+                    "reading to level + trim (`sensor_trim`: by default trim += (dt / "
+                    "sensor_time) (level - gauge)); the "
                     "trim takes out a steady difference between the zone's reading and the "
                     "water beyond it, which the zone's added and damped water can make (a 3D "
                     "zone: validation/README.md). (\"\": the zone's own reading.)"),
       key("level_zones[].sensor_time", real, "s")
           .defaults("1.0")
           .range(above(0))
-          .describe("With `sensor`: the trim's integral time. Longer than the time a change in "
-                    "the zone takes to reach the gauge (a long wave's transit), or the loop "
-                    "overshoots; shorter than the time to steady state."),
+          .describe("With `sensor`: the trim's integral time (\"integral\") or averaging time "
+                    "(\"offset\"). Longer than the time a change in the zone takes to reach the "
+                    "gauge (a long wave's transit), or the loop overshoots; shorter than the time "
+                    "to steady state."),
+      key("level_zones[].sensor_trim", string, "-")
+          .defaults("\"integral\"")
+          .choices(choice_names<LevelSensorTrim>())
+          .describe("With `sensor`: how the trim follows the gauge from ramp_time on. "
+                    "\"integral\": trim += (dt / sensor_time) (level - gauge), a loop through "
+                    "the basin: a surge at the gauge after the ramp winds the trim up, and it "
+                    "overshoots. \"offset\": the trim is the difference of the zone's own "
+                    "reading and the gauge's, averaged over sensor_time, trim += (1 - exp(-dt / "
+                    "sensor_time)) ((reading - gauge) - trim): the steady difference between "
+                    "the two readings of the same water level, which does not depend on the "
+                    "level the zone holds, so a transient is forgotten, not wound up "
+                    "(docs/method.md, section 13)."),
 
       key("outlets[].name", string, "-")
           .required()

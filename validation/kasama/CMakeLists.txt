@@ -7,14 +7,16 @@ target_link_libraries(kasama_case PRIVATE seep seep_reference seep_warnings CLI1
 set(kasama_reference ${PROJECT_SOURCE_DIR}/scenes/reference/kasama_reference.toml)
 set(kasama_scenes ${PROJECT_SOURCE_DIR}/scenes)
 # Every dh at dx = 2 cm (window 5-8 s): both levels within their 2 mm at every dh since the
-# gauges read the water fraction (validation/README.md). Nightly: 4 runs, 3-4 min.
+# zones hold their gauges' levels (sensor_trim = "offset": sea +0.35, +0.13, -0.46, -0.13 mm,
+# harbour +0.04, +0.27, +1.11, +0.57 mm; before, the sea at dh = 40 mm read +2.32 mm;
+# validation/README.md). Nightly: 4 runs, 3-6 min.
 add_test(NAME validation.kasama
          COMMAND kasama_case ${kasama_scenes}/kasama_dh040_2d.toml ${kasama_scenes}/kasama_dh080_2d.toml
                  ${kasama_scenes}/kasama_dh120_2d.toml ${kasama_scenes}/kasama_dh145_2d.toml --dx 0.02
                  --window 3 --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR})
 set_tests_properties(validation.kasama PROPERTIES LABELS "validation;nightly" TIMEOUT 3600
                      PROCESSORS 2)
-# The quick tier's: dh = 145 mm at dx = 2 cm, its levels judged (+0.02 and +1.4 mm), the gauge
+# The quick tier's: dh = 145 mm at dx = 2 cm, its levels judged (-0.13 and +0.57 mm), the gauge
 # heads and the piping map recorded (judged at dx <= 1 cm). 1 min. Its run file (a snapshot a
 # second, the markers) goes to results/runs/kasama/ for the report's flow pictures.
 add_test(NAME validation.kasama.quick

@@ -400,6 +400,49 @@ TEST(LevelControl, SensorZoneTrimsItsTargetByTheGaugesMiss) {
             std::string::npos);
 }
 
+// sensor_trim = "offset": from the end of the ramp the trim is the zone's reading minus the
+// gauge's, averaged over sensor_time (trim += (1 - exp(-dt / sensor_time)) ((zone - gauge) -
+// trim)), not the gauge's integrated miss: where the two read the same, no trim, whatever the
+// gauge misses the target by.
+TEST(LevelControl, OffsetSensorZoneTrimsItsTargetByTheReadingsDifference) {
+  const std::string text =
+      replaced(kFlume, "level = 0.24",
+               "level = 0.21\nramp_time = 1.0\nsensor = \"mid\"\nsensor_time = 0.5\n"
+               "sensor_trim = \"offset\"");
+  const seep::Scene s = seep::parse_scene(text, "flume.toml");
+  ASSERT_EQ(s.level_zones[0].sensor_trim, seep::LevelSensorTrim::offset);
+  FlumeStart<2> start(s);
+  auto& p = start.particles;
+  const seep::LevelMeter<2> gauge(s, seep::gauge_column<2>(s, s.level_gauges[0]),
+                                  seep::LevelMeasure::volume);
+  {
+    // Zone and gauge both read the still water's 0.2 m, 1 cm short of the target: no trim.
+    seep::LevelController<2> still(s);
+    still.start(p);
+    auto q = p;
+    still.apply(q, 1.0, 0.1, start.mass);
+    EXPECT_NEAR(still.trims()[0], 0.0, 1e-15);
+  }
+  seep::LevelController<2> zones(s);
+  zones.start(p);
+  zones.apply(p, 0.5, 0.1, start.mass); // during the ramp: no trim; water added in the zone
+  EXPECT_EQ(zones.trims()[0], 0.0);
+  const double zone = zones.level(p, 0);
+  ASSERT_GT(zone, 0.2 + 1e-3);
+  ASSERT_NEAR(gauge.level(p), 0.2, 1e-12); // the zone adds only within x < 0.2 m
+  const double rate = 1.0 - std::exp(-0.1 / 0.5);
+  zones.apply(p, 1.0, 0.1, start.mass);
+  EXPECT_NEAR(zones.trims()[0], rate * (zone - 0.2), 1e-12);
+  EXPECT_NEAR(zones.target(0, 1.0), 0.21 + rate * (zone - 0.2), 1e-12);
+  const double trim = zones.trims()[0], zone2 = zones.level(p, 0);
+  zones.apply(p, 1.1, 0.1, start.mass);
+  EXPECT_NEAR(zones.trims()[0], trim + rate * (zone2 - 0.2 - trim), 1e-12);
+
+  EXPECT_NE(error_of(replaced(kFlume, "level = 0.24", "level = 0.24\nsensor_trim = \"pid\""))
+                .find("level_zones[0].sensor_trim = \"pid\": must be \"integral\" or \"offset\""),
+            std::string::npos);
+}
+
 // Water particles on the lattice with a prescribed head h(x, z); the markers read it back.
 void set_head(seep::ParticleStore<2>& p, const seep::Scene& s, double gx, double gz) {
   const double rho_g = s.rho * 9.81;

@@ -381,9 +381,11 @@ struct LevelAction {
 /// spacing above the column's highest particle, at rest, or the highest particles
 /// are removed. So the level dithers within one particle's share of the target. A zone whose
 /// role is "inflow" only adds, one whose role is "outflow" only removes. A zone with a sensor
-/// (a level gauge) steers to its target plus a trim that integrates the gauge's miss from the
-/// end of the ramp, so the level held is the gauge's, whatever the zone's own reading makes of
-/// the water it adds and damps.
+/// (a level gauge) steers to its target plus a trim, from the end of the ramp on, so the level
+/// held is the gauge's, whatever the zone's own reading makes of the water it adds and damps:
+/// the trim integrates the gauge's miss ("integral") or is the time-averaged difference of the
+/// zone's reading and the gauge's ("offset": a bias estimate, which forgets a surge at the gauge
+/// instead of winding up on it).
 template <int Dim> class LevelController {
 public:
   LevelController(const Scene& s) : dx_(s.dx), domain_lo_(s.domain_lo), domain_hi_(s.domain_hi) {
@@ -461,10 +463,6 @@ public:
     std::vector<std::uint8_t> drop;
     for (std::size_t k = 0; k < zones_.size(); ++k) {
       Zone& z = zones_[k];
-      // Not during the ramp: the gauge lags the rising zone, and the trim would wind up.
-      if (z.sensor && t >= z.spec.ramp_time)
-        if (const double reading = z.sensor->level(p); std::isfinite(reading))
-          z.trim += dt / z.spec.sensor_time * (z.spec.level - reading);
       // The level before the damping, which moves no particle: one volume count per step.
       double now;
       if (filtered(z)) {
@@ -476,6 +474,14 @@ public:
       } else {
         now = z.meter.level(p);
       }
+      // Not during the ramp: the gauge lags the rising zone, and the trim would wind up.
+      if (z.sensor && t >= z.spec.ramp_time)
+        if (const double reading = z.sensor->level(p); std::isfinite(reading)) {
+          if (z.spec.sensor_trim == LevelSensorTrim::offset)
+            z.trim += (1.0 - std::exp(-dt / z.spec.sensor_time)) * (now - reading - z.trim);
+          else
+            z.trim += dt / z.spec.sensor_time * (z.spec.level - reading);
+        }
       if (z.spec.damping_time > 0.0) {
         // Weighted by the zone's window, so the damping fades in over its soft edges.
         const double rate = (1.0 - std::exp(-dt / z.spec.damping_time));
@@ -507,7 +513,7 @@ private:
     LevelMeter<Dim> meter;
     double offset = 0.0; // filtered: the reading minus the volume level, filtered in time
     std::optional<LevelMeter<Dim>> sensor; // the gauge whose level the zone holds
-    double trim = 0.0;                     // added to the target: the sensor's integrated miss
+    double trim = 0.0; // added to the target: the sensor's integrated miss or averaged offset
     std::vector<Vec<Dim - 1>> columns;
     double start_level = 0.0;
   };

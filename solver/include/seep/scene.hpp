@@ -60,7 +60,8 @@ struct LevelZone {
   LevelRole role = LevelRole::both; // inflow only adds, outflow only removes
   std::string sensor;               // a [[level_gauges]] name: the zone's target is trimmed until
                                     // that gauge reads `level` ("": the zone's own reading)
-  double sensor_time = 1.0;         // s: the trim's integral time
+  double sensor_time = 1.0;         // s: the trim's integral or averaging time
+  LevelSensorTrim sensor_trim = LevelSensorTrim::integral; // how the trim follows the gauge
 };
 
 /// An outlet: water leaves the model downward through the top face of the box (a drained face

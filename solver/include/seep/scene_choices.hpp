@@ -54,6 +54,7 @@ enum class PpeBackend { cholmod, cg_jacobi, cg_ichol, amg_cg, amg_cg_fresh }; //
 // level_zones[] and level_gauges[]
 enum class LevelMeasure { volume, surface, fraction, hydraulic };
 enum class LevelRole { inflow, outflow, both };
+enum class LevelSensorTrim { integral, offset }; // level_zones[].sensor_trim
 
 // [[outlets]]
 enum class OutletPressure { extrapolated, zero };
@@ -176,6 +177,9 @@ constexpr ChoiceTable<LevelMeasure, 4> choice_table(LevelMeasure) {
 constexpr ChoiceTable<LevelRole, 3> choice_table(LevelRole) {
   return {
       {{LevelRole::inflow, "inflow"}, {LevelRole::outflow, "outflow"}, {LevelRole::both, "both"}}};
+}
+constexpr ChoiceTable<LevelSensorTrim, 2> choice_table(LevelSensorTrim) {
+  return {{{LevelSensorTrim::integral, "integral"}, {LevelSensorTrim::offset, "offset"}}};
 }
 constexpr ChoiceTable<OutletPressure, 2> choice_table(OutletPressure) {
   return {{{OutletPressure::extrapolated, "extrapolated"}, {OutletPressure::zero, "zero"}}};
