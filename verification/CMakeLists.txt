@@ -13,6 +13,7 @@ add_executable(seep_unit_tests
   unit/test_thread_determinism.cpp
   unit/test_artificial_viscosity.cpp
   unit/test_wall_contact.cpp
+  unit/test_wall_mirror.cpp
   unit/test_body_force.cpp
   unit/test_time_scheme.cpp
   unit/test_flume.cpp

@@ -37,7 +37,8 @@ template <int Dim> struct SurfaceGeometry {
 /// are not mirrored: their particles count as they are.
 template <int Dim> class WallMirror {
 public:
-  WallMirror(WallFaces<Dim> faces, double reach) : f_(faces), reach_(reach) {}
+  WallMirror(WallFaces<Dim> faces, double reach, PeriodicBox<Dim> box)
+      : f_(faces), reach_(reach), box_(box) {}
 
   /// Visits i's support with the walled faces mirrored: pair(k) for each neighbor entry that
   /// counts (a face's wall particles are left out where the water is mirrored instead), and
@@ -54,8 +55,11 @@ public:
       const bool water = p.type[j] == ParticleType::fluid;
       if (n.count > 0 && !water && f_.beyond(p.position[j])) continue; // mirrored instead
       pair(k);
+      // Mirrored from j's minimum image beside i: across a periodic direction its stored
+      // position is a box length away, and the image would fall out of the reach.
       if (water && n.count > 0)
-        images(n, p.position[i], p.position[j], [&](auto& r, double d) { image(j, r, d); });
+        images(n, p.position[i], box_.nearest_image(p.position[i], p.position[j]),
+               [&](auto& r, double d) { image(j, r, d); });
     }
   }
 
@@ -92,6 +96,7 @@ private:
 
   WallFaces<Dim> f_;
   double reach_;
+  PeriodicBox<Dim> box_;
 };
 
 template <int Dim> class FreeSurfaceTest {

@@ -33,6 +33,17 @@ template <int Dim> struct PeriodicBox {
     return r;
   }
 
+  /// The image of x_j nearest x_i: x_j itself, shifted by whole lengths along the periodic
+  /// directions where it lies over half a length away.
+  Vec<Dim> nearest_image(const Vec<Dim>& xi, Vec<Dim> xj) const {
+    for (int d = 0; d < Dim; ++d)
+      if (periodic[d]) {
+        const double len = hi[d] - lo[d], r = xi[d] - xj[d];
+        if (std::abs(r) >= 0.5 * len) xj[d] += len * std::round(r / len);
+      }
+    return xj;
+  }
+
   /// Wraps a position back into the box along periodic directions.
   void wrap(Vec<Dim>& x) const {
     for (int d = 0; d < Dim; ++d)

@@ -145,7 +145,7 @@ public:
                                         : 1.0),
                 box),
         solver_(std::move(solver)), porosity_(std::move(porosity)),
-        eta2_(0.01 * kernel.h() * kernel.h()), mirror_(settings.wall_faces, kernel.support()),
+        eta2_(0.01 * kernel.h() * kernel.h()), mirror_(settings.wall_faces, kernel.support(), box),
         outlets_(settings.outlets, kernel.support()) {
     if (settings.wall_contact == IsphSettings<Dim>::WallContactRule::no_penetration)
       contact_.emplace(settings.dx);
