@@ -495,14 +495,16 @@ std::vector<SchemaKey> make_keys() {
           .describe("Steps between remeshes (remeshing = \"lattice\")."),
 
       key("ppe.backend", string, "-")
-          .defaults("\"amg_cg\"")
+          .defaults("\"amg_cg\"", "\"cg_jacobi\"")
           .choices(choice_names<PpeBackend>())
           .describe("Direct Cholesky (CHOLMOD), or conjugate gradients with a Jacobi, "
                     "incomplete-Cholesky or algebraic-multigrid (hypre BoomerAMG, one V-cycle) "
                     "preconditioner. amg_cg: the AMG hierarchy kept across steps, its rows "
                     "matched by particle, and set up again once the extra iterations it costs "
-                    "exceed a setup's time; amg_cg_fresh: set up on every matrix. amg_cg: "
-                    "fastest 2D step at 10k-160k particles (docs/performance.md)."),
+                    "exceed a setup's time; amg_cg_fresh: set up on every matrix. The "
+                    "defaults are the fastest measured (docs/performance.md): amg_cg for the "
+                    "2D step at 10k-160k particles, cg_jacobi in 3D (the 40k tank 205 against "
+                    "254 ms a step, the porous Kasama slab 48 against 53 s over 0.6 s)."),
       key("ppe.tolerance", real, "-")
           .defaults("1e-8")
           .range(left_open(0, 1e-2))
