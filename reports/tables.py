@@ -138,8 +138,10 @@ def duration(seconds):
     if seconds is None or pd.isna(seconds):
         return "-"
     s = float(seconds)
-    if s < 60:
+    if s < 59.95:
         return f"{s:.1f} s"
-    if s < 3600:
-        return f"{int(s // 60)} min {int(round(s % 60)):02d} s"
-    return f"{int(s // 3600)} h {int(round(s % 3600 / 60)):02d} min"
+    whole = int(round(s))  # rounded first, so that 119.6 s reads 2 min 00 s, not 1 min 60 s
+    if whole < 3600:
+        return f"{whole // 60} min {whole % 60:02d} s"
+    minutes = int(round(s / 60))
+    return f"{minutes // 60} h {minutes % 60:02d} min"

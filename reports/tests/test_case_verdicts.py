@@ -123,6 +123,10 @@ class WallTime(unittest.TestCase):
     def test_text(self):
         self.assertEqual(tables.duration(7.21), "7.2 s")
         self.assertEqual(tables.duration(261.0), "4 min 21 s")
+        # Rounded before it is split: the quick tier printed "1 min 60 s" for 119.6 s.
+        self.assertEqual(tables.duration(119.6), "2 min 00 s")
+        self.assertEqual(tables.duration(59.97), "1 min 00 s")
+        self.assertEqual(tables.duration(3599.7), "1 h 00 min")
         self.assertEqual(tables.duration(None), "-")
 
 
