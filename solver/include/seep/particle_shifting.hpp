@@ -92,7 +92,7 @@ public:
         wall |= p.type[j] != ParticleType::fluid;
         if (s.surface[j]) {
           near = true;
-          if (!s.surface[i]) nrm += s.pairs.w[k] * normal[j];
+          if (!s.surface[i]) nrm += s.pairs.w(i, k) * normal[j];
         }
       }
       // Where the surface meets a wall, the wall above the water line skews -grad C off the

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -32,7 +33,6 @@ public:
   PairData(PairData&&) noexcept = default;
   PairData& operator=(PairData&&) noexcept = default;
 
-  std::vector<double> w;
   /// W'(|r|) / |r| (0 at |r| = 0): grad W = r W'/|r| is formed where it is read, not stored.
   std::vector<double> slope;
 
@@ -45,6 +45,14 @@ public:
   }
   Vec<Dim> grad_w(std::int64_t i, std::int64_t k) const { return r(i, k) * slope[k]; }
   double distance(std::int64_t i, std::int64_t k) const { return r(i, k).norm(); }
+  /// W_ij of entry k, formed where it is read, as r is: a stored W took 8 bytes a pair (in 3D,
+  /// 54 pairs a particle, a sixth of a run's peak memory), and the few sums that read it are
+  /// not slower for the square root and the polynomial (docs/performance.md).
+  double w(std::int64_t i, std::int64_t k) const {
+    // At the kernel's own h, its one-length form: the same number, without two divisions.
+    return h_.empty() ? kernel_->value(distance(i, k))
+                      : kernel_->value(distance(i, k), smoothing(i, k));
+  }
 
   /// With per-particle smoothing lengths h (variable resolution), each pair uses
   /// h_ij = (h_i + h_j)/2, which keeps W_ij = W_ji; empty h: the kernel's own h. The pairs
@@ -56,23 +64,32 @@ public:
     x_ = x;
     box_ = box;
     j_ = list.index.data();
-    w.resize(m);
+    kernel_ = kernel;
+    h_.assign(h.begin(), h.end());
     slope.resize(m);
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i)
       for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
-        const auto j = list.index[k];
         const double distance = r(i, k).norm();
-        const double hij = h.empty() ? kernel.h() : 0.5 * (h[i] + h[j]);
-        w[k] = kernel.value(distance, hij);
-        slope[k] = distance > 0 ? kernel.derivative(distance, hij) / distance : 0.0;
+        const double dw =
+            h_.empty() ? kernel.derivative(distance) : kernel.derivative(distance, smoothing(i, k));
+        slope[k] = distance > 0 ? dw / distance : 0.0;
       }
   }
 
 private:
+  /// h_ij of entry k: the kernel's own h, or (h_i + h_j) / 2 with per-particle lengths.
+  double smoothing(std::int64_t i, std::int64_t k) const {
+    return h_.empty()
+               ? kernel_->h()
+               : 0.5 * (h_[static_cast<std::size_t>(i)] + h_[static_cast<std::size_t>(j_[k])]);
+  }
+
   std::vector<Vec<Dim>> x_;
   PeriodicBox<Dim> box_;
   const std::int32_t* j_ = nullptr; // the list's entries
+  std::optional<Kernel<Dim>> kernel_;
+  std::vector<double> h_; // per-particle smoothing lengths, or empty
 };
 
 /// Number density n_i = sum_j W_ij (including i itself).
@@ -85,7 +102,7 @@ std::vector<double> number_density(const NeighborList& list, const PairData<Dim>
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
     double s = w0;
     for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
-      s += pairs.w[k];
+      s += pairs.w(i, k);
     n[i] = s;
   }
   return n;
@@ -299,7 +316,7 @@ std::vector<double> least_squares_laplacian_weights(const NeighborList& list,
     Moment m = Moment::Zero();
     for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
       const QuadraticBasis<Dim> p = quadratic_monomials<Dim>(-pairs.r(i, k) / s);
-      m += pairs.w[k] * p * p.transpose();
+      m += pairs.w(i, k) * p * p.transpose();
     }
     // trace(H) = e . c with e selecting H_aa; c = m^{-1} sum_k W_k p_k (f_j - f_i) (scaled), so
     // a_k = W_k (m^{-1} e) . p_k / s^2 (m is symmetric).
@@ -314,7 +331,7 @@ std::vector<double> least_squares_laplacian_weights(const NeighborList& list,
     const QuadraticBasis<Dim> z =
         ok ? QuadraticBasis<Dim>(llt.solve(e) / (s * s)) : QuadraticBasis<Dim>::Zero();
     for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
-      a[k] = ok ? pairs.w[k] * z.dot(quadratic_monomials<Dim>(-pairs.r(i, k) / s))
+      a[k] = ok ? pairs.w(i, k) * z.dot(quadratic_monomials<Dim>(-pairs.r(i, k) / s))
                 : std::numeric_limits<double>::quiet_NaN();
   }
   return a;

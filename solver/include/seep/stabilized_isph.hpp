@@ -246,8 +246,9 @@ public:
       int count = 0;
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         if (p.type[list_.index[k]] == ParticleType::fluid) {
-          water += pairs_.w[k];
-          count += pairs_.w[k] > 0;
+          const double w = pairs_.w(i, k);
+          water += w;
+          count += w > 0;
         } else {
           // The wall stands in for water at i's own resolution: kernel at h_i, not h_ij.
           const double w = kernel_.value(pairs_.distance(i, k), hi);

@@ -156,8 +156,9 @@ private:
       for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
         const auto j = list.index[k];
         if (p.type[j] != ParticleType::fluid) continue;
-        sum += pairs.w[k] * (P[j] + hydrostatic * rho0_ * g_static_.dot(pairs.r(i, k)));
-        weight += pairs.w[k];
+        const double w = pairs.w(i, k);
+        sum += w * (P[j] + hydrostatic * rho0_ * g_static_.dot(pairs.r(i, k)));
+        weight += w;
       }
       P[i] = weight > 0.0 ? sum / weight : 0.0;
     }
