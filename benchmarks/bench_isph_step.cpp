@@ -10,7 +10,10 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <string>
 
 #ifndef SEEP_SOURCE_DIR
@@ -27,7 +30,10 @@ const std::vector<std::string> backends = [] {
 }();
 const std::vector<std::string> dam_break_backends{"amg_cg", "amg_cg_fresh", "cg_jacobi"};
 
-// The tank's water fills lo..hi of its scene: choose dx for about n water particles.
+// The tank's water fills lo..hi of its scene: choose dx for about n water particles, a whole
+// number of spacings between its x walls. (A spacing that leaves a fraction of one there
+// spoils the lattice at the wall: at 640k particles, dx = 0.000884 m, the corner particle
+// crossed the x+ wall in 3 steps under every backend.)
 template <int Dim> seep::Scene tank(long n, const std::string& backend) {
   const std::string path =
       std::string(SEEP_SOURCE_DIR) + "/scenes/hydrostatic_" + std::to_string(Dim) + "d.toml";
@@ -35,9 +41,13 @@ template <int Dim> seep::Scene tank(long n, const std::string& backend) {
   double volume = 1.0;
   for (int d = 0; d < Dim; ++d)
     volume *= base.fluid[0].hi[d] - base.fluid[0].lo[d];
-  const double dx = std::pow(volume / static_cast<double>(n), 1.0 / Dim);
-  return seep::load_scene(path, {"discretisation.dx=" + std::to_string(dx),
-                                 "ppe.backend=" + backend, "output.interval=0"});
+  const double width = base.fluid[0].hi[0] - base.fluid[0].lo[0];
+  const double dx =
+      width / std::round(width / std::pow(volume / static_cast<double>(n), 1.0 / Dim));
+  std::ostringstream text;
+  text << std::setprecision(17) << dx;
+  return seep::load_scene(
+      path, {"discretisation.dx=" + text.str(), "ppe.backend=" + backend, "output.interval=0"});
 }
 
 // The dam break's column holds about n water particles.
@@ -127,6 +137,9 @@ void sizes_2d(benchmark::internal::Benchmark* b) {
   for (long n : {10'000L, 40'000L, 160'000L})
     for (long k = 0; k < static_cast<long>(backends.size()); ++k)
       b->Args({n, k});
+  // The growth to 640k, with the 2D default only (the direct and Jacobi solves take minutes).
+  const auto amg = std::find(backends.begin(), backends.end(), "amg_cg") - backends.begin();
+  b->Args({640'000L, static_cast<long>(amg)});
 }
 void sizes_dam_break(benchmark::internal::Benchmark* b) {
   for (long n : {10'000L, 40'000L})
@@ -140,6 +153,13 @@ void sizes_3d(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(isph_step<2>)->Apply(sizes_2d)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(dam_break_step)->Apply(sizes_dam_break)->Unit(benchmark::kMillisecond)->UseRealTime();
+// The growth with a moving surface, amg_cg only and one repetition whatever the command line
+// asks: its start (the collapse to T = 0.5 at 160k particles) takes almost 4 minutes.
+BENCHMARK(dam_break_step)
+    ->Args({160'000L, 0})
+    ->Repetitions(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(isph_step<3>)->Apply(sizes_3d)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(ppe_solve_cold<2>)->Apply(sizes_2d)->Unit(benchmark::kMillisecond)->UseRealTime();
 
