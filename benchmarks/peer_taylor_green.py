@@ -14,19 +14,15 @@ reports/report.py --peer FOLDER. Usage:
     /usr/bin/python3 benchmarks/peer_taylor_green.py --out DIR [--nx 50 100] [--threads 2]
 """
 import argparse
-import json
 import os
 import re
-import subprocess
 import sys
-import time
 
 import numpy as np
 import pandas as pd
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-sys.path.insert(0, os.path.join(ROOT, "reports"))
+from peer_runs import (ROOT, error_against_time, fresh_results, pysph_missing,
+                       pysph_run_seconds, read_records, run_timed)
 
 RE = 100.0
 T_END = 1.0
@@ -51,14 +47,10 @@ def run_pysph(nx, out, threads):
            "--shift-kind", "fickian", "--pfreq", "1000000", "-d", folder]
     if threads > 1:
         cmd += ["--openmp"]
-    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-    start = time.monotonic()
-    proc = subprocess.run(cmd, capture_output=True, text=True, env=env, check=False)
-    wall = time.monotonic() - start
-    text = proc.stdout + proc.stderr
-    if proc.returncode != 0:
-        raise RuntimeError(f"PySPH failed (exit {proc.returncode}):\n{text[-2000:]}")
-    run_s = float(re.search(r"Run took:\s*([0-9.eE+-]+)", text).group(1))
+    code, text, wall = run_timed(cmd, threads)
+    if code != 0:
+        raise RuntimeError(f"PySPH failed (exit {code}):\n{text[-2000:]}")
+    run_s = pysph_run_seconds(text)
     dt = float(re.search(r"dt = ([0-9.eE+-]+)", text).group(1))
     from pysph.solver.utils import get_files, load
     data = load(get_files(folder)[-1])
@@ -71,21 +63,13 @@ def run_pysph(nx, out, threads):
 
 def run_seepsph(nx, out, threads, case_exe):
     results = os.path.join(out, f"seepsph_nx{nx}")
-    os.makedirs(results, exist_ok=True)
-    records_file = os.path.join(results, "metrics.jsonl")
-    if os.path.exists(records_file):
-        os.remove(records_file)  # the case appends: only this run's records
+    records_file = fresh_results(results)
     cmd = [case_exe, os.path.join(ROOT, "scenes", "taylor_green_2d.toml"), "--flow",
            "taylor_green", "--resolutions", str(nx), "--results", results]
-    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-    start = time.monotonic()
-    proc = subprocess.run(cmd, capture_output=True, text=True, env=env, check=False)
-    wall = time.monotonic() - start
-    with open(records_file, encoding="utf-8") as f:
-        records = [json.loads(line) for line in f]
-    l1 = [r for r in records if r["metric"] == "velocity_l1_rel"]
-    if proc.returncode not in (0, 1) or not l1 or l1[0].get("status") != "ok":
-        raise RuntimeError(f"seepsph failed (exit {proc.returncode}):\n{proc.stdout[-2000:]}")
+    code, text, wall = run_timed(cmd, threads)
+    l1 = [r for r in read_records(records_file) if r["metric"] == "velocity_l1_rel"]
+    if code not in (0, 1) or not l1 or l1[0].get("status") != "ok":
+        raise RuntimeError(f"seepsph failed (exit {code}):\n{text[-2000:]}")
     r = l1[0]
     return {"code": "seepsph (midpoint ISPH, remeshing)", "nx": nx, "particles": nx * nx,
             "steps": int(r["steps"]), "time": float(r["t_end"]), "solve_s": float(r["wall_s"]),
@@ -107,26 +91,9 @@ def tables(rows):
 
 
 def chart(df):
-    from charts import STYLE, _legend_below, _png, _style, log_axis
-    import matplotlib.pyplot as plt
-    with plt.rc_context(STYLE):
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
-        handles, labels = [], []
-        for i, (code, g) in enumerate(df.groupby("code", sort=False)):
-            g = g.sort_values("nx")
-            (line,) = ax.plot(g["solve_s"], g["l1"], lw=1.6, ms=6, **_style(i))
-            for x, y, nx in zip(g["solve_s"], g["l1"], g["nx"]):
-                ax.annotate(f"nx = {nx}", (x, y), textcoords="offset points", xytext=(5, 5),
-                            fontsize=8)
-            handles.append(line)
-            labels.append(code)
-        log_axis(ax, "x", list(df["solve_s"]), plain=True)
-        log_axis(ax, "y", list(df["l1"]))
-        ax.set_xlabel("solve time [s]")
-        ax.set_ylabel("L1 velocity error at t = 1 [–]")
-        ax.set_title("Taylor-Green vortex, Re = 100: error against cost")
-        _legend_below(fig, handles, labels)
-        return _png(fig)
+    return error_against_time(df, "code", "nx", "l1", lambda r: f"nx = {r['nx']}",
+                              "L1 velocity error at t = 1 [–]",
+                              "Taylor-Green vortex, Re = 100: error against cost")
 
 
 def main(argv=None):
@@ -141,11 +108,9 @@ def main(argv=None):
         help="seepsph's periodic_flow_case executable")
     args = p.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
-    try:
-        import pysph  # noqa: F401
-    except ImportError:
-        print("peer_taylor_green: PySPH is missing (Debian package python3-pysph)",
-              file=sys.stderr)
+    missing = pysph_missing("peer_taylor_green")
+    if missing:
+        print(missing, file=sys.stderr)
         return 2
     # PySPH compiles its kernels on first use: do it once, untimed, at a tiny size.
     run_pysph(10, os.path.join(args.out, "warmup"), args.threads)
