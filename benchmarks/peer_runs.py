@@ -45,6 +45,21 @@ def read_records(records_file):
         return [json.loads(line) for line in f]
 
 
+def write_outputs(folder, outputs):
+    """Each of outputs (file name: a DataFrame, written as CSV; text; or PNG bytes) into
+    folder."""
+    for name, content in outputs.items():
+        path = os.path.join(folder, name)
+        if isinstance(content, bytes):
+            with open(path, "wb") as f:
+                f.write(content)
+        elif isinstance(content, str):
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(content)
+        else:
+            content.to_csv(path, index=False)
+
+
 def pysph_missing(script):
     """A message when PySPH cannot be imported, else None."""
     try:

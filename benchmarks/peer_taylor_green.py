@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 from peer_runs import (ROOT, error_against_time, fresh_results, pysph_missing,
-                       pysph_run_seconds, read_records, run_timed)
+                       pysph_run_seconds, read_records, run_timed, write_outputs)
 
 RE = 100.0
 T_END = 1.0
@@ -123,14 +123,11 @@ def main(argv=None):
     for nx in args.seepsph_only_nx:
         rows.append(run_seepsph(nx, args.out, args.threads, args.case))
     df, ratios = tables(rows)
-    df.to_csv(os.path.join(args.out, "peer.csv"), index=False)
-    ratios.to_csv(os.path.join(args.out, "peer_ratios.csv"), index=False)
     from peer_section import peer_tables
-    with open(os.path.join(args.out, "peer.md"), "w") as f:
-        f.write("\n".join(t.to_markdown() for t in peer_tables(df, ratios)))
-    with open(os.path.join(args.out, "peer.png"), "wb") as f:
-        f.write(chart(df))
-    print(open(os.path.join(args.out, "peer.md")).read())
+    markdown = "\n".join(t.to_markdown() for t in peer_tables(df, ratios))
+    write_outputs(args.out, {"peer.csv": df, "peer_ratios.csv": ratios, "peer.md": markdown,
+                             "peer.png": chart(df)})
+    print(markdown)
     return 0
 
 
