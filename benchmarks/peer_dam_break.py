@@ -161,8 +161,8 @@ def seepsph_front_history(run_file, dx, geo):
 def run_seepsph(n, out, threads, case_exe, snapshots, measured):
     """seepsph's case at L/dx = n: its row, the check rows and its front history (T, Z)."""
     geo = seepsph_geometry()
-    dx = geo["L"] / n
-    base = [case_exe, SCENE, "--dx", f"{dx:.12g}", "--front-reference",
+    dx = float(f"{geo['L'] / n:.12g}")  # as the case is given it: 0.0073, not 0.00729...9
+    base = [case_exe, SCENE, "--dx", repr(dx), "--front-reference",
             *[series_path(s) for s in measured], "--case", "dam_break_2d"]
     timed = os.path.join(out, f"seepsph_n{n}")
     records_file = fresh_results(timed)

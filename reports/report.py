@@ -212,8 +212,8 @@ def main(argv=None):
                    help="add the benchmark-regression table and chart that ci/bench --check "
                         "left in FOLDER")
     p.add_argument("--peer", metavar="FOLDER",
-                   help="add the peer comparison (table and chart) that "
-                        "benchmarks/peer_taylor_green.py wrote to FOLDER")
+                   help="add the peer comparisons (tables and charts) that ci/peer "
+                        "(benchmarks/peer_taylor_green.py, peer_dam_break.py) wrote to FOLDER")
     p.add_argument("--runs", metavar="FOLDER",
                    help="draw the validation cases' run files FOLDER/<case>/*.h5 (default: "
                         "runs/ beside the first records file; '' for none)")
