@@ -28,6 +28,7 @@ import glob
 import math
 import os
 import shutil
+import signal
 import sys
 import tomllib
 
@@ -86,9 +87,11 @@ def failed(row, status, message):
     return row
 
 
-def last_line(text):
+def exit_message(code, text):
+    """How a process ended: its exit status (the signal that killed it) and its last line."""
     lines = [x for x in text.strip().splitlines() if x.strip()]
-    return lines[-1][:300] if lines else ""
+    status = f"exit {code}" + (f" ({signal.Signals(-code).name})" if code < 0 else "")
+    return status + (f": {lines[-1][:300]}" if lines else "")
 
 
 def pysph_command(dx, tf, scheme, folder, threads):
@@ -110,11 +113,14 @@ def run_pysph(n, scheme, out, threads, measured):
     shutil.rmtree(folder, ignore_errors=True)  # no files of an earlier run among its outputs
     code, text, wall = run_timed(pysph_command(dx, T_END / scale, scheme, folder, threads),
                                  threads)
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, "output.txt"), "w", encoding="utf-8") as f:
+        f.write(text)  # what a failed run said, in full
     row = {"code": "PySPH", "scheme": scheme, "L_over_dx": n, "dx": dx, "process_s": wall,
            "solve_s": pysph_run_seconds(text)}
     front_file = os.path.join(folder, "front.csv")
     if code != 0 or row["solve_s"] is None or not os.path.isfile(front_file):
-        return failed(row, "failed", f"exit {code}: {last_line(text)}"), None
+        return failed(row, "failed", exit_message(code, text)), None
     arrays = load(get_files(folder)[0])["arrays"]
     fluid, wall_particles = arrays["fluid"], arrays["boundary"]
     # The left wall above the floor; its innermost layer + dx/2 is its face.
@@ -171,7 +177,7 @@ def run_seepsph(n, out, threads, case_exe, snapshots, measured):
     row = {"code": "seepsph", "scheme": SEEPSPH_SCHEME, "L_over_dx": n, "dx": dx,
            "process_s": wall}
     if code not in (0, 1) or not records:
-        return failed(row, "failed", f"exit {code}: {last_line(text)}"), [], None
+        return failed(row, "failed", exit_message(code, text)), [], None
     first = records[0]
     value = {r["metric"]: r["value"] for r in records}
     row.update(particles=int(first["n_particles"]), steps=int(first["steps"]),
@@ -190,7 +196,7 @@ def run_seepsph(n, out, threads, case_exe, snapshots, measured):
     run_files = glob.glob(os.path.join(again, "*.h5"))
     again_value = {r["metric"]: r["value"] for r in read_records(records_file)}
     if code not in (0, 1) or len(run_files) != 1:
-        raise RuntimeError(f"seepsph's snapshot run failed (exit {code}): {last_line(text)}")
+        raise RuntimeError(f"seepsph's snapshot run failed: {exit_message(code, text)}")
     T, Z, row["fluid_particles"] = seepsph_front_history(run_files[0], dx, geo)
     check_start(Z, dx, geo["L"], f"seepsph L/{n}")
     script = fronts_rms(T, Z, measured, geo["tank"] / geo["L"])

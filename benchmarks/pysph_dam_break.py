@@ -3,7 +3,7 @@
 with its front written after every step; benchmarks/peer_dam_break.py runs it in a process of
 its own. Arguments are the example's (e.g. --dx 0.05 --scheme sisph --tf 1.806 -d DIR).
 
-Two changes to the example, both so that it is the same problem at the spacing asked for:
+Three changes to the example, all so that it is the same problem at the spacing asked for:
 - The example computes h = hdx dx and m = dx^2 rho at import, from its default dx = 0.03, and
   create_particles and create_scheme use those module globals even when --dx is given: at
   another spacing every particle would carry a 0.03 spacing's mass and smoothing length. They
@@ -11,6 +11,9 @@ Two changes to the example, both so that it is the same problem at the spacing a
 - Its column comes from get_2d_block, int(L/dx) + 1 points over [0, L]: in particle volume a
   column L + dx wide and 2L + dx high (Z(0) = 1 + dx/L). The block's last column and row are
   dropped, so that the column is L x 2L from the wall's face, as seepsph's.
+- For sisph it computes dt = 0.125 h / vref and prints it, but its last configure_solver call
+  builds the solver anew without it: every sisph run steps at the Solver's default 1e-3,
+  whatever the spacing. The example's dt is passed as --timestep (unless one is given).
 
 Writes front.csv into the output folder: t and the largest fluid x at t = 0 and after each step
 (a post-step callback: every step, as seepsph's case observes its front).
@@ -56,7 +59,11 @@ def main(argv):
     p = argparse.ArgumentParser(add_help=False)
     p.add_argument("--dx", type=float, default=example.dx)
     p.add_argument("--hdx", type=float, default=example.hdx)
+    p.add_argument("--scheme", default="wcsph")
+    p.add_argument("--timestep", type=float)
     known, _ = p.parse_known_args(argv)
+    if known.scheme == "sisph" and known.timestep is None:
+        argv = argv + ["--timestep", repr(0.125 * known.hdx * known.dx / example.vref)]
     example.dx = known.dx
     example.h = known.hdx * known.dx
     example.m = known.dx ** 2 * example.ro
