@@ -88,10 +88,11 @@ def failed(row, status, message):
 
 
 def exit_message(code, text):
-    """How a process ended: its exit status (the signal that killed it) and its last line."""
+    """How a process ended: the signal that killed it, or its exit status and last line."""
+    if code < 0:
+        return f"killed by {signal.Signals(-code).name}"
     lines = [x for x in text.strip().splitlines() if x.strip()]
-    status = f"exit {code}" + (f" ({signal.Signals(-code).name})" if code < 0 else "")
-    return status + (f": {lines[-1][:300]}" if lines else "")
+    return f"exit {code}" + (f": {lines[-1][:300]}" if lines else "")
 
 
 def pysph_command(dx, tf, scheme, folder, threads):
@@ -119,9 +120,10 @@ def run_pysph(n, scheme, out, threads, measured):
     row = {"code": "PySPH", "scheme": scheme, "L_over_dx": n, "dx": dx, "process_s": wall,
            "solve_s": pysph_run_seconds(text)}
     front_file = os.path.join(folder, "front.csv")
-    if code != 0 or row["solve_s"] is None or not os.path.isfile(front_file):
+    files = get_files(folder)
+    if not files or not os.path.isfile(front_file):
         return failed(row, "failed", exit_message(code, text)), None
-    arrays = load(get_files(folder)[0])["arrays"]
+    arrays = load(files[0])["arrays"]
     fluid, wall_particles = arrays["fluid"], arrays["boundary"]
     # The left wall above the floor; its innermost layer + dx/2 is its face.
     left = (wall_particles.y > 0.5 * L) & (wall_particles.x < 0.5 * tank)
@@ -129,8 +131,11 @@ def run_pysph(n, scheme, out, threads, measured):
     hist = pd.read_csv(front_file)
     T = hist["t"].to_numpy() * scale
     Z = (hist["x_max"].to_numpy() + 0.5 * dx - wall_face) / L
-    row.update(fluid_particles=len(fluid.x), particles=len(fluid.x) + len(wall_particles.x),
-               steps=len(hist) - 1, T_end=float(T[-1]))
+    row.update(fluid_particles=len(fluid.x), particles=len(fluid.x) + len(wall_particles.x))
+    if code != 0 or row["solve_s"] is None:
+        last = f"; its last front recorded: Z = {Z[-1]:.4g} at T = {T[-1]:.4g}" if len(T) else ""
+        return failed(row, "failed", exit_message(code, text) + last), None
+    row.update(steps=len(hist) - 1, T_end=float(T[-1]))
     if not np.all(np.isfinite(Z)):
         bad = T[np.argmin(np.isfinite(Z))]
         return failed(row, "diverged", f"non-finite front from T = {bad:.3g}"), None

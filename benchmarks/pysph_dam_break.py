@@ -16,7 +16,8 @@ Three changes to the example, all so that it is the same problem at the spacing 
   whatever the spacing. The example's dt is passed as --timestep (unless one is given).
 
 Writes front.csv into the output folder: t and the largest fluid x at t = 0 and after each step
-(a post-step callback: every step, as seepsph's case observes its front).
+(a post-step callback: every step, as seepsph's case observes its front), flushed every 100
+steps, so that a run that crashes leaves its front up to about then.
 """
 import argparse
 import os
@@ -44,11 +45,18 @@ class DamBreakFront(example.DamBreak2D):
 
     def __init__(self, *args, **kw):
         super().__init__(*args, **kw)
-        self.front = []
+        self.front_file = None
+        self.recorded = 0
 
     def record_front(self, t):
+        if self.front_file is None:
+            self.front_file = open(os.path.join(self.output_dir, FRONT_FILE), "w")
+            self.front_file.write("t,x_max\n")
         fluid = next(a for a in self.particles if a.name == "fluid")
-        self.front.append((t, float(np.max(fluid.x))))
+        self.front_file.write(f"{t!r},{float(np.max(fluid.x))!r}\n")
+        self.recorded += 1
+        if self.recorded % 100 == 0:
+            self.front_file.flush()
 
     def post_step(self, solver):
         # Called after the integrator's step and before the solver advances its clock.
@@ -72,9 +80,7 @@ def main(argv):
     app.setup(argv)
     app.record_front(app.solver.t)
     app.solve()
-    with open(os.path.join(app.output_dir, FRONT_FILE), "w") as f:
-        f.write("t,x_max\n")
-        f.writelines(f"{t!r},{x!r}\n" for t, x in app.front)
+    app.front_file.close()
     return 0
 
 
