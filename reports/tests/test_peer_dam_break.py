@@ -82,6 +82,11 @@ class FrontRms(unittest.TestCase):
         with self.assertRaises(RuntimeError):
             peer.check_start(np.array([1.05]), 0.05, 1.0, "PySPH's own column")
 
+    def test_how_a_failed_run_ended(self):
+        self.assertEqual(peer.exit_message(-11, "trace\n*** End ***\n"), "killed by SIGSEGV")
+        self.assertEqual(peer.exit_message(1, "Traceback\nValueError: x\n\n"),
+                         "exit 1: ValueError: x")
+
     def test_the_measured_series_read_as_the_case_reads_them(self):
         T, Z = peer.read_series("koshizuka_oka_1996")
         self.assertEqual((T[0], Z[0]), (0.0, 1.0))
