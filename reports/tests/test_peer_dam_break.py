@@ -49,11 +49,11 @@ def checks():
 
 def fronts():
     T = np.linspace(0.0, 8.0, 50)
+    runs = (("PySPH", "wcsph", 20, 1.1), ("seepsph", "robust", 20, 1.0),
+            ("seepsph", "robust", 40, 0.95))
     return pd.concat([pd.DataFrame({"code": c, "scheme": s, "L_over_dx": n, "T": T,
                                     "Z": np.minimum(1 + 0.5 * T * f, 4.0)})
-                      for c, s, n, f in (("PySPH", "wcsph", 20, 1.1), ("seepsph", "robust", 20, 1.0),
-                                         ("seepsph", "robust", 40, 0.95))],
-                     ignore_index=True)
+                      for c, s, n, f in runs], ignore_index=True)
 
 
 class FrontRms(unittest.TestCase):
