@@ -78,11 +78,10 @@ public:
   }
 
 private:
-  /// h_ij of entry k: the kernel's own h, or (h_i + h_j) / 2 with per-particle lengths.
+  /// h_ij = (h_i + h_j) / 2 of entry k, with per-particle lengths (h_ not empty; at the
+  /// kernel's own h the callers use its one-length forms).
   double smoothing(std::int64_t i, std::int64_t k) const {
-    return h_.empty()
-               ? kernel_->h()
-               : 0.5 * (h_[static_cast<std::size_t>(i)] + h_[static_cast<std::size_t>(j_[k])]);
+    return 0.5 * (h_[static_cast<std::size_t>(i)] + h_[static_cast<std::size_t>(j_[k])]);
   }
 
   std::vector<Vec<Dim>> x_;
