@@ -169,9 +169,9 @@ def seepsph_front_history(run_file, dx, geo):
     return T, (np.array(fronts) - geo["wall_face"]) / geo["L"], fluid
 
 
-def run_seepsph(n, out, threads, case_exe, snapshots, measured):
-    """seepsph's case at L/dx = n: its row, the check rows and its front history (T, Z)."""
-    geo = seepsph_geometry()
+def run_seepsph(n, out, threads, case_exe, snapshots, measured, geo):
+    """seepsph's case at L/dx = n (geo: seepsph_geometry()): its row, the check rows and its
+    front history (T, Z)."""
     dx = float(f"{geo['L'] / n:.12g}")  # as the case is given it: 0.0073, not 0.00729...9
     base = [case_exe, SCENE, "--dx", repr(dx), "--front-reference",
             *[series_path(s) for s in measured], "--case", "dam_break_2d"]
@@ -305,7 +305,7 @@ def main(argv=None):
             rows.append(row)
             keep_front(row, history)
         row, check, history = run_seepsph(n, work, args.threads, args.case, args.snapshots,
-                                          measured)
+                                          measured, geo)
         rows.append(row)
         checks += check
         keep_front(row, history)
