@@ -224,8 +224,10 @@ template <int Dim> std::string Simulation<Dim>::check_state(long step, double t)
     if (particles_.type[i] != ParticleType::fluid) continue;
     const auto& x = particles_.position[i];
     const auto& v = particles_.velocity[i];
-    std::ostringstream s;
+    // The message's stream is made only for the particle that fails: made for every particle,
+    // it was a fifth of a still tank's run at 20k particles.
     if (!x.allFinite() || !v.allFinite() || !std::isfinite(particles_.pressure[i])) {
+      std::ostringstream s;
       s << "non-finite state at particle " << i << " near " << where<Dim>(x) << " at step " << step
         << ", t = " << t;
       return s.str();
@@ -236,6 +238,7 @@ template <int Dim> std::string Simulation<Dim>::check_state(long step, double t)
         const double face =
             upper ? scene_.domain_hi[d] + wall_depth : scene_.domain_lo[d] - wall_depth;
         if (upper ? x[d] <= face : x[d] >= face) continue;
+        std::ostringstream s;
         s << "water left the domain: particle " << i << " at " << where<Dim>(x) << " is beyond the "
           << axes[d] << (upper ? '+' : '-') << " wall's outer layer (" << axes[d] << " = " << face
           << ") at step " << step << ", t = " << t;
@@ -243,6 +246,7 @@ template <int Dim> std::string Simulation<Dim>::check_state(long step, double t)
       }
     const double speed = v.norm() / particles_.porosity[i];
     if (speed > limit) {
+      std::ostringstream s;
       s << "velocity blow-up: particle " << i << " at " << where<Dim>(x) << " has speed " << speed
         << " m/s > 10 x velocity scale " << velocity_scale_ << " m/s at step " << step
         << ", t = " << t;
