@@ -14,6 +14,7 @@
 #pragma GCC diagnostic pop
 
 #include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -22,12 +23,21 @@
 namespace seep {
 namespace {
 
-// Gauss-Seidel runs within blocks of this many rows and Jacobi between them. A fixed block
-// size, not one block per thread, so that the cycle, and every result, is the same for any
-// number of threads.
+// Gauss-Seidel runs within blocks of about this many rows and Jacobi between them. The blocks
+// follow from the level's rows alone, not from the threads, so that the cycle, and every
+// result, is the same for any number of threads; an even count of equal blocks, so that two
+// threads share a level evenly (ceil(rows / 4096) blocks of 4096 gave a 9k-row level two blocks
+// and 800 rows: at dx = 1 cm in the Kasama flume the second thread sat idle through most sweeps).
 constexpr int kBlockRows = 4096;
 // Levels below this many rows run on one thread (a parallel region costs more there).
-constexpr int kParallelRows = 8192;
+constexpr int kParallelRows = 2048;
+
+// The sweep's blocks on a level of `rows` rows: 1 below kParallelRows, else an even count.
+int sweep_blocks(int rows) {
+  if (rows < kParallelRows) return 1;
+  const int blocks = (rows + kBlockRows - 1) / kBlockRows;
+  return blocks + blocks % 2;
+}
 
 // 1 / a_ii of a square level, with its diagonal first in each row (as hypre keeps it).
 void set_inverse_diagonal(CsrMatrix& c) {
@@ -174,11 +184,14 @@ void multiply(const CsrMatrix& M, const Eigen::VectorXd& x, Eigen::VectorXd& y, 
 // as they were before the sweep (old): Jacobi between blocks.
 void sweep(const CsrMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, Eigen::VectorXd& old,
            bool forward) {
-  const int blocks = (A.rows + kBlockRows - 1) / kBlockRows;
+  const int blocks = sweep_blocks(A.rows);
   if (blocks > 1) old = x;
-#pragma omp parallel for schedule(static) if (A.rows >= kParallelRows)
+#pragma omp parallel for schedule(static) if (blocks > 1)
   for (int k = 0; k < blocks; ++k) {
-    const int lo = k * kBlockRows, hi = std::min(A.rows, lo + kBlockRows);
+    const auto share = [&](int b) {
+      return static_cast<int>(static_cast<std::int64_t>(A.rows) * b / blocks);
+    };
+    const int lo = share(k), hi = share(k + 1);
     auto relax = [&](int r) {
       double s = b[r];
       for (int q = A.start[r]; q < A.start[r + 1]; ++q) {

@@ -240,7 +240,10 @@ private:
     const std::size_t n = p.size(), m = size();
     // The markers' neighbors, then those of the water particles among them: only those carry a
     // gradient to a marker (the mound and a support around it, not the whole flume).
-    const NeighborList around = search_.query(p.position, positions_);
+    // The particles binned once for the three queries (binning is serial: three times over was
+    // 8% of a step of the Kasama flume at dx = 1 cm, markers every step).
+    search_.bin_points(p.position);
+    const NeighborList around = search_.query_binned(positions_);
     std::vector<char> reaches(n, 0);
     for (std::int32_t j : around.index)
       reaches[j] = p.type[j] == ParticleType::fluid;
@@ -249,13 +252,14 @@ private:
     for (std::size_t i = 0; i < n; ++i)
       if (reaches[i])
         water.push_back(static_cast<std::int64_t>(i)), water_at.push_back(p.position[i]);
-    const NeighborList list = search_.query(p.position, water_at, water);
+    const NeighborList list = search_.query_binned(water_at, water);
     const PeriodicBox<Dim>& box = search_.box();
 
     // Head on every particle that carries pressure (water, and boundary particles, whose
     // pressure continues the water's into the wall), and the volume m/rho of each.
     std::vector<double> head(n), volume(n), rho(n);
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       head[i] = p.pressure[i] / rho_g_ + p.position[i][Dim - 1] - series_.datum;
       if (body_force_) head[i] -= body_force_(p.position[i], t).dot(p.position[i]) * rho_ / rho_g_;
       const bool fluid = p.type[i] == ParticleType::fluid;
@@ -324,7 +328,7 @@ private:
       }
     }
     // The head beyond each exit, by the same two interpolations.
-    const NeighborList beyond = search_.query(p.position, exits_);
+    const NeighborList beyond = search_.query_binned(exits_);
 #pragma omp parallel for schedule(static)
     for (std::int64_t a = 0; a < static_cast<std::int64_t>(m); ++a) {
       if (!has_exit_[a]) continue;

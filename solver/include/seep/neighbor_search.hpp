@@ -115,6 +115,14 @@ public:
     return lists(queries, skip, false);
   }
 
+  /// query() in two parts, for several query sets over the same points: bin_points bins x
+  /// (a copy: x may change after it), query_binned lists queries over what was binned last.
+  void bin_points(const std::vector<Vec<Dim>>& x) { bin(x); }
+  NeighborList query_binned(const std::vector<Vec<Dim>>& queries,
+                            const std::vector<std::int64_t>& skip = {}) {
+    return lists(queries, skip, false);
+  }
+
   double radius() const { return radius_; }
   const PeriodicBox<Dim>& box() const { return box_; }
 
