@@ -23,20 +23,19 @@
 namespace seep {
 namespace {
 
-// Gauss-Seidel runs within blocks of about this many rows and Jacobi between them. The blocks
-// follow from the level's rows alone, not from the threads, so that the cycle, and every
-// result, is the same for any number of threads; an even count of equal blocks, so that two
-// threads share a level evenly (ceil(rows / 4096) blocks of 4096 gave a 9k-row level two blocks
-// and 800 rows: at dx = 1 cm in the Kasama flume the second thread sat idle through most sweeps).
-constexpr int kBlockRows = 4096;
-// Levels below this many rows run on one thread (a parallel region costs more there).
+// Gauss-Seidel runs within blocks and Jacobi between them. The blocks follow from the level's
+// rows alone, not from the threads, so that the cycle, and every result, is the same for any
+// number of threads: levels below kParallelRows one block on one thread, larger ones an even
+// count of equal blocks of at most kBlockRows, so that two threads share a level evenly.
+// (ceil(rows / 4096) blocks of 4096 gave a 9k-row level two full blocks and a short one: the
+// second thread sat idle through most of its sweeps. Fewer, larger blocks keep more of the
+// couplings Gauss-Seidel's.)
+constexpr int kBlockRows = 8192;
 constexpr int kParallelRows = 2048;
 
-// The sweep's blocks on a level of `rows` rows: 1 below kParallelRows, else an even count.
 int sweep_blocks(int rows) {
   if (rows < kParallelRows) return 1;
-  const int blocks = (rows + kBlockRows - 1) / kBlockRows;
-  return blocks + blocks % 2;
+  return 2 * ((rows + 2 * kBlockRows - 1) / (2 * kBlockRows));
 }
 
 // 1 / a_ii of a square level, with its diagonal first in each row (as hypre keeps it).
