@@ -18,13 +18,14 @@ set_tests_properties(validation.kasama PROPERTIES LABELS "validation;nightly" TI
                      PROCESSORS 2)
 # The quick tier's: dh = 145 mm at dx = 2 cm, its levels judged (-0.13 and +0.57 mm), the gauge
 # heads and the piping map recorded (judged at dx <= 1 cm). 1 min. Its run file (a snapshot a
-# second, the markers) goes to results/runs/kasama/ for the report's flow pictures.
+# second, the markers) goes to results/runs/kasama/ for the report's flow pictures. One thread,
+# beside another case: two threads gained 1.24x on its 3000 particles (docs/performance.md).
 add_test(NAME validation.kasama.quick
          COMMAND kasama_case ${kasama_scenes}/kasama_dh145_2d.toml --dx 0.02 --window 3
                  --reference ${kasama_reference} --case kasama --results ${SEEP_RESULTS_DIR}
                  --output ${SEEP_RESULTS_DIR}/runs/kasama)
 set_tests_properties(validation.kasama.quick PROPERTIES LABELS "validation;quick" TIMEOUT 900
-                     PROCESSORS 2)
+                     ENVIRONMENT OMP_NUM_THREADS=1)
 # dh = 145 mm at dx = 1 cm, where the gauge heads are judged (RMS <= 2%, largest <= 5% of dh):
 # 15 min on this 2-core machine.
 add_test(NAME validation.kasama.fine

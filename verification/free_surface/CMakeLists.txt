@@ -12,8 +12,9 @@ set(standing_wave ${PROJECT_SOURCE_DIR}/scenes/standing_wave_2d.toml --case stan
 add_test(NAME verification.standing_wave_2d
          COMMAND standing_wave_case ${standing_wave} --mode 3 --amplitude 0.005
                  --resolutions 10 20 40)
+# One thread, beside another case: two threads gained 1.38x (docs/performance.md).
 set_tests_properties(verification.standing_wave_2d PROPERTIES LABELS "verification;quick"
-                     TIMEOUT 900 PROCESSORS 2)
+                     TIMEOUT 900 ENVIRONMENT OMP_NUM_THREADS=1)
 add_test(NAME verification.standing_wave_2d.fine
          COMMAND standing_wave_case ${standing_wave} --mode 3 --amplitude 0.005
                  --resolutions 10 20 40 80)

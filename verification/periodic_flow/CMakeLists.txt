@@ -9,8 +9,9 @@ add_test(NAME verification.taylor_green_2d
                  --flow taylor_green --resolutions 25 50 100 --l1-tolerance 0.005
                  --l1-from-nx 100 --order-judged-from-nx 200 --case taylor_green_2d
                  --results ${SEEP_RESULTS_DIR})
+# One thread, beside another case: two threads gained 1.54x (docs/performance.md).
 set_tests_properties(verification.taylor_green_2d PROPERTIES LABELS "verification;quick"
-                     TIMEOUT 900 PROCESSORS 2)
+                     TIMEOUT 900 ENVIRONMENT OMP_NUM_THREADS=1)
 add_test(NAME verification.taylor_green_2d.fine
          COMMAND periodic_flow_case ${PROJECT_SOURCE_DIR}/scenes/taylor_green_2d.toml
                  --flow taylor_green --resolutions 25 50 100 200 --l1-tolerance 0.005
@@ -25,5 +26,6 @@ add_test(NAME verification.forced_shear_cells_2d
          COMMAND periodic_flow_case ${PROJECT_SOURCE_DIR}/scenes/forced_shear_cells_2d.toml
                  --flow forced_shear_cells --resolutions 25 50 100
                  --case forced_shear_cells_2d --results ${SEEP_RESULTS_DIR})
+# One thread, beside another case: two threads gained 1.54x (docs/performance.md).
 set_tests_properties(verification.forced_shear_cells_2d PROPERTIES LABELS "verification;quick"
-                     TIMEOUT 900 PROCESSORS 2)
+                     TIMEOUT 900 ENVIRONMENT OMP_NUM_THREADS=1)

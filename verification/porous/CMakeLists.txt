@@ -7,7 +7,8 @@ target_link_libraries(riccati_case PRIVATE seep seep_warnings CLI11::CLI11)
 add_test(NAME verification.riccati_box_2d
          COMMAND riccati_case ${PROJECT_SOURCE_DIR}/scenes/riccati_box_2d.toml
                  --dt 0.0024 0.0012 0.0006 --case riccati_box_2d --results ${SEEP_RESULTS_DIR})
-set_tests_properties(verification.riccati_box_2d PROPERTIES LABELS "verification;quick" TIMEOUT 600)
+set_tests_properties(verification.riccati_box_2d PROPERTIES LABELS "verification;quick" TIMEOUT 600
+                     ENVIRONMENT OMP_NUM_THREADS=1) # one core: ctest runs another case beside it
 add_test(NAME verification.porous_hydrostatic_2d
          COMMAND hydrostatic_case ${PROJECT_SOURCE_DIR}/scenes/porous_hydrostatic_2d.toml
                  --resolutions 25 50 100 --case porous_hydrostatic_2d
@@ -26,8 +27,11 @@ add_test(NAME verification.forchheimer_column_2d
          COMMAND porous_column_case ${PROJECT_SOURCE_DIR}/scenes/forchheimer_column_2d.toml
                  --dx 0.01 --forcing 0.274 0.971 4.98 14.9 29.9 --case forchheimer_column_2d
                  --results ${SEEP_RESULTS_DIR})
+# One thread each, beside another case: two threads gained 1.27x and 1.37x here (small
+# systems), so on two cores the quick tier is shorter with each on one (docs/performance.md).
 set_tests_properties(verification.darcy_column_2d verification.forchheimer_column_2d
-                     PROPERTIES LABELS "verification;quick" TIMEOUT 900 PROCESSORS 2)
+                     PROPERTIES LABELS "verification;quick" TIMEOUT 900
+                     ENVIRONMENT OMP_NUM_THREADS=1)
 add_test(NAME verification.darcy_column_2d.fine
          COMMAND porous_column_case ${PROJECT_SOURCE_DIR}/scenes/darcy_column_2d.toml
                  --dx 0.01 0.005 0.0025 --case darcy_column_2d --results ${SEEP_RESULTS_DIR})
