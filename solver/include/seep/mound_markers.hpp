@@ -240,8 +240,8 @@ private:
     const std::size_t n = p.size(), m = size();
     // The markers' neighbors, then those of the water particles among them: only those carry a
     // gradient to a marker (the mound and a support around it, not the whole flume).
-    // The particles binned once for the three queries (binning is serial: three times over was
-    // 8% of a step of the Kasama flume at dx = 1 cm, markers every step).
+    // The particles binned once for the three queries: binning is serial, and this
+    // interpolation, every step, was 8% of the Kasama flume's run at dx = 1 cm on one thread.
     search_.bin_points(p.position);
     const NeighborList around = search_.query_binned(positions_);
     std::vector<char> reaches(n, 0);
