@@ -111,8 +111,8 @@ public:
   /// except j = skip[k] where skip is given (a query that is itself one of x).
   NeighborList query(const std::vector<Vec<Dim>>& x, const std::vector<Vec<Dim>>& queries,
                      const std::vector<std::int64_t>& skip = {}) {
-    bin(x);
-    return lists(queries, skip, false);
+    bin_points(x);
+    return query_binned(queries, skip);
   }
 
   /// query() in two parts, for several query sets over the same points: bin_points bins x
