@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <memory>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -168,8 +169,12 @@ CsrMatrix transpose(const CsrMatrix& P) {
   return R;
 }
 
+CsrView view(const CsrMatrix& M) {
+  return {M.rows, M.start.data(), M.col.data(), M.value.data(), M.inv_diag.data()};
+}
+
 // y = M x (add: y += M x).
-void multiply(const CsrMatrix& M, const Eigen::VectorXd& x, Eigen::VectorXd& y, bool add) {
+void multiply(const CsrView& M, const Eigen::VectorXd& x, Eigen::VectorXd& y, bool add) {
 #pragma omp parallel for schedule(static) if (M.rows >= kParallelRows)
   for (int r = 0; r < M.rows; ++r) {
     double s = 0.0;
@@ -178,10 +183,13 @@ void multiply(const CsrMatrix& M, const Eigen::VectorXd& x, Eigen::VectorXd& y, 
     y[r] = add ? y[r] + s : s;
   }
 }
+void multiply(const CsrMatrix& M, const Eigen::VectorXd& x, Eigen::VectorXd& y, bool add) {
+  multiply(view(M), x, y, add);
+}
 
 // One Gauss-Seidel sweep over each block, forward or backward, reading the other blocks' x
 // as they were before the sweep (old): Jacobi between blocks.
-void sweep(const CsrMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, Eigen::VectorXd& old,
+void sweep(const CsrView& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, Eigen::VectorXd& old,
            bool forward) {
   const int blocks = sweep_blocks(A.rows);
   if (blocks > 1) old = x;
@@ -267,16 +275,75 @@ AmgVCycle::AmgVCycle(const SparseMatrix& A) {
     r_.emplace_back(Eigen::VectorXd::Zero(M.rows));
     old_.emplace_back(Eigen::VectorXd::Zero(M.rows));
   }
+  std::vector<int> own(static_cast<std::size_t>(A.rows()));
+  std::iota(own.begin(), own.end(), 0);
+  set_finest(A, std::move(own));
 }
 
 SparseMatrix AmgVCycle::finest() const {
   return to_sparse(A_.front());
 }
 
+void AmgVCycle::set_finest(const SparseMatrix& A, std::vector<int> setup_row) {
+  if (!A.isCompressed() || A.rows() != A.cols() ||
+      setup_row.size() != static_cast<std::size_t>(A.rows()))
+    throw std::logic_error("AMG finest level: a compressed square matrix, a setup row per row");
+  finest_ = &A;
+  setup_row_ = std::move(setup_row);
+  finest_inv_diag_ = A.diagonal().cwiseInverse();
+  const Eigen::Index n = A.rows();
+  finest_b_.setZero(n);
+  finest_x_.setZero(n);
+  finest_r_.setZero(n);
+  finest_old_.setZero(n);
+}
+
 void AmgVCycle::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
-  b_[0] = r;
-  cycle(0);
-  z = x_[0];
+  if (A_.size() == 1) {
+    // No coarse level: the setup's matrix solved exactly on the matched rows, Jacobi on the
+    // others.
+    b_[0].setZero();
+    for (Eigen::Index u = 0; u < r.size(); ++u)
+      if (setup_row_[u] >= 0) b_[0][setup_row_[u]] = r[u];
+    cycle(0);
+    z.resize(r.size());
+    for (Eigen::Index u = 0; u < r.size(); ++u)
+      z[u] = setup_row_[u] >= 0 ? x_[0][setup_row_[u]] : finest_inv_diag_[u] * r[u];
+    return;
+  }
+  finest_b_ = r;
+  finest_cycle();
+  z = finest_x_;
+}
+
+void AmgVCycle::finest_cycle() {
+  // Level 0 on the matrix of set_finest, in its own rows; the setup's rows reached through
+  // setup_row_ (the residual injected onto them, the correction read back from them).
+  const SparseMatrix& A = *finest_;
+  const CsrView M{static_cast<int>(A.rows()), A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(),
+                  finest_inv_diag_.data()};
+  Eigen::VectorXd &b = finest_b_, &x = finest_x_, &res = finest_r_;
+  x.setZero();
+  sweep(M, b, x, finest_old_, true);
+  multiply(M, x, res, false);
+  res = b - res;
+  Eigen::VectorXd& injected = r_[0]; // the setup's rows
+  injected.setZero();
+  for (int u = 0; u < M.rows; ++u)
+    if (setup_row_[u] >= 0) injected[setup_row_[u]] = res[u];
+  multiply(R_[0], injected, b_[1], false);
+  cycle(1);
+  const CsrMatrix& P = P_[0];
+#pragma omp parallel for schedule(static) if (M.rows >= kParallelRows)
+  for (int u = 0; u < M.rows; ++u) {
+    const int s = setup_row_[u];
+    if (s < 0) continue;
+    double c = 0.0;
+    for (int q = P.start[s]; q < P.start[s + 1]; ++q)
+      c += P.value[q] * x_[1][P.col[q]];
+    x[u] += c;
+  }
+  sweep(M, b, x, finest_old_, false);
 }
 
 void AmgVCycle::cycle(std::size_t l) {
@@ -290,14 +357,14 @@ void AmgVCycle::cycle(std::size_t l) {
   // sweep is the forward one's adjoint, so the cycle is symmetric. (Sweeping both ways at both
   // ends, as hypre's relax type 6 does, took 30% fewer iterations and 17% more CG time here.)
   x.setZero();
-  sweep(A, b, x, old_[l], true);
+  sweep(view(A), b, x, old_[l], true);
   Eigen::VectorXd& res = r_[l];
   multiply(A, x, res, false);
   res = b - res;
   multiply(R_[l], res, b_[l + 1], false);
   cycle(l + 1);
   multiply(P_[l], x_[l + 1], x, true);
-  sweep(A, b, x, old_[l], false);
+  sweep(view(A), b, x, old_[l], false);
 }
 
 } // namespace seep

@@ -24,10 +24,27 @@ struct CsrMatrix {
   std::vector<double> inv_diag; // square levels: 1 / a_ii
 };
 
+/// A square level as the cycle reads it: compressed rows and 1 / a_ii, owned elsewhere.
+struct CsrView {
+  int rows = 0;
+  const int* start = nullptr;
+  const int* col = nullptr;
+  const double* value = nullptr;
+  const double* inv_diag = nullptr;
+};
+
 class AmgVCycle {
 public:
-  /// Sets BoomerAMG up on A (symmetric positive definite) and copies its levels.
+  /// Sets BoomerAMG up on A (symmetric positive definite) and copies its levels; A is the
+  /// finest level until set_finest names another.
   explicit AmgVCycle(const SparseMatrix& A);
+
+  /// The matrix the finest level smooths and takes residuals of from now on: A (compressed,
+  /// symmetric; it must outlive the applies), whose row u is the setup's row setup_row[u], -1
+  /// for a row the setup did not have (smoothed, not corrected from the coarse levels). The
+  /// cycle stays symmetric positive definite: its smoother is Gauss-Seidel on A, and the coarse
+  /// correction E^T P A_c^-1 P^T E (E the injection onto the setup's rows) is semi-definite.
+  void set_finest(const SparseMatrix& A, std::vector<int> setup_row);
 
   /// z = M^-1 r, one V(1,1)-cycle from z = 0: symmetric positive definite, as a CG
   /// preconditioner must be (the post-smoother is the pre-smoother's adjoint, the coarsest
@@ -40,9 +57,13 @@ public:
 
 private:
   void cycle(std::size_t level);
+  void finest_cycle();
 
   std::vector<CsrMatrix> A_, P_, R_; // R_l = P_l^T
   std::vector<Eigen::VectorXd> b_, x_, r_, old_;
+  const SparseMatrix* finest_ = nullptr; // the matrix of set_finest
+  std::vector<int> setup_row_;
+  Eigen::VectorXd finest_inv_diag_, finest_b_, finest_x_, finest_r_, finest_old_;
   Eigen::SimplicialLDLT<SparseMatrix> coarsest_;
 };
 

@@ -148,11 +148,10 @@ private:
 };
 
 // A BoomerAMG hierarchy set up on one step's matrix A_s, applied as one V-cycle (amg_vcycle.hpp,
-// on both threads) to the rows of a later matrix that belong to the same particles (rows
-// matched by particle; a row with no match, a particle that has just become an unknown, gets
-// Jacobi, 1 / A_uu). The operator z = E^T M_s^-1 E r + D^-1 (I - E^T E) r, E the injection onto
-// A_s's rows, is symmetric positive definite whenever the V-cycle M_s^-1 is: a valid CG
-// preconditioner for any A.
+// on both threads) to a later matrix A: its finest level smooths A itself, and the coarse
+// levels correct the rows that belong to the same particles as A_s's (rows matched by
+// particle; a row with no match, a particle that has just become an unknown, is smoothed only).
+// The cycle is symmetric positive definite for any A: a valid CG preconditioner.
 class AmgHierarchy {
 public:
   AmgHierarchy(const SparseMatrix& A, PpeRows rows)
@@ -162,11 +161,6 @@ public:
       if (i >= row_of_particle_.size()) row_of_particle_.resize(i + 1, -1);
       row_of_particle_[i] = static_cast<int>(u);
     }
-    r_s_.setZero(size_);
-    z_s_.setZero(size_);
-    setup_row_.resize(static_cast<std::size_t>(size_));
-    std::iota(setup_row_.begin(), setup_row_.end(), 0); // its own matrix: every row matches
-    inv_diag_ = A.diagonal().cwiseInverse();
   }
 
   /// The matrix it was set up on and its rows' particles (for checkpoints: the same setup, the
@@ -181,41 +175,31 @@ public:
   }
   std::uint64_t layout() const { return layout_; }
 
-  /// Matches the rows of A (the particles `rows`) to the hierarchy's; the share matched. No
-  /// row is matched across particle numberings.
+  /// Matches the rows of A (the particles `rows`) to the hierarchy's and makes A its finest
+  /// level; the share matched. No row is matched across particle numberings.
   double match(const SparseMatrix& A, PpeRows rows) {
     const auto n = static_cast<std::size_t>(A.rows());
-    setup_row_.assign(n, -1);
-    inv_diag_ = A.diagonal().cwiseInverse();
+    std::vector<int> setup_row(n, -1);
     std::size_t matched = 0;
     for (std::size_t u = 0; u < n; ++u) {
       if (rows.layout == layout_ && u < rows.particle.size()) {
         const auto i = static_cast<std::size_t>(rows.particle[u]);
-        if (i < row_of_particle_.size()) setup_row_[u] = row_of_particle_[i];
+        if (i < row_of_particle_.size()) setup_row[u] = row_of_particle_[i];
       }
-      matched += setup_row_[u] >= 0;
+      matched += setup_row[u] >= 0;
     }
+    cycle_.set_finest(A, std::move(setup_row));
     return n > 0 ? static_cast<double>(matched) / static_cast<double>(n) : 1.0;
   }
 
-  /// z = M^-1 r on the rows last matched.
-  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
-    r_s_.setZero();
-    for (Eigen::Index u = 0; u < r.size(); ++u)
-      if (setup_row_[u] >= 0) r_s_[setup_row_[u]] = r[u];
-    cycle_.apply(r_s_, z_s_);
-    z.resize(r.size());
-    for (Eigen::Index u = 0; u < r.size(); ++u)
-      z[u] = setup_row_[u] >= 0 ? z_s_[setup_row_[u]] : inv_diag_[u] * r[u];
-  }
+  /// z = M^-1 r for the matrix last matched.
+  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) { cycle_.apply(r, z); }
 
 private:
   AmgVCycle cycle_;
   std::uint64_t layout_;
   Eigen::Index size_;
   std::vector<int> row_of_particle_; // the setup row of each particle, -1 for none
-  std::vector<int> setup_row_;       // the setup row of each row last matched, -1 for none
-  Eigen::VectorXd inv_diag_, r_s_, z_s_;
 };
 
 // The hierarchy as an Eigen preconditioner (Eigen's CG calls compute, then solve per

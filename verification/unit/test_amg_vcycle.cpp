@@ -82,3 +82,36 @@ TEST(AmgVCycle, SameForOneAndTwoThreads) {
   omp_set_num_threads(threads);
   EXPECT_EQ((z1 - z2).cwiseAbs().maxCoeff(), 0.0);
 }
+
+TEST(AmgVCycle, StaysSymmetricPositiveDefiniteOnALaterMatrix) {
+  // The finest level on another matrix than the setup's (values 5% off, and rows the setup
+  // did not have: the first 40 of the later matrix, matched to none): still a symmetric
+  // positive definite operator, so still a CG preconditioner, and still a multigrid cycle.
+  const seep::SparseMatrix A = laplacian(150);
+  seep::AmgVCycle cycle(A);
+  seep::SparseMatrix later = laplacian(150);
+  for (int k = 0; k < later.outerSize(); ++k)
+    for (seep::SparseMatrix::InnerIterator it(later, k); it; ++it)
+      if (it.row() == it.col()) it.valueRef() *= 1.0 + 0.05 * std::cos(0.11 * k);
+  std::vector<int> setup_row(static_cast<std::size_t>(later.rows()));
+  for (int u = 0; u < later.rows(); ++u)
+    setup_row[u] = u < 40 ? -1 : u;
+  cycle.set_finest(later, setup_row);
+  std::srand(5);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd r1 = Eigen::VectorXd::Random(later.rows());
+    const Eigen::VectorXd r2 = Eigen::VectorXd::Random(later.rows());
+    const Eigen::VectorXd z1 = apply(cycle, r1), z2 = apply(cycle, r2);
+    EXPECT_NEAR(z1.dot(r2), r1.dot(z2), 1e-12 * z1.norm() * r2.norm());
+    EXPECT_GT(z1.dot(r1), 0.0);
+  }
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(later.rows());
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(later.rows());
+  double before = b.norm();
+  for (int k = 0; k < 5; ++k) {
+    x += apply(cycle, b - later * x);
+    const double after = (b - later * x).norm();
+    EXPECT_LT(after, 0.5 * before) << "cycle " << k;
+    before = after;
+  }
+}
