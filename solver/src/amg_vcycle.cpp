@@ -39,21 +39,31 @@ int sweep_blocks(int rows) {
   return 2 * ((rows + 2 * kBlockRows - 1) / (2 * kBlockRows));
 }
 
-// 1 / a_ii of a square level, with its diagonal first in each row (as hypre keeps it).
-void set_inverse_diagonal(CsrMatrix& c) {
-  c.inv_diag.assign(static_cast<std::size_t>(c.rows), 0.0);
+// 1 / a_ii of a square level.
+std::vector<double> inverse_diagonal(const CsrMatrix& c) {
+  std::vector<double> inv(static_cast<std::size_t>(c.rows), 0.0);
   for (int r = 0; r < c.rows; ++r)
     for (int q = c.start[r]; q < c.start[r + 1]; ++q)
-      if (c.col[q] == r) c.inv_diag[r] = 1.0 / c.value[q];
+      if (c.col[q] == r) inv[r] = 1.0 / c.value[q];
   for (int r = 0; r < c.rows; ++r)
-    if (!(c.inv_diag[r] != 0.0))
+    if (!(inv[r] != 0.0))
       throw std::runtime_error("AMG level " + std::to_string(c.rows) + ": zero diagonal in row " +
                                std::to_string(r));
+  return inv;
+}
+
+// Whether M is whole: its row starts rising from 0 to its entries, its columns within its width.
+bool well_formed(const CsrMatrix& M) {
+  return M.rows >= 0 && M.cols >= 0 && M.start.size() == static_cast<std::size_t>(M.rows) + 1 &&
+         M.start.front() == 0 && std::is_sorted(M.start.begin(), M.start.end()) &&
+         static_cast<std::size_t>(M.start.back()) == M.col.size() &&
+         M.value.size() == M.col.size() &&
+         std::all_of(M.col.begin(), M.col.end(), [&](int c) { return c >= 0 && c < M.cols; });
 }
 
 // A level copied out of hypre's setup (which is then destroyed, so a level is held twice only
 // while it is copied).
-CsrMatrix copy_level(hypre_ParCSRMatrix* M, bool square) {
+CsrMatrix copy_level(hypre_ParCSRMatrix* M) {
   hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(M);
   if (hypre_CSRMatrixNumCols(hypre_ParCSRMatrixOffd(M)) != 0)
     throw std::logic_error("AMG level with off-process columns in a one-process run");
@@ -66,14 +76,13 @@ CsrMatrix copy_level(hypre_ParCSRMatrix* M, bool square) {
   c.start.assign(i, i + c.rows + 1);
   c.col.assign(j, j + i[c.rows]);
   c.value.assign(a, a + i[c.rows]);
-  if (square) set_inverse_diagonal(c);
   return c;
 }
 
 // A's rows as hypre's IJ interface stores them (the diagonal first, where BoomerAMG reads it;
-// the others in A's order), so that the hierarchy is the one the IJ copy gave. They are level
-// 0 of the cycle, and hypre's setup reads them in place: the finest level, the largest, is
-// held once beside A instead of three times.
+// the others in A's order), so that the hierarchy is the one the IJ copy gave. hypre's setup
+// reads them in place, and they are freed once it is done: the cycle's finest level is the
+// solve's own matrix.
 CsrMatrix diagonal_first(const SparseMatrix& A) {
   CsrMatrix c;
   c.rows = c.cols = static_cast<int>(A.rows());
@@ -101,7 +110,6 @@ CsrMatrix diagonal_first(const SparseMatrix& A) {
   if (missing != has_diagonal.end())
     throw std::runtime_error("AMG level " + std::to_string(c.rows) + ": no diagonal entry in row " +
                              std::to_string(missing - has_diagonal.begin()));
-  set_inverse_diagonal(c);
   return c;
 }
 
@@ -169,8 +177,8 @@ CsrMatrix transpose(const CsrMatrix& P) {
   return R;
 }
 
-CsrView view(const CsrMatrix& M) {
-  return {M.rows, M.start.data(), M.col.data(), M.value.data(), M.inv_diag.data()};
+CsrView view(const CsrMatrix& M, const std::vector<double>& inv_diag) {
+  return {M.rows, M.start.data(), M.col.data(), M.value.data(), inv_diag.data()};
 }
 
 // y = M x (add: y += M x).
@@ -184,7 +192,7 @@ void multiply(const CsrView& M, const Eigen::VectorXd& x, Eigen::VectorXd& y, bo
   }
 }
 void multiply(const CsrMatrix& M, const Eigen::VectorXd& x, Eigen::VectorXd& y, bool add) {
-  multiply(view(M), x, y, add);
+  multiply(CsrView{M.rows, M.start.data(), M.col.data(), M.value.data(), nullptr}, x, y, add);
 }
 
 // One Gauss-Seidel sweep over each block, forward or backward, reading the other blocks' x
@@ -234,59 +242,99 @@ AmgVCycle::AmgVCycle(const SparseMatrix& A) {
   start_hypre();
   static_assert(std::is_same_v<HYPRE_Int, int> && std::is_same_v<HYPRE_Complex, double>,
                 "the levels' arrays are hypre's own types");
-  A_.push_back(diagonal_first(A));
+  // Level 0 is the solve's own matrix, not kept (unless it is the only level): 0 rows here.
+  A_.push_back(CsrMatrix{0, 0, {0}, {}, {}});
   {
-    const ParCsrView finest(A_.front());
-    const ParVector b = make_vector(A_.front().rows), x = make_vector(A_.front().rows);
-    HYPRE_Solver solver;
-    HYPRE_BoomerAMGCreate(&solver);
-    // Destroyed however the copy below ends.
-    const std::unique_ptr<std::remove_pointer_t<HYPRE_Solver>, decltype(&HYPRE_BoomerAMGDestroy)>
-        amg(solver, &HYPRE_BoomerAMGDestroy);
-    configure_amg(amg.get());
-    HYPRE_BoomerAMGSetup(amg.get(), reinterpret_cast<HYPRE_ParCSRMatrix>(finest.get()), b.get(),
-                         x.get());
-    auto* data = reinterpret_cast<hypre_ParAMGData*>(amg.get());
-    const int levels = hypre_ParAMGDataNumLevels(data);
-    hypre_ParCSRMatrix** As = hypre_ParAMGDataAArray(data);
-    hypre_ParCSRMatrix** Ps = hypre_ParAMGDataPArray(data);
-    // Each of hypre's levels is destroyed once copied (its destroy skips what is gone).
-    auto take = [](hypre_ParCSRMatrix*& M, bool square) {
-      CsrMatrix c = copy_level(M, square);
-      hypre_ParCSRMatrixDestroy(M);
-      M = nullptr;
-      return c;
-    };
-    for (int l = 0; l + 1 < levels; ++l) {
-      P_.push_back(take(Ps[l], false));
-      R_.push_back(transpose(P_.back()));
-      A_.push_back(take(As[l + 1], true));
+    CsrMatrix setup = diagonal_first(A);
+    {
+      const ParCsrView finest(setup);
+      const ParVector b = make_vector(setup.rows), x = make_vector(setup.rows);
+      HYPRE_Solver solver;
+      HYPRE_BoomerAMGCreate(&solver);
+      // Destroyed however the copy below ends.
+      const std::unique_ptr<std::remove_pointer_t<HYPRE_Solver>, decltype(&HYPRE_BoomerAMGDestroy)>
+          amg(solver, &HYPRE_BoomerAMGDestroy);
+      configure_amg(amg.get());
+      HYPRE_BoomerAMGSetup(amg.get(), reinterpret_cast<HYPRE_ParCSRMatrix>(finest.get()), b.get(),
+                           x.get());
+      auto* data = reinterpret_cast<hypre_ParAMGData*>(amg.get());
+      const int levels = hypre_ParAMGDataNumLevels(data);
+      hypre_ParCSRMatrix** As = hypre_ParAMGDataAArray(data);
+      hypre_ParCSRMatrix** Ps = hypre_ParAMGDataPArray(data);
+      // Each of hypre's levels is destroyed once copied (its destroy skips what is gone).
+      auto take = [](hypre_ParCSRMatrix*& M) {
+        CsrMatrix c = copy_level(M);
+        hypre_ParCSRMatrixDestroy(M);
+        M = nullptr;
+        return c;
+      };
+      for (int l = 0; l + 1 < levels; ++l) {
+        P_.push_back(take(Ps[l]));
+        A_.push_back(take(As[l + 1]));
+      }
     }
+    if (A_.size() == 1) A_.front() = std::move(setup); // no coarse level: solved exactly
   }
+  prepare();
+  std::vector<int> own(static_cast<std::size_t>(A.rows()));
+  std::iota(own.begin(), own.end(), 0);
+  set_finest(A, std::move(own));
+}
+
+AmgVCycle::AmgVCycle(std::vector<CsrMatrix> operators, std::vector<CsrMatrix> interpolations)
+    : A_(std::move(operators)), P_(std::move(interpolations)) {
+  auto refuse = [](const std::string& what) {
+    throw std::invalid_argument("AMG hierarchy: " + what);
+  };
+  if (A_.empty() || P_.size() + 1 != A_.size())
+    refuse(std::to_string(A_.size()) + " operators for " + std::to_string(P_.size()) +
+           " interpolations");
+  for (std::size_t l = 0; l < A_.size(); ++l) {
+    if (!well_formed(A_[l])) refuse("operator " + std::to_string(l) + " is not whole");
+    if (A_[l].rows != A_[l].cols) refuse("operator " + std::to_string(l) + " is not square");
+    const bool kept = P_.empty() || l > 0; // A_0 is kept only as the only level
+    if ((A_[l].rows > 0) != kept)
+      refuse("operator " + std::to_string(l) + " has " + std::to_string(A_[l].rows) + " rows");
+  }
+  for (std::size_t l = 0; l < P_.size(); ++l) {
+    const int rows = l == 0 ? P_[0].rows : A_[l].rows;
+    if (!well_formed(P_[l]) || P_[l].rows != rows || P_[l].cols != A_[l + 1].rows)
+      refuse("interpolation " + std::to_string(l) + " does not fit its levels");
+  }
+  prepare();
+}
+
+void AmgVCycle::prepare() {
+  R_.clear();
+  for (const CsrMatrix& P : P_)
+    R_.push_back(transpose(P));
+  inv_diag_.clear();
+  for (const CsrMatrix& M : A_)
+    inv_diag_.push_back(inverse_diagonal(M));
   // The coarsest level is a handful of rows (hypre coarsens to 9), but a sparse factorisation
   // stays cheap whatever it is.
   coarsest_.compute(to_sparse(A_.back()));
   if (coarsest_.info() != Eigen::Success)
     throw std::runtime_error("AMG coarsest level (" + std::to_string(A_.back().rows) +
                              " rows): factorisation failed");
-  for (const CsrMatrix& M : A_) {
-    b_.emplace_back(Eigen::VectorXd::Zero(M.rows));
-    x_.emplace_back(Eigen::VectorXd::Zero(M.rows));
-    r_.emplace_back(Eigen::VectorXd::Zero(M.rows));
-    old_.emplace_back(Eigen::VectorXd::Zero(M.rows));
+  b_.clear();
+  x_.clear();
+  r_.clear();
+  old_.clear();
+  for (std::size_t l = 0; l < A_.size(); ++l) {
+    const int rows = l == 0 ? setup_rows() : A_[l].rows;
+    b_.emplace_back(Eigen::VectorXd::Zero(rows));
+    x_.emplace_back(Eigen::VectorXd::Zero(rows));
+    r_.emplace_back(Eigen::VectorXd::Zero(rows));
+    old_.emplace_back(Eigen::VectorXd::Zero(rows));
   }
-  std::vector<int> own(static_cast<std::size_t>(A.rows()));
-  std::iota(own.begin(), own.end(), 0);
-  set_finest(A, std::move(own));
-}
-
-SparseMatrix AmgVCycle::finest() const {
-  return to_sparse(A_.front());
 }
 
 void AmgVCycle::set_finest(const SparseMatrix& A, std::vector<int> setup_row) {
+  const int setup = setup_rows();
   if (!A.isCompressed() || A.rows() != A.cols() ||
-      setup_row.size() != static_cast<std::size_t>(A.rows()))
+      setup_row.size() != static_cast<std::size_t>(A.rows()) ||
+      std::any_of(setup_row.begin(), setup_row.end(), [&](int s) { return s >= setup; }))
     throw std::logic_error("AMG finest level: a compressed square matrix, a setup row per row");
   finest_ = &A;
   setup_row_ = std::move(setup_row);
@@ -357,14 +405,14 @@ void AmgVCycle::cycle(std::size_t l) {
   // sweep is the forward one's adjoint, so the cycle is symmetric. (Sweeping both ways at both
   // ends, as hypre's relax type 6 does, took 30% fewer iterations and 17% more CG time here.)
   x.setZero();
-  sweep(view(A), b, x, old_[l], true);
+  sweep(view(A, inv_diag_[l]), b, x, old_[l], true);
   Eigen::VectorXd& res = r_[l];
   multiply(A, x, res, false);
   res = b - res;
   multiply(R_[l], res, b_[l + 1], false);
   cycle(l + 1);
   multiply(P_[l], x_[l + 1], x, true);
-  sweep(view(A), b, x, old_[l], false);
+  sweep(view(A, inv_diag_[l]), b, x, old_[l], false);
 }
 
 } // namespace seep

@@ -15,15 +15,6 @@
 
 namespace seep {
 
-/// A square or rectangular sparse matrix in compressed rows.
-struct CsrMatrix {
-  int rows = 0, cols = 0;
-  std::vector<int> start; // rows + 1
-  std::vector<int> col;
-  std::vector<double> value;
-  std::vector<double> inv_diag; // square levels: 1 / a_ii
-};
-
 /// A square level as the cycle reads it: compressed rows and 1 / a_ii, owned elsewhere.
 struct CsrView {
   int rows = 0;
@@ -35,9 +26,13 @@ struct CsrView {
 
 class AmgVCycle {
 public:
-  /// Sets BoomerAMG up on A (symmetric positive definite) and copies its levels; A is the
-  /// finest level until set_finest names another.
+  /// Sets BoomerAMG up on A (symmetric positive definite) and copies its coarse levels; A is
+  /// the finest level until set_finest names another.
   explicit AmgVCycle(const SparseMatrix& A);
+  /// The hierarchy of another's operators() and interpolations() (a checkpoint's), the same
+  /// cycle; set_finest before the first apply. Throws std::invalid_argument if the levels do
+  /// not fit together.
+  AmgVCycle(std::vector<CsrMatrix> operators, std::vector<CsrMatrix> interpolations);
 
   /// The matrix the finest level smooths and takes residuals of from now on: A (compressed,
   /// symmetric; it must outlive the applies), whose row u is the setup's row setup_row[u], -1
@@ -52,14 +47,20 @@ public:
   void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z);
 
   int levels() const { return static_cast<int>(A_.size()); }
-  /// The matrix it was set up on (hypre's copy of it, the finest level).
-  SparseMatrix finest() const;
+  /// Rows of the matrix it was set up on.
+  int setup_rows() const { return A_.size() == 1 ? A_.front().rows : P_.front().rows; }
+  /// The levels' operators A_l, A_0 empty (the finest level is the matrix of set_finest, not
+  /// kept) unless it is the only level, and the interpolations P_l from level l + 1 to l.
+  const std::vector<CsrMatrix>& operators() const { return A_; }
+  const std::vector<CsrMatrix>& interpolations() const { return P_; }
 
 private:
+  void prepare(); // R_l, 1 / a_ii, the coarsest factorisation and the vectors, from A_ and P_
   void cycle(std::size_t level);
   void finest_cycle();
 
-  std::vector<CsrMatrix> A_, P_, R_; // R_l = P_l^T
+  std::vector<CsrMatrix> A_, P_, R_;          // R_l = P_l^T
+  std::vector<std::vector<double>> inv_diag_; // 1 / a_ii of A_l
   std::vector<Eigen::VectorXd> b_, x_, r_, old_;
   const SparseMatrix* finest_ = nullptr; // the matrix of set_finest
   std::vector<int> setup_row_;

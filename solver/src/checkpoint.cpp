@@ -19,8 +19,9 @@ namespace {
 using hdf5::Checker;
 using hdf5::Handle;
 
-constexpr std::int64_t format_version = 4; // 2: the level zones' trims; 3: the PPE's state;
-                                           // 4: the markers' exit heads
+constexpr std::int64_t format_version = 5; // 2: the level zones' trims; 3: the PPE's state;
+                                           // 4: the markers' exit heads; 5: the AMG levels,
+                                           // not the setup's matrix
 constexpr const char* version_attribute = "seepsph_checkpoint_version";
 
 // Every field of a checkpoint with its name in the file; C is Checkpoint or const Checkpoint.
@@ -54,9 +55,10 @@ template <class C, class Visitor> void visit_fields(C& c, Visitor&& v) {
   v("dt_previous", c.dt_previous);
   v("stepper_steps", c.stepper_steps);
   v("coefficients", c.coefficients);
-  v("ppe_setup_starts", c.ppe_setup_starts);
-  v("ppe_setup_indices", c.ppe_setup_indices);
-  v("ppe_setup_values", c.ppe_setup_values);
+  v("ppe_level_shapes", c.ppe_level_shapes);
+  v("ppe_level_starts", c.ppe_level_starts);
+  v("ppe_level_columns", c.ppe_level_columns);
+  v("ppe_level_values", c.ppe_level_values);
   v("ppe_setup_particles", c.ppe_setup_particles);
   v("ppe_setup_same_layout", c.ppe_setup_same_layout);
   v("ppe_fresh_iterations", c.ppe_fresh_iterations);

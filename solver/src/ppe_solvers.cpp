@@ -163,9 +163,23 @@ public:
     }
   }
 
-  /// The matrix it was set up on and its rows' particles (for checkpoints: the same setup, the
-  /// same hierarchy).
-  SparseMatrix setup_matrix() const { return cycle_.finest(); }
+  /// A checkpoint's: the levels of another and the particles of its setup rows.
+  AmgHierarchy(std::vector<CsrMatrix> operators, std::vector<CsrMatrix> interpolations,
+               std::span<const std::int32_t> setup_particles, std::uint64_t layout)
+      : cycle_(std::move(operators), std::move(interpolations)), layout_(layout),
+        size_(cycle_.setup_rows()) {
+    if (setup_particles.size() != static_cast<std::size_t>(size_))
+      throw std::invalid_argument("AMG hierarchy: " + std::to_string(setup_particles.size()) +
+                                  " setup particles for " + std::to_string(size_) + " rows");
+    for (std::size_t u = 0; u < setup_particles.size(); ++u) {
+      const auto i = static_cast<std::size_t>(setup_particles[u]);
+      if (i >= row_of_particle_.size()) row_of_particle_.resize(i + 1, -1);
+      row_of_particle_[i] = static_cast<int>(u);
+    }
+  }
+
+  /// The levels and the particles of the setup's rows (for checkpoints: the same hierarchy).
+  const AmgVCycle& cycle() const { return cycle_; }
   std::vector<std::int32_t> setup_particles() const {
     std::vector<std::int32_t> particles(static_cast<std::size_t>(size_), -1);
     for (std::size_t i = 0; i < row_of_particle_.size(); ++i)
@@ -265,17 +279,21 @@ public:
   std::string name() const override { return "amg_cg"; }
   PpeCarriedState carried_state(std::uint64_t layout) const override {
     if (!hierarchy_) return {};
-    return {hierarchy_->setup_matrix(), hierarchy_->setup_particles(),
-            hierarchy_->layout() == layout, fresh_iterations_, excess_iterations_};
+    return {hierarchy_->cycle().operators(),
+            hierarchy_->cycle().interpolations(),
+            hierarchy_->setup_particles(),
+            hierarchy_->layout() == layout,
+            fresh_iterations_,
+            excess_iterations_};
   }
   void restore(const PpeCarriedState& state, std::uint64_t layout) override {
     hierarchy_.reset();
     if (state.setup_particles.empty()) return;
-    // Set up again on the same matrix: hypre's setup is deterministic, so the same hierarchy.
     // Another numbering than the capture's never matches a later one.
     const std::uint64_t other = std::numeric_limits<std::uint64_t>::max();
-    hierarchy_ = std::make_unique<AmgHierarchy>(
-        state.setup_matrix, PpeRows{state.setup_particles, state.same_layout ? layout : other});
+    hierarchy_ =
+        std::make_unique<AmgHierarchy>(state.amg_operators, state.amg_interpolations,
+                                       state.setup_particles, state.same_layout ? layout : other);
     fresh_iterations_ = state.fresh_iterations;
     excess_iterations_ = state.excess_iterations;
   }

@@ -34,6 +34,57 @@ const char* to_string(RunStatus s) {
 
 namespace {
 
+// The AMG levels into a checkpoint's flat arrays (Checkpoint::ppe_level_*), in the order
+// A_0, P_0, A_1, ..., A_L.
+void flatten_levels(const PpeCarriedState& s, Checkpoint& c) {
+  for (std::size_t l = 0; l < s.amg_operators.size(); ++l)
+    for (const CsrMatrix* M :
+         {&s.amg_operators[l],
+          l < s.amg_interpolations.size() ? &s.amg_interpolations[l] : nullptr}) {
+      if (!M) continue;
+      c.ppe_level_shapes.insert(c.ppe_level_shapes.end(),
+                                {M->rows, M->cols, static_cast<std::int64_t>(M->col.size())});
+      c.ppe_level_starts.insert(c.ppe_level_starts.end(), M->start.begin(), M->start.end());
+      c.ppe_level_columns.insert(c.ppe_level_columns.end(), M->col.begin(), M->col.end());
+      c.ppe_level_values.insert(c.ppe_level_values.end(), M->value.begin(), M->value.end());
+    }
+}
+
+// The reverse; false if the arrays' sizes do not add up (the levels' own fit is the
+// hierarchy's to check).
+bool unflatten_levels(const Checkpoint& c, PpeCarriedState& s) {
+  const auto& shapes = c.ppe_level_shapes;
+  if (shapes.size() % 6 != 3) return false; // (A, P) pairs and the coarsest A
+  const auto fits = [](std::int64_t v) { return v >= 0 && v < std::numeric_limits<int>::max(); };
+  std::size_t starts = 0, entries = 0;
+  for (std::size_t k = 0; k < shapes.size(); k += 3) {
+    const std::int64_t rows = shapes[k], cols = shapes[k + 1], nnz = shapes[k + 2];
+    if (!fits(rows) || !fits(cols) || !fits(nnz)) return false;
+    const auto n = static_cast<std::size_t>(rows) + 1, m = static_cast<std::size_t>(nnz);
+    if (c.ppe_level_starts.size() < starts + n || c.ppe_level_columns.size() < entries + m ||
+        c.ppe_level_values.size() < entries + m)
+      return false;
+    CsrMatrix M;
+    M.rows = static_cast<int>(rows);
+    M.cols = static_cast<int>(cols);
+    for (std::size_t q = starts; q < starts + n; ++q) {
+      if (!fits(c.ppe_level_starts[q])) return false;
+      M.start.push_back(static_cast<int>(c.ppe_level_starts[q]));
+    }
+    for (std::size_t q = entries; q < entries + m; ++q) {
+      if (!fits(c.ppe_level_columns[q])) return false;
+      M.col.push_back(static_cast<int>(c.ppe_level_columns[q]));
+    }
+    M.value.assign(c.ppe_level_values.begin() + static_cast<std::ptrdiff_t>(entries),
+                   c.ppe_level_values.begin() + static_cast<std::ptrdiff_t>(entries + m));
+    starts += n;
+    entries += m;
+    (k % 6 == 0 ? s.amg_operators : s.amg_interpolations).push_back(std::move(M));
+  }
+  return starts == c.ppe_level_starts.size() && entries == c.ppe_level_columns.size() &&
+         entries == c.ppe_level_values.size();
+}
+
 template <int Dim> Vec<Dim> to_vec(const std::vector<double>& v) {
   Vec<Dim> x;
   for (int d = 0; d < Dim; ++d)
@@ -500,10 +551,7 @@ Checkpoint Simulation<Dim>::capture(const LoopState& loop, const RunSummary& sum
   c.stepper_steps = carried.steps;
   for (const PorousCoefficients& k : carried.coefficients)
     c.coefficients.insert(c.coefficients.end(), {k.eps, k.cr, k.a, k.b});
-  const SparseMatrix& A = carried.ppe.setup_matrix;
-  c.ppe_setup_starts.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
-  c.ppe_setup_indices.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
-  c.ppe_setup_values.assign(A.valuePtr(), A.valuePtr() + A.nonZeros());
+  flatten_levels(carried.ppe, c);
   c.ppe_setup_particles.assign(carried.ppe.setup_particles.begin(),
                                carried.ppe.setup_particles.end());
   c.ppe_setup_same_layout = carried.ppe.same_layout;
@@ -580,32 +628,22 @@ void Simulation<Dim>::restore(const Checkpoint& c, LoopState& loop, RunSummary& 
     carried.coefficients.push_back(
         {c.coefficients[i], c.coefficients[i + 1], c.coefficients[i + 2], c.coefficients[i + 3]});
   if (!c.ppe_setup_particles.empty()) {
-    const auto n = static_cast<std::int64_t>(c.ppe_setup_particles.size());
-    const auto& starts = c.ppe_setup_starts;
-    const bool whole = static_cast<std::int64_t>(starts.size()) == n + 1 && starts.front() == 0 &&
-                       std::is_sorted(starts.begin(), starts.end()) &&
-                       starts.back() == static_cast<std::int64_t>(c.ppe_setup_indices.size()) &&
-                       c.ppe_setup_values.size() == c.ppe_setup_indices.size() &&
-                       std::all_of(c.ppe_setup_indices.begin(), c.ppe_setup_indices.end(),
-                                   [&](std::int64_t r) { return r >= 0 && r < n; }) &&
+    const bool whole = unflatten_levels(c, carried.ppe) &&
                        std::all_of(c.ppe_setup_particles.begin(), c.ppe_setup_particles.end(),
                                    [&](std::int64_t i) {
                                      return i >= 0 && i < static_cast<std::int64_t>(p.size());
                                    });
-    if (!whole) refuse("PPE setup matrix (its sizes or indices)");
-    std::vector<Eigen::Triplet<double>> entries;
-    for (std::int64_t col = 0; col < n; ++col)
-      for (std::int64_t q = starts[col]; q < starts[col + 1]; ++q)
-        entries.emplace_back(static_cast<int>(c.ppe_setup_indices[q]), static_cast<int>(col),
-                             c.ppe_setup_values[q]);
-    carried.ppe.setup_matrix.resize(n, n);
-    carried.ppe.setup_matrix.setFromTriplets(entries.begin(), entries.end());
+    if (!whole) refuse("PPE hierarchy (its sizes or particles)");
     carried.ppe.setup_particles.assign(c.ppe_setup_particles.begin(), c.ppe_setup_particles.end());
     carried.ppe.same_layout = c.ppe_setup_same_layout != 0;
     carried.ppe.fresh_iterations = static_cast<int>(c.ppe_fresh_iterations);
     carried.ppe.excess_iterations = static_cast<int>(c.ppe_excess_iterations);
   }
-  stepper_->restore(std::move(carried), p.layout);
+  try {
+    stepper_->restore(std::move(carried), p.layout);
+  } catch (const std::invalid_argument& e) {
+    refuse(e.what());
+  }
   levels_control_->restore_start_levels(c.zone_start_levels);
   levels_control_->restore_offsets(c.zone_level_offsets);
   levels_control_->restore_trims(c.zone_level_trims);

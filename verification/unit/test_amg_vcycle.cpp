@@ -115,3 +115,26 @@ TEST(AmgVCycle, StaysSymmetricPositiveDefiniteOnALaterMatrix) {
     before = after;
   }
 }
+
+TEST(AmgVCycle, RebuiltFromItsLevelsIsTheSameCycle) {
+  // What a checkpoint carries (the levels, not the setup's matrix) gives the same numbers.
+  const seep::SparseMatrix A = laplacian(150);
+  seep::AmgVCycle set_up(A);
+  EXPECT_EQ(set_up.operators().front().rows, 0); // the finest level is not kept
+  seep::AmgVCycle rebuilt(set_up.operators(), set_up.interpolations());
+  std::vector<int> own(static_cast<std::size_t>(A.rows()));
+  for (int u = 0; u < A.rows(); ++u)
+    own[u] = u;
+  rebuilt.set_finest(A, own);
+  const Eigen::VectorXd r = Eigen::VectorXd::Random(A.rows());
+  EXPECT_EQ((apply(set_up, r) - apply(rebuilt, r)).cwiseAbs().maxCoeff(), 0.0);
+  // Levels that do not fit together are refused.
+  auto interpolations = set_up.interpolations();
+  interpolations[1].cols += 1;
+  EXPECT_THROW(seep::AmgVCycle(set_up.operators(), interpolations), std::invalid_argument);
+  interpolations.pop_back();
+  EXPECT_THROW(seep::AmgVCycle(set_up.operators(), interpolations), std::invalid_argument);
+  auto operators = set_up.operators();
+  operators[2].col.back() = operators[2].cols;
+  EXPECT_THROW(seep::AmgVCycle(operators, set_up.interpolations()), std::invalid_argument);
+}

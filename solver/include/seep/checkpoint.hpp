@@ -37,10 +37,12 @@ struct Checkpoint {
   std::int64_t stepper_steps = 0;       // steps taken, for the remeshing cadence
   std::vector<double> coefficients;     // porous (eps, Cr, a, b) per particle at the last
                                         // geometry update: the explicit-drag dt limit reads them
-  // The PPE backend's (PpeCarriedState; amg_cg: the matrix its hierarchy was set up on, in
-  // compressed columns, and its rows' particles; all empty for the other backends).
-  std::vector<std::int64_t> ppe_setup_starts, ppe_setup_indices, ppe_setup_particles;
-  std::vector<double> ppe_setup_values;
+  // The PPE backend's (PpeCarriedState; amg_cg: its hierarchy's levels A_0, P_0, A_1, P_1,
+  // ..., A_L in compressed rows, one after another, with the rows, columns and entries of each
+  // in ppe_level_shapes, and the particles of its setup rows; all empty for the other backends).
+  std::vector<std::int64_t> ppe_level_shapes, ppe_level_starts, ppe_level_columns;
+  std::vector<double> ppe_level_values;
+  std::vector<std::int64_t> ppe_setup_particles;
   std::int64_t ppe_setup_same_layout = 0, ppe_fresh_iterations = 0, ppe_excess_iterations = 0;
 
   // Level zones: the levels at t = 0, from which their targets ramp, the surface and hydraulic

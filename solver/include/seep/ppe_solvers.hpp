@@ -40,12 +40,23 @@ struct PpeRows {
   std::uint64_t layout = 0;
 };
 
-/// What a backend carries from one solve to the next, for checkpoints (amg_cg: the matrix its
-/// hierarchy was set up on, the particles of its rows, and the iterations that decide the next
+/// A sparse matrix in compressed rows, its entries in the order stored (an AMG hierarchy's
+/// levels, as checkpoints carry them).
+struct CsrMatrix {
+  int rows = 0, cols = 0;
+  std::vector<int> start; // rows + 1
+  std::vector<int> col;
+  std::vector<double> value;
+};
+
+/// What a backend carries from one solve to the next, for checkpoints (amg_cg: its hierarchy's
+/// levels, the particles of the rows it was set up on, and the iterations that decide the next
 /// setup): restored on the same particles, the next solve is the one the uninterrupted run makes.
 /// Empty (no rows) for the backends that carry nothing.
 struct PpeCarriedState {
-  SparseMatrix setup_matrix;
+  // The levels' operators A_l (A_0 empty unless it is the only level: the finest level is
+  // each solve's own matrix) and interpolations P_l, as set up.
+  std::vector<CsrMatrix> amg_operators, amg_interpolations;
   std::vector<std::int32_t> setup_particles;
   bool same_layout = false;  // set up on the particle numbering of the capture
   int fresh_iterations = 0;  // iterations of the solve right after the setup
