@@ -116,7 +116,7 @@ template <int Dim> void ppe_solve_cold(benchmark::State& state) {
   const seep::Scene scene = tank<Dim>(state.range(0), backend);
   seep::Simulation<Dim> sim(scene);
   sim.advance(sim.stable_dt());
-  const seep::SparseMatrix& A = sim.stepper().ppe_matrix();
+  seep::SparseMatrix A = sim.stepper().ppe_matrix(); // a copy: a backend may reorder rows
   // A smooth right-hand side of the matrix's own scale.
   const Eigen::VectorXd b = A * Eigen::VectorXd::LinSpaced(A.rows(), 0.0, 1.0);
   auto solver =

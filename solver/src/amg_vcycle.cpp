@@ -79,52 +79,73 @@ CsrMatrix copy_level(hypre_ParCSRMatrix* M) {
   return c;
 }
 
-// A's rows as hypre's IJ interface stores them (the diagonal first, where BoomerAMG reads it;
-// the others in A's order), so that the hierarchy is the one the IJ copy gave. hypre's setup
-// reads them in place, and they are freed once it is done: the cycle's finest level is the
-// solve's own matrix.
-CsrMatrix diagonal_first(const SparseMatrix& A) {
-  CsrMatrix c;
-  c.rows = c.cols = static_cast<int>(A.rows());
-  c.start.resize(static_cast<std::size_t>(c.rows) + 1);
-  c.col.resize(static_cast<std::size_t>(A.nonZeros()));
-  c.value.resize(c.col.size());
-  c.start[0] = 0;
-  for (int r = 0; r < c.rows; ++r)
-    c.start[r + 1] = c.start[r] + static_cast<int>(A.innerVector(r).nonZeros());
-  std::vector<char> has_diagonal(static_cast<std::size_t>(c.rows), 0);
-#pragma omp parallel for schedule(static) if (c.rows >= kParallelRows)
-  for (int r = 0; r < c.rows; ++r) {
-    int at = c.start[r] + 1;
-    for (SparseMatrix::InnerIterator it(A, r); it; ++it) {
-      const bool on = it.index() == r;
-      const int q = on ? c.start[r] : at++;
-      has_diagonal[r] |= on;
-      if (q < c.start[r + 1]) { // a row with no diagonal is refused below
-        c.col[q] = static_cast<int>(it.index());
-        c.value[q] = it.value();
+// A's rows, for hypre's setup, as its IJ interface stores them: the diagonal first, where
+// BoomerAMG reads it, the others in A's order (so that the hierarchy is the one the IJ copy
+// gave). A symmetric matrix's compressed columns are its compressed rows, so hypre reads A's
+// own arrays: each row's diagonal is rotated to the front, and back when this is destroyed.
+// (A copy cost 12 bytes an entry, 243 a particle in 2D, at the run's peak, inside the setup.)
+class DiagonalFirst {
+public:
+  explicit DiagonalFirst(SparseMatrix& A) : A_(A), at_(static_cast<std::size_t>(A.rows()), -1) {
+    if (!A.isCompressed() || A.rows() != A.cols())
+      throw std::logic_error("AMG setup: a compressed square matrix");
+    const int rows = static_cast<int>(A.rows());
+    const int* start = A.outerIndexPtr();
+    const int* col = A.innerIndexPtr();
+#pragma omp parallel for schedule(static) if (rows >= kParallelRows)
+    for (int r = 0; r < rows; ++r)
+      for (int q = start[r]; q < start[r + 1]; ++q)
+        if (col[q] == r) at_[r] = q;
+    const auto missing = std::find(at_.begin(), at_.end(), -1);
+    if (missing != at_.end()) // refused before anything moved
+      throw std::runtime_error("AMG level " + std::to_string(rows) + ": no diagonal entry in row " +
+                               std::to_string(missing - at_.begin()));
+    turn(true);
+  }
+  DiagonalFirst(const DiagonalFirst&) = delete;
+  DiagonalFirst& operator=(const DiagonalFirst&) = delete;
+  ~DiagonalFirst() {
+    turn(false);
+  }
+
+private:
+  // Rotates each row's entries up to its diagonal by one place: the diagonal to the front, or
+  // (back) from the front to where it was.
+  void turn(bool front) {
+    const int rows = static_cast<int>(A_.rows());
+    const int* start = A_.outerIndexPtr();
+    int* col = A_.innerIndexPtr();
+    double* value = A_.valuePtr();
+#pragma omp parallel for schedule(static) if (rows >= kParallelRows)
+    for (int r = 0; r < rows; ++r) {
+      const int first = start[r], diagonal = at_[r];
+      if (front) {
+        std::rotate(col + first, col + diagonal, col + diagonal + 1);
+        std::rotate(value + first, value + diagonal, value + diagonal + 1);
+      } else {
+        std::rotate(col + first, col + first + 1, col + diagonal + 1);
+        std::rotate(value + first, value + first + 1, value + diagonal + 1);
       }
     }
   }
-  const auto missing = std::find(has_diagonal.begin(), has_diagonal.end(), 0);
-  if (missing != has_diagonal.end())
-    throw std::runtime_error("AMG level " + std::to_string(c.rows) + ": no diagonal entry in row " +
-                             std::to_string(missing - has_diagonal.begin()));
-  return c;
-}
 
-// hypre's view of a level that seepsph owns, for the setup: a ParCSR matrix (one process, so
-// all of it in the diagonal block) over the level's arrays, owning none of them.
+  SparseMatrix& A_;
+  std::vector<int> at_; // where each row's diagonal stands in A's order
+};
+
+// hypre's view of A, for the setup: a ParCSR matrix (one process, so all of it in the diagonal
+// block) over A's arrays (its compressed columns, which are its rows), owning none of them.
 class ParCsrView {
 public:
-  explicit ParCsrView(CsrMatrix& M) {
-    HYPRE_BigInt starts[2] = {0, M.rows};
-    m_ = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, M.rows, M.cols, starts, starts, 0,
-                                  M.start[static_cast<std::size_t>(M.rows)], 0);
+  explicit ParCsrView(SparseMatrix& A) {
+    const auto rows = static_cast<HYPRE_BigInt>(A.rows());
+    HYPRE_BigInt starts[2] = {0, rows};
+    m_ = hypre_ParCSRMatrixCreate(MPI_COMM_SELF, rows, rows, starts, starts, 0,
+                                  static_cast<HYPRE_Int>(A.nonZeros()), 0);
     hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(m_);
-    hypre_CSRMatrixI(d) = M.start.data();
-    hypre_CSRMatrixJ(d) = M.col.data();
-    hypre_CSRMatrixData(d) = M.value.data();
+    hypre_CSRMatrixI(d) = A.outerIndexPtr();
+    hypre_CSRMatrixJ(d) = A.innerIndexPtr();
+    hypre_CSRMatrixData(d) = A.valuePtr();
     hypre_CSRMatrixOwnsData(d) = 0;
     hypre_CSRMatrixInitialize(hypre_ParCSRMatrixOffd(m_)); // its row starts: all 0
     hypre_ParCSRMatrixSetNumNonzeros(m_);
@@ -132,7 +153,7 @@ public:
   ParCsrView(const ParCsrView&) = delete;
   ParCsrView& operator=(const ParCsrView&) = delete;
   ~ParCsrView() {
-    // The arrays are the level's: detached before hypre frees what is its own.
+    // The arrays are A's: detached before hypre frees what is its own.
     hypre_CSRMatrix* d = hypre_ParCSRMatrixDiag(m_);
     hypre_CSRMatrixI(d) = nullptr;
     hypre_CSRMatrixJ(d) = nullptr;
@@ -238,17 +259,18 @@ SparseMatrix to_sparse(const CsrMatrix& A) {
 
 } // namespace
 
-AmgVCycle::AmgVCycle(const SparseMatrix& A) {
+AmgVCycle::AmgVCycle(SparseMatrix& A) {
   start_hypre();
   static_assert(std::is_same_v<HYPRE_Int, int> && std::is_same_v<HYPRE_Complex, double>,
                 "the levels' arrays are hypre's own types");
   // Level 0 is the solve's own matrix, not kept (unless it is the only level): 0 rows here.
   A_.push_back(CsrMatrix{0, 0, {0}, {}, {}});
   {
-    CsrMatrix setup = diagonal_first(A);
+    const DiagonalFirst turned(A);
     {
-      const ParCsrView finest(setup);
-      const ParVector b = make_vector(setup.rows), x = make_vector(setup.rows);
+      const ParCsrView finest(A);
+      const ParVector b = make_vector(static_cast<int>(A.rows())),
+                      x = make_vector(static_cast<int>(A.rows()));
       HYPRE_Solver solver;
       HYPRE_BoomerAMGCreate(&solver);
       // Destroyed however the copy below ends.
@@ -273,7 +295,13 @@ AmgVCycle::AmgVCycle(const SparseMatrix& A) {
         A_.push_back(take(As[l + 1]));
       }
     }
-    if (A_.size() == 1) A_.front() = std::move(setup); // no coarse level: solved exactly
+  }
+  if (A_.size() == 1) { // no coarse level: A solved exactly
+    CsrMatrix& M = A_.front();
+    M.rows = M.cols = static_cast<int>(A.rows());
+    M.start.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.rows() + 1);
+    M.col.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+    M.value.assign(A.valuePtr(), A.valuePtr() + A.nonZeros());
   }
   prepare();
   std::vector<int> own(static_cast<std::size_t>(A.rows()));

@@ -46,7 +46,7 @@ class CholmodSolver final : public PpeSolver {
 public:
   explicit CholmodSolver(double tolerance) : tolerance_(tolerance) { use_one_blas_thread(); }
 
-  PpeSolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+  PpeSolveReport solve(SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                        PpeRows) override {
     // The pattern changes as particles move, so analyse every step.
     llt_.compute(A);
@@ -74,7 +74,7 @@ public:
     cg_.setMaxIterations(max_iterations);
   }
 
-  PpeSolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+  PpeSolveReport solve(SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                        PpeRows) override {
     cg_.compute(A);
     if (cg_.info() != Eigen::Success)
@@ -108,7 +108,7 @@ public:
     start_hypre();
   }
 
-  PpeSolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+  PpeSolveReport solve(SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                        PpeRows) override {
     if (A.rows() == 0) return {};
     const HypreSystem system(A);
@@ -154,8 +154,7 @@ private:
 // The cycle is symmetric positive definite for any A: a valid CG preconditioner.
 class AmgHierarchy {
 public:
-  AmgHierarchy(const SparseMatrix& A, PpeRows rows)
-      : cycle_(A), layout_(rows.layout), size_(A.rows()) {
+  AmgHierarchy(SparseMatrix& A, PpeRows rows) : cycle_(A), layout_(rows.layout), size_(A.rows()) {
     for (std::size_t u = 0; u < rows.particle.size(); ++u) {
       const auto i = static_cast<std::size_t>(rows.particle[u]);
       if (i >= row_of_particle_.size()) row_of_particle_.resize(i + 1, -1);
@@ -252,7 +251,7 @@ public:
     cg_.setMaxIterations(max_iterations);
   }
 
-  PpeSolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+  PpeSolveReport solve(SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                        PpeRows rows) override {
     if (A.rows() == 0) return {};
     const bool reused = hierarchy_ && !rows.particle.empty() &&

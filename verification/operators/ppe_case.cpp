@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
     std::map<std::string, std::vector<double>> l2;
     std::vector<double> dxs;
     for (int nx : resolutions) {
-      const System sys = assemble(nx, h_over_dx, factor);
+      System sys = assemble(nx, h_over_dx, factor);
       const double dx = 1.0 / nx;
       dxs.push_back(dx);
       std::map<std::string, Solved> solved;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -39,7 +40,7 @@ Eigen::VectorXd apply(seep::AmgVCycle& cycle, const Eigen::VectorXd& r) {
 } // namespace
 
 TEST(AmgVCycle, IsASymmetricPositiveDefiniteOperator) {
-  const seep::SparseMatrix A = laplacian(150);
+  seep::SparseMatrix A = laplacian(150);
   seep::AmgVCycle cycle(A);
   EXPECT_GE(cycle.levels(), 4);
   std::srand(3);
@@ -56,7 +57,7 @@ TEST(AmgVCycle, IsASymmetricPositiveDefiniteOperator) {
 TEST(AmgVCycle, ReducesTheErrorAsAMultigridCycle) {
   // As a stationary iteration x += M (b - A x): a multigrid cycle cuts the residual by a
   // factor independent of the grid; for the 5-point Laplacian well under 0.5 a cycle.
-  const seep::SparseMatrix A = laplacian(150);
+  seep::SparseMatrix A = laplacian(150);
   seep::AmgVCycle cycle(A);
   const Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
   Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
@@ -70,7 +71,7 @@ TEST(AmgVCycle, ReducesTheErrorAsAMultigridCycle) {
 }
 
 TEST(AmgVCycle, SameForOneAndTwoThreads) {
-  const seep::SparseMatrix A = laplacian(150);
+  seep::SparseMatrix A = laplacian(150);
   const Eigen::VectorXd r = Eigen::VectorXd::Random(A.rows());
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
@@ -87,7 +88,7 @@ TEST(AmgVCycle, StaysSymmetricPositiveDefiniteOnALaterMatrix) {
   // The finest level on another matrix than the setup's (values 5% off, and rows the setup
   // did not have: the first 40 of the later matrix, matched to none): still a symmetric
   // positive definite operator, so still a CG preconditioner, and still a multigrid cycle.
-  const seep::SparseMatrix A = laplacian(150);
+  seep::SparseMatrix A = laplacian(150);
   seep::AmgVCycle cycle(A);
   seep::SparseMatrix later = laplacian(150);
   for (int k = 0; k < later.outerSize(); ++k)
@@ -118,7 +119,7 @@ TEST(AmgVCycle, StaysSymmetricPositiveDefiniteOnALaterMatrix) {
 
 TEST(AmgVCycle, RebuiltFromItsLevelsIsTheSameCycle) {
   // What a checkpoint carries (the levels, not the setup's matrix) gives the same numbers.
-  const seep::SparseMatrix A = laplacian(150);
+  seep::SparseMatrix A = laplacian(150);
   seep::AmgVCycle set_up(A);
   EXPECT_EQ(set_up.operators().front().rows, 0); // the finest level is not kept
   seep::AmgVCycle rebuilt(set_up.operators(), set_up.interpolations());
@@ -137,4 +138,22 @@ TEST(AmgVCycle, RebuiltFromItsLevelsIsTheSameCycle) {
   auto operators = set_up.operators();
   operators[2].col.back() = operators[2].cols;
   EXPECT_THROW(seep::AmgVCycle(operators, set_up.interpolations()), std::invalid_argument);
+}
+
+TEST(AmgVCycle, LeavesTheMatrixAsItWas) {
+  // hypre's setup reads A's own arrays, its rows reordered for it: afterwards A is as given,
+  // entry for entry; a row without a diagonal is refused before anything moves.
+  seep::SparseMatrix A = laplacian(150);
+  const seep::SparseMatrix given = A;
+  seep::AmgVCycle cycle(A);
+  auto same = [](const seep::SparseMatrix& a, const seep::SparseMatrix& b) {
+    return std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr()) &&
+           std::equal(a.valuePtr(), a.valuePtr() + a.nonZeros(), b.valuePtr());
+  };
+  EXPECT_TRUE(same(A, given));
+  A.coeffRef(70, 70) = 0.0;
+  A.prune(0.0);
+  const seep::SparseMatrix pruned = A;
+  EXPECT_THROW(seep::AmgVCycle{A}, std::runtime_error);
+  EXPECT_TRUE(same(A, pruned));
 }

@@ -277,14 +277,14 @@ seep::SparseMatrix grid_laplacian(int m, const std::vector<int>& dropped, double
 TEST(Ppe, AmgHierarchyCarriesOverToTheSameParticlesRows) {
   auto solver = seep::make_ppe_solver(seep::PpeBackend::amg_cg, 1e-8, 200);
   std::vector<std::int32_t> first, next;
-  const seep::SparseMatrix A1 = grid_laplacian(60, {}, 0.0, first);
+  seep::SparseMatrix A1 = grid_laplacian(60, {}, 0.0, first);
   Eigen::VectorXd b1 = Eigen::VectorXd::Ones(A1.rows()), x;
   const auto r1 = solver->solve(A1, b1, x, seep::PpeRows{first, 7});
   EXPECT_TRUE(r1.setup);
   // Three points leave the unknowns, the values change by 1%: set up on A1, still a solve to
   // the tolerance, and the old hierarchy still a multigrid preconditioner (a quarter of
   // Jacobi's iterations at most; 9 against 200 when written).
-  const seep::SparseMatrix A2 = grid_laplacian(60, {100, 1830, 1831}, 0.01, next);
+  seep::SparseMatrix A2 = grid_laplacian(60, {100, 1830, 1831}, 0.01, next);
   const Eigen::VectorXd b2 = Eigen::VectorXd::Ones(A2.rows());
   x.setZero(A2.rows());
   const auto r2 = solver->solve(A2, b2, x, seep::PpeRows{next, 7});

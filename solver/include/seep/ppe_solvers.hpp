@@ -66,12 +66,14 @@ struct PpeCarriedState {
 class PpeSolver {
 public:
   virtual ~PpeSolver() = default;
-  /// Solves A x = b; x holds the initial guess on entry. Throws PpeError when the relative
-  /// residual misses the tolerance.
-  virtual PpeSolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+  /// Solves A x = b (A compressed); x holds the initial guess on entry. Throws PpeError when
+  /// the relative residual misses the tolerance. A is the same on return, but a backend may
+  /// reorder the entries within its rows meanwhile (amg_cg hands A's arrays to hypre's setup in
+  /// the order hypre reads, instead of a copy of them).
+  virtual PpeSolveReport solve(SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                                PpeRows rows) = 0;
   /// A system on its own (nothing carried over from or to another).
-  PpeSolveReport solve(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  PpeSolveReport solve(SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
     return solve(A, b, x, PpeRows{});
   }
   virtual std::string name() const = 0;
