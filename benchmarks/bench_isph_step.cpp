@@ -5,6 +5,7 @@
 // T = t sqrt(2g/L) = 0.5 on, where the moving free surface changes the matrix every step, for
 // the multigrid backends and Jacobi. A third benchmark times the PPE solve alone, cold (from
 // zero), on the tank's matrix: still water flatters warm starts, dynamic flows sit nearer this.
+#include "seep/neighbor_search.hpp"
 #include "seep/scene.hpp"
 #include "seep/simulation.hpp"
 
@@ -111,6 +112,31 @@ void dam_break_step(benchmark::State& state) {
   time_steps(state, sim, backend, [&] { return sim.advance(sim.stable_dt()); });
 }
 
+// The step's neighbor search on its own, on the tank's particles after 2 steps, with the
+// step's radius and box (periodic along y in 3D); arg 1 = 1 drops the periodicity, to price it.
+// The standalone lattice of bench_neighbor_search has no walls and no periodic direction.
+template <int Dim> void tank_neighbor_search(benchmark::State& state) {
+  seep::Simulation<Dim> sim(tank<Dim>(state.range(0), "cg_jacobi"));
+  const double dt = sim.stable_dt();
+  for (int k = 0; k < 2; ++k)
+    sim.advance(dt);
+  seep::PeriodicBox<Dim> box = sim.stepper().box();
+  if (state.range(1) == 1) box.periodic = {};
+  seep::CellListSearch<Dim> search(sim.stepper().kernel().support(), box);
+  const auto& x = sim.particles().position;
+  double entries = 0.0;
+  for (auto _ : state) {
+    const auto list = search.build(x);
+    entries = static_cast<double>(list.index.size());
+    benchmark::DoNotOptimize(list.index.data());
+  }
+  state.counters["particles"] = static_cast<double>(x.size());
+  state.counters["neighbors_per_particle"] = entries / static_cast<double>(x.size());
+  state.counters["particles_per_s"] =
+      benchmark::Counter(static_cast<double>(x.size()) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+}
+
 template <int Dim> void ppe_solve_cold(benchmark::State& state) {
   const auto& backend = backends[static_cast<std::size_t>(state.range(1))];
   const seep::Scene scene = tank<Dim>(state.range(0), backend);
@@ -162,6 +188,11 @@ BENCHMARK(dam_break_step)
     ->UseRealTime();
 BENCHMARK(isph_step<3>)->Apply(sizes_3d)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(ppe_solve_cold<2>)->Apply(sizes_2d)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(tank_neighbor_search<3>)
+    ->Args({40'000L, 0})
+    ->Args({40'000L, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 } // namespace
 

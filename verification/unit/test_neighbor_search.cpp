@@ -14,7 +14,7 @@ namespace {
 
 template <int Dim>
 void compare_with_brute_force(std::size_t n, double radius, std::array<bool, Dim> periodic,
-                              unsigned seed) {
+                              unsigned seed, bool some_outside = false) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   seep::PeriodicBox<Dim> box;
@@ -27,6 +27,12 @@ void compare_with_brute_force(std::size_t n, double radius, std::array<bool, Dim
   for (auto& p : x)
     for (int d = 0; d < Dim; ++d)
       p[d] = box.lo[d] + u(rng) * (box.hi[d] - box.lo[d]);
+  // Every seventh point moved to an image a length away along the periodic directions (a
+  // point not wrapped back into the box): its neighbors are those of the point itself.
+  if (some_outside)
+    for (std::size_t i = 0; i < n; i += 7)
+      for (int d = 0; d < Dim; ++d)
+        if (periodic[d]) x[i][d] += (i % 2 ? 1.0 : -1.0) * (box.hi[d] - box.lo[d]);
 
   seep::CellListSearch<Dim> search(radius, box);
   const auto list = search.build(x);
@@ -103,6 +109,10 @@ TEST(NeighborSearch, MatchesBruteForcePeriodic2D) {
 }
 TEST(NeighborSearch, MatchesBruteForcePeriodic3D) {
   compare_with_brute_force<3>(3000, 0.15, {true, false, true}, 5);
+}
+TEST(NeighborSearch, MatchesBruteForceWithPointsOutsideThePeriodicBox) {
+  compare_with_brute_force<2>(2000, 0.06, {true, true}, 6, true);
+  compare_with_brute_force<3>(3000, 0.15, {false, true, false}, 7, true);
 }
 TEST(NeighborSearch, PeriodicBoxShorterThanThreeRadiiIsRefused) {
   seep::PeriodicBox<2> box;

@@ -33,6 +33,14 @@ template <int Dim> struct PeriodicBox {
     return r;
   }
 
+  /// Whether r lies within half a length along every periodic direction (so that it is the
+  /// minimum image).
+  bool within_half(const Vec<Dim>& r) const {
+    for (int d = 0; d < Dim; ++d)
+      if (periodic[d] && std::abs(r[d]) >= 0.5 * (hi[d] - lo[d])) return false;
+    return true;
+  }
+
   /// The image of x_j nearest x_i: x_j itself, shifted by whole lengths along the periodic
   /// directions where it lies over half a length away.
   Vec<Dim> nearest_image(const Vec<Dim>& xi, Vec<Dim> xj) const {
@@ -255,12 +263,30 @@ private:
     while (true) {
       CellIndex cj;
       bool inside = true;
+      // A cell reached across a periodic face holds the images one length away: x_i - x_j is
+      // shifted by that length for the whole cell, instead of rounding it per candidate (a
+      // division and a libm round for every candidate of a seam cell: the 3D slab's search took
+      // 1.7x as long as without its periodic y). The same separation to the bit wherever it is
+      // under the radius; a candidate still over half a length away (a point outside the box)
+      // falls back to the minimum image.
+      Vec<Dim> shift = Vec<Dim>::Zero();
+      bool seam = false;
       for (int d = 0; d < Dim; ++d) {
         std::int64_t k = ci[d] + off[d];
-        if (box_.periodic[d])
-          k = (k + ncell_[d]) % ncell_[d];
-        else if (k < 0 || k >= ncell_[d])
+        if (box_.periodic[d]) {
+          const double len = box_.hi[d] - box_.lo[d];
+          if (k < 0) { // the cell at the upper face: its points' images lie a length below
+            k += ncell_[d];
+            shift[d] = len;
+            seam = true;
+          } else if (k >= ncell_[d]) {
+            k -= ncell_[d];
+            shift[d] = -len;
+            seam = true;
+          }
+        } else if (k < 0 || k >= ncell_[d]) {
           inside = false;
+        }
         cj[d] = k;
       }
       if (inside) {
@@ -268,7 +294,14 @@ private:
         for (std::int64_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
           const std::int32_t j = sorted_[s];
           if (j == skip) continue;
-          if (box_.separation(xi, sorted_position_[s]).squaredNorm() < r2) f(j);
+          if (seam) {
+            Vec<Dim> r = xi - sorted_position_[s];
+            r += shift;
+            if (!box_.within_half(r)) r = box_.separation(xi, sorted_position_[s]);
+            if (r.squaredNorm() < r2) f(j);
+          } else if (box_.separation(xi, sorted_position_[s]).squaredNorm() < r2) {
+            f(j);
+          }
         }
       }
       int d = 0;
