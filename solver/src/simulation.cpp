@@ -641,7 +641,9 @@ void Simulation<Dim>::restore(const Checkpoint& c, LoopState& loop, RunSummary& 
   }
   try {
     stepper_->restore(std::move(carried), p.layout);
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::invalid_argument& e) { // levels that do not fit together
+    refuse(e.what());
+  } catch (const std::runtime_error& e) { // a level with a zero diagonal, or not factorisable
     refuse(e.what());
   }
   levels_control_->restore_start_levels(c.zone_start_levels);

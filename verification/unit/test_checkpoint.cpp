@@ -190,20 +190,55 @@ TEST(Checkpoint, FilesThatAreNoCheckpointAreBadInput) {
   }
 }
 
-TEST(Checkpoint, CheckpointOfAnotherSceneIsRefused) {
-  const fs::path file = scratch("other") / "c.h5";
+// The checkpoint of the flume stopped after its first step (the flag set before the run).
+seep::Checkpoint first_step_checkpoint(const std::string& folder) {
+  const fs::path file = scratch(folder) / "c.h5";
   seep::Simulation<2> sim(flume_scene());
   seep::RunOptions options;
   options.checkpoint_file = file;
   volatile std::sig_atomic_t stop = 1;
   options.stop = &stop;
   sim.run(options);
-  const seep::Checkpoint checkpoint = seep::read_checkpoint(file);
+  return seep::read_checkpoint(file);
+}
+
+TEST(Checkpoint, CheckpointOfAnotherSceneIsRefused) {
+  const seep::Checkpoint checkpoint = first_step_checkpoint("other");
   // The flume without the probe: the checkpoint's series no longer fit.
   seep::Simulation<2> other(seep::parse_scene(seep::test::kFlume, "other.toml"));
   seep::RunOptions from;
   from.restart = &checkpoint;
   EXPECT_THROW(other.run(from), seep::SceneError);
+}
+
+// A checkpoint whose AMG levels are damaged is bad input, named as such, not a crash or an
+// internal error: arrays that do not add up, a column past its level, a zero diagonal.
+TEST(Checkpoint, DamagedAmgLevelsAreBadInput) {
+  const seep::Checkpoint good = first_step_checkpoint("levels");
+  ASSERT_GE(good.ppe_level_shapes.size(), 9u) << "the flume's hierarchy should have levels";
+  auto refused = [&](const seep::Checkpoint& damaged, const std::string& why) {
+    seep::Simulation<2> restarted(seep::parse_scene(damaged.scene_text, damaged.scene_path));
+    seep::RunOptions from;
+    from.restart = &damaged;
+    try {
+      restarted.run(from);
+      ADD_FAILURE() << why << ": restarted";
+    } catch (const seep::SceneError& e) {
+      EXPECT_TRUE(std::string(e.what()).find("PPE") != std::string::npos ||
+                  std::string(e.what()).find("AMG") != std::string::npos)
+          << why << ": " << e.what();
+    }
+  };
+  seep::Checkpoint short_shapes = good;
+  short_shapes.ppe_level_shapes.resize(good.ppe_level_shapes.size() - 3);
+  refused(short_shapes, "a level missing");
+  seep::Checkpoint wide = good;
+  wide.ppe_level_columns.back() = 1 << 20;
+  refused(wide, "a column past its level");
+  seep::Checkpoint singular = good;
+  std::fill(singular.ppe_level_values.end() - good.ppe_level_shapes.back(),
+            singular.ppe_level_values.end(), 0.0);
+  refused(singular, "a zero coarsest level");
 }
 
 } // namespace
