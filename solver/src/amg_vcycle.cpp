@@ -378,9 +378,7 @@ void AmgVCycle::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
   if (A_.size() == 1) {
     // No coarse level: the setup's matrix solved exactly on the matched rows, Jacobi on the
     // others.
-    b_[0].setZero();
-    for (Eigen::Index u = 0; u < r.size(); ++u)
-      if (setup_row_[u] >= 0) b_[0][setup_row_[u]] = r[u];
+    inject(r, b_[0]);
     cycle(0);
     z.resize(r.size());
     for (Eigen::Index u = 0; u < r.size(); ++u)
@@ -390,6 +388,12 @@ void AmgVCycle::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
   finest_b_ = r;
   finest_cycle();
   z = finest_x_;
+}
+
+void AmgVCycle::inject(const Eigen::VectorXd& v, Eigen::VectorXd& onto) const {
+  onto.setZero();
+  for (Eigen::Index u = 0; u < v.size(); ++u)
+    if (setup_row_[u] >= 0) onto[setup_row_[u]] = v[u];
 }
 
 void AmgVCycle::finest_cycle() {
@@ -404,9 +408,7 @@ void AmgVCycle::finest_cycle() {
   multiply(M, x, res, false);
   res = b - res;
   Eigen::VectorXd& injected = r_[0]; // the setup's rows
-  injected.setZero();
-  for (int u = 0; u < M.rows; ++u)
-    if (setup_row_[u] >= 0) injected[setup_row_[u]] = res[u];
+  inject(res, injected);
   multiply(R_[0], injected, b_[1], false);
   cycle(1);
   const CsrMatrix& P = P_[0];

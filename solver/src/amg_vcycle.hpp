@@ -59,6 +59,8 @@ private:
   void prepare(); // R_l, 1 / a_ii, the coarsest factorisation and the vectors, from A_ and P_
   void cycle(std::size_t level);
   void finest_cycle();
+  // v, in the finest matrix's rows, onto the setup's rows (E v; 0 where no row matched).
+  void inject(const Eigen::VectorXd& v, Eigen::VectorXd& onto) const;
 
   std::vector<CsrMatrix> A_, P_, R_;          // R_l = P_l^T
   std::vector<std::vector<double>> inv_diag_; // 1 / a_ii of A_l

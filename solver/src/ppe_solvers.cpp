@@ -155,11 +155,7 @@ private:
 class AmgHierarchy {
 public:
   AmgHierarchy(SparseMatrix& A, PpeRows rows) : cycle_(A), layout_(rows.layout), size_(A.rows()) {
-    for (std::size_t u = 0; u < rows.particle.size(); ++u) {
-      const auto i = static_cast<std::size_t>(rows.particle[u]);
-      if (i >= row_of_particle_.size()) row_of_particle_.resize(i + 1, -1);
-      row_of_particle_[i] = static_cast<int>(u);
-    }
+    index_rows(rows.particle);
   }
 
   /// A checkpoint's: the levels of another and the particles of its setup rows.
@@ -170,11 +166,7 @@ public:
     if (setup_particles.size() != static_cast<std::size_t>(size_))
       throw std::invalid_argument("AMG hierarchy: " + std::to_string(setup_particles.size()) +
                                   " setup particles for " + std::to_string(size_) + " rows");
-    for (std::size_t u = 0; u < setup_particles.size(); ++u) {
-      const auto i = static_cast<std::size_t>(setup_particles[u]);
-      if (i >= row_of_particle_.size()) row_of_particle_.resize(i + 1, -1);
-      row_of_particle_[i] = static_cast<int>(u);
-    }
+    index_rows(setup_particles);
   }
 
   /// The levels and the particles of the setup's rows (for checkpoints: the same hierarchy).
@@ -209,6 +201,15 @@ public:
   void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) { cycle_.apply(r, z); }
 
 private:
+  // row_of_particle_ from the particle of each setup row.
+  void index_rows(std::span<const std::int32_t> particle) {
+    for (std::size_t u = 0; u < particle.size(); ++u) {
+      const auto i = static_cast<std::size_t>(particle[u]);
+      if (i >= row_of_particle_.size()) row_of_particle_.resize(i + 1, -1);
+      row_of_particle_[i] = static_cast<int>(u);
+    }
+  }
+
   AmgVCycle cycle_;
   std::uint64_t layout_;
   Eigen::Index size_;

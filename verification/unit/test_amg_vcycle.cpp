@@ -37,28 +37,21 @@ Eigen::VectorXd apply(seep::AmgVCycle& cycle, const Eigen::VectorXd& r) {
   return z;
 }
 
-} // namespace
-
-TEST(AmgVCycle, IsASymmetricPositiveDefiniteOperator) {
-  seep::SparseMatrix A = laplacian(150);
-  seep::AmgVCycle cycle(A);
-  EXPECT_GE(cycle.levels(), 4);
-  std::srand(3);
+// (M r1, r2) = (r1, M r2) to round-off, and (M r, r) > 0, on random vectors of `rows`.
+void expect_symmetric_positive_definite(seep::AmgVCycle& cycle, Eigen::Index rows, unsigned seed) {
+  std::srand(seed);
   for (int trial = 0; trial < 3; ++trial) {
-    const Eigen::VectorXd r1 = Eigen::VectorXd::Random(A.rows());
-    const Eigen::VectorXd r2 = Eigen::VectorXd::Random(A.rows());
+    const Eigen::VectorXd r1 = Eigen::VectorXd::Random(rows);
+    const Eigen::VectorXd r2 = Eigen::VectorXd::Random(rows);
     const Eigen::VectorXd z1 = apply(cycle, r1), z2 = apply(cycle, r2);
-    // (M r1, r2) = (r1, M r2) to round-off, and (M r, r) > 0.
     EXPECT_NEAR(z1.dot(r2), r1.dot(z2), 1e-12 * z1.norm() * r2.norm());
     EXPECT_GT(z1.dot(r1), 0.0);
   }
 }
 
-TEST(AmgVCycle, ReducesTheErrorAsAMultigridCycle) {
-  // As a stationary iteration x += M (b - A x): a multigrid cycle cuts the residual by a
-  // factor independent of the grid; for the 5-point Laplacian well under 0.5 a cycle.
-  seep::SparseMatrix A = laplacian(150);
-  seep::AmgVCycle cycle(A);
+// As a stationary iteration x += M (b - A x): a multigrid cycle cuts the residual by a
+// factor independent of the grid; for the 5-point Laplacian well under 0.5 a cycle.
+void expect_multigrid_reduction(seep::AmgVCycle& cycle, const seep::SparseMatrix& A) {
   const Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
   Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
   double before = b.norm();
@@ -68,6 +61,21 @@ TEST(AmgVCycle, ReducesTheErrorAsAMultigridCycle) {
     EXPECT_LT(after, 0.5 * before) << "cycle " << k;
     before = after;
   }
+}
+
+} // namespace
+
+TEST(AmgVCycle, IsASymmetricPositiveDefiniteOperator) {
+  seep::SparseMatrix A = laplacian(150);
+  seep::AmgVCycle cycle(A);
+  EXPECT_GE(cycle.levels(), 4);
+  expect_symmetric_positive_definite(cycle, A.rows(), 3);
+}
+
+TEST(AmgVCycle, ReducesTheErrorAsAMultigridCycle) {
+  seep::SparseMatrix A = laplacian(150);
+  seep::AmgVCycle cycle(A);
+  expect_multigrid_reduction(cycle, A);
 }
 
 TEST(AmgVCycle, SameForOneAndTwoThreads) {
@@ -98,23 +106,8 @@ TEST(AmgVCycle, StaysSymmetricPositiveDefiniteOnALaterMatrix) {
   for (int u = 0; u < later.rows(); ++u)
     setup_row[u] = u < 40 ? -1 : u;
   cycle.set_finest(later, setup_row);
-  std::srand(5);
-  for (int trial = 0; trial < 3; ++trial) {
-    const Eigen::VectorXd r1 = Eigen::VectorXd::Random(later.rows());
-    const Eigen::VectorXd r2 = Eigen::VectorXd::Random(later.rows());
-    const Eigen::VectorXd z1 = apply(cycle, r1), z2 = apply(cycle, r2);
-    EXPECT_NEAR(z1.dot(r2), r1.dot(z2), 1e-12 * z1.norm() * r2.norm());
-    EXPECT_GT(z1.dot(r1), 0.0);
-  }
-  const Eigen::VectorXd b = Eigen::VectorXd::Ones(later.rows());
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(later.rows());
-  double before = b.norm();
-  for (int k = 0; k < 5; ++k) {
-    x += apply(cycle, b - later * x);
-    const double after = (b - later * x).norm();
-    EXPECT_LT(after, 0.5 * before) << "cycle " << k;
-    before = after;
-  }
+  expect_symmetric_positive_definite(cycle, later.rows(), 5);
+  expect_multigrid_reduction(cycle, later);
 }
 
 TEST(AmgVCycle, RebuiltFromItsLevelsIsTheSameCycle) {
