@@ -186,7 +186,13 @@ BENCHMARK(dam_break_step)
     ->Repetitions(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(isph_step<3>)->Apply(sizes_3d)->Unit(benchmark::kMillisecond)->UseRealTime();
+// At least 2 s of steps: a 3D AMG setup costs about 125 ms (9 V-cycles), and the default
+// half second holds 3-4 steps, one of them with a setup, where the tank sets up once in 14.
+BENCHMARK(isph_step<3>)
+    ->Apply(sizes_3d)
+    ->MinTime(2.0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(ppe_solve_cold<2>)->Apply(sizes_2d)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(tank_neighbor_search<3>)
     ->Args({40'000L, 0})

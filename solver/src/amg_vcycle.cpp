@@ -259,7 +259,7 @@ SparseMatrix to_sparse(const CsrMatrix& A) {
 
 } // namespace
 
-AmgVCycle::AmgVCycle(SparseMatrix& A) {
+AmgVCycle::AmgVCycle(SparseMatrix& A, const AmgSettings& settings) {
   start_hypre();
   static_assert(std::is_same_v<HYPRE_Int, int> && std::is_same_v<HYPRE_Complex, double>,
                 "the levels' arrays are hypre's own types");
@@ -276,7 +276,7 @@ AmgVCycle::AmgVCycle(SparseMatrix& A) {
       // Destroyed however the copy below ends.
       const std::unique_ptr<std::remove_pointer_t<HYPRE_Solver>, decltype(&HYPRE_BoomerAMGDestroy)>
           amg(solver, &HYPRE_BoomerAMGDestroy);
-      configure_amg(amg.get());
+      configure_amg(amg.get(), settings);
       HYPRE_BoomerAMGSetup(amg.get(), reinterpret_cast<HYPRE_ParCSRMatrix>(finest.get()), b.get(),
                            x.get());
       auto* data = reinterpret_cast<hypre_ParAMGData*>(amg.get());

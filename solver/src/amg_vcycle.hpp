@@ -29,7 +29,7 @@ public:
   /// Sets BoomerAMG up on A (symmetric positive definite, compressed) and copies its coarse
   /// levels; A is the finest level until set_finest names another. hypre reads A's own arrays,
   /// each row's entries reordered for it while it sets up and restored before this returns.
-  explicit AmgVCycle(SparseMatrix& A);
+  explicit AmgVCycle(SparseMatrix& A, const AmgSettings& settings = {});
   /// The hierarchy of another's operators() and interpolations() (a checkpoint's), the same
   /// cycle; set_finest before the first apply. Throws std::invalid_argument if the levels do
   /// not fit together.

@@ -50,10 +50,11 @@ void start_hypre() {
 
 // BoomerAMG's settings for 2D/3D Poisson-like M-matrices: HMIS coarsening, extended+i
 // interpolation (at most 4 entries per row), strong threshold 0.25 (the fastest of eight
-// settings measured, docs/performance.md); for hypre's own cycle (amg_cg_fresh), one hybrid
-// symmetric Gauss-Seidel sweep (symmetric, as CG needs) and one V-cycle per application.
-// amg_cg runs its own cycle on the hierarchy (amg_vcycle.cpp).
-void configure_amg(HYPRE_Solver amg) {
+// settings measured in 2D, docs/performance.md), after the scene's aggressive levels (HMIS
+// twice, hypre's default multipass interpolation there); for hypre's own cycle (amg_cg_fresh),
+// one hybrid symmetric Gauss-Seidel sweep (symmetric, as CG needs) and one V-cycle per
+// application. amg_cg runs its own cycle on the hierarchy (amg_vcycle.cpp).
+void configure_amg(HYPRE_Solver amg, const AmgSettings& settings) {
   HYPRE_BoomerAMGSetPrintLevel(amg, 0);
   HYPRE_BoomerAMGSetCoarsenType(amg, 10); // HMIS
   HYPRE_BoomerAMGSetInterpType(amg, 6);   // extended+i
@@ -61,6 +62,7 @@ void configure_amg(HYPRE_Solver amg) {
   HYPRE_BoomerAMGSetRelaxType(amg, 6); // hybrid symmetric Gauss-Seidel
   HYPRE_BoomerAMGSetNumSweeps(amg, 1);
   HYPRE_BoomerAMGSetStrongThreshold(amg, 0.25);
+  HYPRE_BoomerAMGSetAggNumLevels(amg, settings.aggressive_levels);
   HYPRE_BoomerAMGSetTol(amg, 0.0);
   HYPRE_BoomerAMGSetMaxIter(amg, 1);
 }

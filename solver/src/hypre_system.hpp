@@ -20,7 +20,7 @@ namespace seep {
 void start_hypre();
 
 /// BoomerAMG's settings: one V-cycle per application (see hypre_system.cpp).
-void configure_amg(HYPRE_Solver amg);
+void configure_amg(HYPRE_Solver amg, const AmgSettings& settings);
 
 // A symmetric matrix as hypre's ParCSR (its compressed columns are its rows), with the vectors
 // of its size; one process, MPI_COMM_SELF.

@@ -103,8 +103,8 @@ private:
 // the hierarchy set up on every matrix: the reference for the reused hierarchy below.
 class FreshAmgCgSolver final : public PpeSolver {
 public:
-  FreshAmgCgSolver(double tolerance, int max_iterations)
-      : tolerance_(tolerance), max_iterations_(max_iterations) {
+  FreshAmgCgSolver(double tolerance, int max_iterations, AmgSettings amg)
+      : tolerance_(tolerance), max_iterations_(max_iterations), amg_(amg) {
     start_hypre();
   }
 
@@ -117,7 +117,7 @@ public:
     system.set_x(guess.data());
     HYPRE_Solver amg, pcg;
     HYPRE_BoomerAMGCreate(&amg);
-    configure_amg(amg);
+    configure_amg(amg, amg_);
     HYPRE_ParCSRPCGCreate(MPI_COMM_SELF, &pcg);
     HYPRE_PCGSetTol(pcg, tolerance_);
     HYPRE_PCGSetMaxIter(pcg, max_iterations_);
@@ -145,6 +145,7 @@ public:
 private:
   double tolerance_;
   int max_iterations_;
+  AmgSettings amg_;
 };
 
 // A BoomerAMG hierarchy set up on one step's matrix A_s, applied as one V-cycle (amg_vcycle.hpp,
@@ -154,7 +155,8 @@ private:
 // The cycle is symmetric positive definite for any A: a valid CG preconditioner.
 class AmgHierarchy {
 public:
-  AmgHierarchy(SparseMatrix& A, PpeRows rows) : cycle_(A), layout_(rows.layout), size_(A.rows()) {
+  AmgHierarchy(SparseMatrix& A, PpeRows rows, const AmgSettings& amg)
+      : cycle_(A, amg), layout_(rows.layout), size_(A.rows()) {
     index_rows(rows.particle);
   }
 
@@ -246,7 +248,8 @@ private:
 // within the runs' spread (docs/performance.md).
 class AmgCgSolver final : public PpeSolver {
 public:
-  AmgCgSolver(double tolerance, int max_iterations) : tolerance_(tolerance) {
+  AmgCgSolver(double tolerance, int max_iterations, AmgSettings amg)
+      : tolerance_(tolerance), amg_(amg) {
     start_hypre();
     cg_.setTolerance(tolerance);
     cg_.setMaxIterations(max_iterations);
@@ -259,7 +262,7 @@ public:
                         excess_iterations_ <= kSetupIterations && hierarchy_->match(A, rows) >= 0.9;
     if (!reused) {
       hierarchy_.reset(); // the old hierarchy freed before the new one is built
-      hierarchy_ = std::make_unique<AmgHierarchy>(A, rows);
+      hierarchy_ = std::make_unique<AmgHierarchy>(A, rows, amg_);
     }
     cg_.preconditioner().use(hierarchy_.get());
     cg_.compute(A);
@@ -300,6 +303,7 @@ public:
 
 private:
   double tolerance_;
+  AmgSettings amg_;
   // Lower | Upper: Eigen multiplies the symmetric A row by row, in parallel.
   Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, AmgPreconditioner> cg_;
   std::unique_ptr<AmgHierarchy> hierarchy_;
@@ -309,8 +313,8 @@ private:
 
 } // namespace
 
-std::unique_ptr<PpeSolver> make_ppe_solver(PpeBackend backend, double tolerance,
-                                           int max_iterations) {
+std::unique_ptr<PpeSolver> make_ppe_solver(PpeBackend backend, double tolerance, int max_iterations,
+                                           AmgSettings amg) {
   switch (backend) {
   case PpeBackend::cholmod:
     return std::make_unique<CholmodSolver>(tolerance);
@@ -323,9 +327,9 @@ std::unique_ptr<PpeSolver> make_ppe_solver(PpeBackend backend, double tolerance,
         CgSolver<Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>>>>(
         name_of(backend), tolerance, max_iterations);
   case PpeBackend::amg_cg:
-    return std::make_unique<AmgCgSolver>(tolerance, max_iterations);
+    return std::make_unique<AmgCgSolver>(tolerance, max_iterations, amg);
   case PpeBackend::amg_cg_fresh:
-    return std::make_unique<FreshAmgCgSolver>(tolerance, max_iterations);
+    return std::make_unique<FreshAmgCgSolver>(tolerance, max_iterations, amg);
   }
   throw std::invalid_argument("unknown PPE backend " + std::to_string(static_cast<int>(backend)));
 }

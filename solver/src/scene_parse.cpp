@@ -790,6 +790,8 @@ private:
     s.ppe_backend = choice<PpeBackend>(ppe, "ppe.backend");
     s.ppe_tolerance = real_of(value(ppe, "ppe.tolerance"));
     s.ppe_max_iterations = static_cast<int>(value(ppe, "ppe.max_iterations").as_integer()->get());
+    s.ppe_amg_aggressive_levels =
+        static_cast<int>(value(ppe, "ppe.amg_aggressive_levels").as_integer()->get());
 
     const toml::table* time = section("time");
     s.t_end = real_of(value(time, "time.t_end"));

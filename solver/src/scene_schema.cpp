@@ -495,16 +495,17 @@ std::vector<SchemaKey> make_keys() {
           .describe("Steps between remeshes (remeshing = \"lattice\")."),
 
       key("ppe.backend", string, "-")
-          .defaults("\"amg_cg\"", "\"cg_jacobi\"")
+          .defaults("\"amg_cg\"")
           .choices(choice_names<PpeBackend>())
           .describe("Direct Cholesky (CHOLMOD), or conjugate gradients with a Jacobi, "
                     "incomplete-Cholesky or algebraic-multigrid (hypre BoomerAMG, one V-cycle) "
                     "preconditioner. amg_cg: the AMG hierarchy kept across steps, its rows "
                     "matched by particle, and set up again once the extra iterations it costs "
                     "exceed a setup's time; amg_cg_fresh: set up on every matrix. The "
-                    "defaults are the fastest measured (docs/performance.md): amg_cg for the "
-                    "2D step at 10k-160k particles, cg_jacobi in 3D (the 40k tank 205 against "
-                    "254 ms a step, the porous Kasama slab 48 against 53 s over 0.6 s)."),
+                    "default, amg_cg, is the fastest measured (docs/performance.md) for the 2D "
+                    "step at 10k-160k particles and in 3D with one aggressive level (the 40k "
+                    "tank's solve 49 against 73 ms a step under cg_jacobi, the porous Kasama "
+                    "slab's 6.4 against 12.1 s over 0.6 s)."),
       key("ppe.tolerance", real, "-")
           .defaults("1e-8")
           .range(left_open(0, 1e-2))
@@ -513,6 +514,14 @@ std::vector<SchemaKey> make_keys() {
           .defaults("5000")
           .range(closed(1, int_max))
           .describe("Iteration limit of the iterative backends."),
+      key("ppe.amg_aggressive_levels", integer, "-")
+          .defaults("0", "1")
+          .range(closed(0, 10))
+          .describe("amg_cg and amg_cg_fresh: the number of BoomerAMG's finest levels coarsened "
+                    "aggressively (HMIS twice, multipass interpolation). In 3D one such level "
+                    "lowers the operator complexity from 1.5 to 1.04 and halves the cycle's "
+                    "cost at a similar iteration count; in 2D it doubles the iterations "
+                    "(docs/performance.md)."),
 
       key("time.t_end", real, "s")
           .required()

@@ -213,7 +213,8 @@ template <int Dim> Simulation<Dim>::Simulation(const Scene& scene) : scene_(scen
     s.density_relaxation_dt = scene.dt ? *scene.dt : nominal_dt_;
   stepper_ = std::make_unique<StabilizedIsph<Dim>>(
       s, kernel, periodic_box<Dim>(scene),
-      make_ppe_solver(scene.ppe_backend, scene.ppe_tolerance, scene.ppe_max_iterations),
+      make_ppe_solver(scene.ppe_backend, scene.ppe_tolerance, scene.ppe_max_iterations,
+                      AmgSettings{scene.ppe_amg_aggressive_levels}),
       PorosityField<Dim>(scene, kernel));
   stepper_->calibrate_density(particles_); // also sets the initial geometry
   if (scene.remeshing == Remeshing::lattice) {

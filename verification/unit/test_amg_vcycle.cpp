@@ -31,6 +31,37 @@ seep::SparseMatrix laplacian(int m) {
   return A;
 }
 
+// The 27-point Laplacian on an m^3 grid with Dirichlet walls (every neighbor -1, diagonal 26
+// raised by up to 10%): a 3D stencil as wide as the PPE's rows in 3D (tens of entries).
+seep::SparseMatrix laplacian_3d(int m) {
+  std::vector<Eigen::Triplet<double>> t;
+  auto at = [m](int x, int y, int z) { return (z * m + y) * m + x; };
+  for (int z = 0; z < m; ++z)
+    for (int y = 0; y < m; ++y)
+      for (int x = 0; x < m; ++x) {
+        const int q = at(x, y, z);
+        t.emplace_back(q, q, 26.0 + 2.6 * std::abs(std::sin(0.37 * q)));
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int xx = x + dx, yy = y + dy, zz = z + dz;
+              if ((dx || dy || dz) && xx >= 0 && xx < m && yy >= 0 && yy < m && zz >= 0 && zz < m)
+                t.emplace_back(q, at(xx, yy, zz), -1.0);
+            }
+      }
+  seep::SparseMatrix A(m * m * m, m * m * m);
+  A.setFromTriplets(t.begin(), t.end());
+  return A;
+}
+
+// Entries of the coarse levels over those of A: the cycle's cost beyond its finest level.
+double coarse_complexity(const seep::AmgVCycle& cycle, const seep::SparseMatrix& A) {
+  double entries = 0;
+  for (const seep::CsrMatrix& level : cycle.operators())
+    entries += static_cast<double>(level.value.size());
+  return entries / static_cast<double>(A.nonZeros());
+}
+
 Eigen::VectorXd apply(seep::AmgVCycle& cycle, const Eigen::VectorXd& r) {
   Eigen::VectorXd z;
   cycle.apply(r, z);
@@ -50,7 +81,7 @@ void expect_symmetric_positive_definite(seep::AmgVCycle& cycle, Eigen::Index row
 }
 
 // As a stationary iteration x += M (b - A x): a multigrid cycle cuts the residual by a
-// factor independent of the grid; for the 5-point Laplacian well under 0.5 a cycle.
+// factor independent of the grid; for the Laplacian under 0.5 a cycle.
 void expect_multigrid_reduction(seep::AmgVCycle& cycle, const seep::SparseMatrix& A) {
   const Eigen::VectorXd b = Eigen::VectorXd::Ones(A.rows());
   Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
@@ -76,6 +107,19 @@ TEST(AmgVCycle, ReducesTheErrorAsAMultigridCycle) {
   seep::SparseMatrix A = laplacian(150);
   seep::AmgVCycle cycle(A);
   expect_multigrid_reduction(cycle, A);
+}
+
+TEST(AmgVCycle, AggressiveCoarseningIsAThinnerCycleStillSymmetricAndConvergent) {
+  // One aggressively coarsened level (ppe.amg_aggressive_levels, the 3D default): far fewer
+  // coarse entries, still a symmetric positive definite multigrid cycle.
+  seep::SparseMatrix A = laplacian_3d(30);
+  seep::AmgVCycle classic(A), aggressive(A, seep::AmgSettings{1});
+  const double thin = coarse_complexity(aggressive, A), wide = coarse_complexity(classic, A);
+  // Measured: 0.014 against 0.43 of A's entries; the residual cut by 0.26-0.42 a cycle
+  // (classic: 0.1).
+  EXPECT_LT(thin, 0.1 * wide);
+  expect_symmetric_positive_definite(aggressive, A.rows(), 7);
+  expect_multigrid_reduction(aggressive, A);
 }
 
 TEST(AmgVCycle, SameForOneAndTwoThreads) {

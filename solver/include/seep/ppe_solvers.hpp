@@ -82,11 +82,19 @@ public:
   virtual void restore(const PpeCarriedState& /*state*/, std::uint64_t /*layout*/) {}
 };
 
+/// BoomerAMG's coarsening for amg_cg and amg_cg_fresh: aggressive_levels, the finest levels
+/// coarsened aggressively (HMIS applied twice, multipass interpolation), the rest by HMIS with
+/// extended+i interpolation. One aggressive level lowers a 3D matrix's operator complexity from
+/// 1.5 to 1.04 at a similar iteration count (docs/performance.md); in 2D it doubles the count.
+struct AmgSettings {
+  int aggressive_levels = 0;
+};
+
 /// backend: cholmod | cg_jacobi | cg_ichol | amg_cg (hypre BoomerAMG-preconditioned CG, the
 /// hierarchy kept across steps while it serves) | amg_cg_fresh (the hierarchy set up on every
 /// matrix).
 /// tolerance: relative residual.
-std::unique_ptr<PpeSolver> make_ppe_solver(PpeBackend backend, double tolerance,
-                                           int max_iterations);
+std::unique_ptr<PpeSolver> make_ppe_solver(PpeBackend backend, double tolerance, int max_iterations,
+                                           AmgSettings amg = {});
 
 } // namespace seep

@@ -179,6 +179,7 @@ struct Scene {
   PpeBackend ppe_backend = PpeBackend::amg_cg;
   double ppe_tolerance = 1e-8; // relative residual for iterative backends
   int ppe_max_iterations = 5000;
+  int ppe_amg_aggressive_levels = 0; // BoomerAMG's finest levels coarsened aggressively
 
   // [time]
   double t_end = 1.0;
