@@ -52,7 +52,8 @@ void compare_with_brute_force(std::size_t n, double radius, std::array<bool, Dim
   EXPECT_GT(pairs, n); // the test means something: points do have neighbors
 
   // Queries among the same points: every third point skipping itself (its list must equal its
-  // build() list), and new points skipping nothing, against brute force; lists sorted.
+  // build() list), and new points skipping nothing, inside the box and around it, against
+  // brute force; lists sorted.
   std::vector<seep::Vec<Dim>> queries;
   std::vector<std::int64_t> skip;
   for (std::size_t i = 0; i < n; i += 3)
@@ -61,6 +62,13 @@ void compare_with_brute_force(std::size_t n, double radius, std::array<bool, Dim
     seep::Vec<Dim> q;
     for (int d = 0; d < Dim; ++d)
       q[d] = box.lo[d] + u(rng) * (box.hi[d] - box.lo[d]);
+    queries.push_back(q), skip.push_back(-1);
+  }
+  // And points up to 1.5 radii outside the box (beyond the binned points' cells).
+  for (std::size_t k = 0; k < 200; ++k) {
+    seep::Vec<Dim> q;
+    for (int d = 0; d < Dim; ++d)
+      q[d] = box.lo[d] - 1.5 * radius + u(rng) * (box.hi[d] - box.lo[d] + 3.0 * radius);
     queries.push_back(q), skip.push_back(-1);
   }
   const auto found = search.query(x, queries, skip);

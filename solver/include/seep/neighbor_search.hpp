@@ -196,14 +196,19 @@ private:
     return list;
   }
 
+  // Cells of at least half the radius: the candidates of a query are the runs of cells along x,
+  // one per row of cells its ball reaches (a 5^3 block, less the rows out of reach, holds about
+  // half the candidates of a 3^3 block of radius-wide cells).
   void bin(const std::vector<Vec<Dim>>& x) {
     const std::size_t n = x.size();
+    const double width = radius_ / kCellsPerRadius;
     origin_ = Vec<Dim>::Zero();
     for (int d = 0; d < Dim; ++d) {
       if (box_.periodic[d]) {
         origin_[d] = box_.lo[d];
         ncell_[d] = std::max<std::int64_t>(
-            3, static_cast<std::int64_t>(std::floor((box_.hi[d] - box_.lo[d]) / radius_)));
+            3 * kCellsPerRadius,
+            static_cast<std::int64_t>(std::floor((box_.hi[d] - box_.lo[d]) / width)));
         cell_size_[d] = (box_.hi[d] - box_.lo[d]) / static_cast<double>(ncell_[d]);
       } else {
         double lo = n ? x[0][d] : 0.0, hi = lo;
@@ -212,13 +217,15 @@ private:
           hi = std::max(hi, p[d]);
         }
         origin_[d] = lo;
-        cell_size_[d] = radius_;
-        ncell_[d] = static_cast<std::int64_t>(std::floor((hi - lo) / radius_)) + 1;
+        cell_size_[d] = width;
+        ncell_[d] = static_cast<std::int64_t>(std::floor((hi - lo) / width)) + 1;
       }
     }
     std::int64_t total = 1;
-    for (int d = 0; d < Dim; ++d)
+    for (int d = 0; d < Dim; ++d) {
       total *= ncell_[d];
+      inverse_size_[d] = 1.0 / cell_size_[d];
+    }
     cell_start_.assign(static_cast<std::size_t>(total + 1), 0);
     cell_of_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -231,7 +238,7 @@ private:
     std::vector<std::int64_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i)
       sorted_[fill[cell_of_[i]]++] = static_cast<std::int32_t>(i);
-    // The positions in cell order: a cell's candidates are read from one contiguous run.
+    // The positions in cell order: a run's candidates are read from one contiguous stretch.
     sorted_position_.resize(n);
     for (std::size_t s = 0; s < n; ++s)
       sorted_position_[s] = x[static_cast<std::size_t>(sorted_[s])];
@@ -241,10 +248,16 @@ private:
     CellIndex c;
     for (int d = 0; d < Dim; ++d) {
       auto k = static_cast<std::int64_t>(std::floor((p[d] - origin_[d]) / cell_size_[d]));
-      if (box_.periodic[d]) k = ((k % ncell_[d]) + ncell_[d]) % ncell_[d];
+      if (box_.periodic[d]) k = wrapped(k, d);
       c[d] = std::clamp<std::int64_t>(k, 0, ncell_[d] - 1);
     }
     return c;
+  }
+
+  static constexpr int kCellsPerRadius = 2; // cells across a radius
+
+  std::int64_t wrapped(std::int64_t k, int d) const {
+    return ((k % ncell_[d]) + ncell_[d]) % ncell_[d];
   }
 
   std::int64_t linear(const CellIndex& c) const {
@@ -256,57 +269,86 @@ private:
 
   /// Calls f(j) for every binned point j within the radius of xi, but skip.
   template <class F> void for_each_candidate(const Vec<Dim>& xi, std::int64_t skip, F&& f) const {
-    const CellIndex ci = cell_coords(xi);
     const double r2 = radius_ * radius_;
-    std::array<int, Dim> off;
-    off.fill(-1);
+    // A margin of cells, so that rounding in the cell coordinates never drops a point just
+    // inside the radius (it only adds candidates, which the distance test removes).
+    constexpr double margin = 1e-6;
+    // The query in cell units, and the cells its ball reaches along each direction (unwrapped
+    // along periodic ones; cut to the grid along the others).
+    std::array<double, Dim> c;
+    CellIndex lo, hi;
+    for (int d = 0; d < Dim; ++d) {
+      c[d] = (xi[d] - origin_[d]) * inverse_size_[d];
+      const double reach = radius_ * inverse_size_[d] + margin;
+      lo[d] = static_cast<std::int64_t>(std::floor(c[d] - reach));
+      hi[d] = static_cast<std::int64_t>(std::floor(c[d] + reach));
+      if (!box_.periodic[d]) {
+        lo[d] = std::max<std::int64_t>(lo[d], 0);
+        hi[d] = std::min<std::int64_t>(hi[d], ncell_[d] - 1);
+        if (lo[d] > hi[d]) return;
+      }
+    }
+    // A cell reached across a periodic face (an unwrapped index k = k_w + m ncell) holds the
+    // images m lengths away: x_i - x_j is shifted by that for the whole cell, instead of
+    // rounding it per candidate (a division and a libm round for every candidate of a seam
+    // cell: the 3D slab's search took 1.7x as long as without its periodic y). The same
+    // separation to the bit wherever it is under the radius; a candidate still over half a
+    // length away (a point outside the box) falls back to the minimum image.
+    auto image = [&](std::int64_t k, int d, CellIndex& cell, Vec<Dim>& shift) {
+      if (!box_.periodic[d]) {
+        cell[d] = k;
+        return false;
+      }
+      cell[d] = wrapped(k, d);
+      const auto m = (k - cell[d]) / ncell_[d];
+      shift[d] = -static_cast<double>(m) * (box_.hi[d] - box_.lo[d]);
+      return m != 0;
+    };
+    CellIndex row = lo; // the cell of the run along x (row[0] unused)
     while (true) {
-      CellIndex cj;
-      bool inside = true;
-      // A cell reached across a periodic face holds the images one length away: x_i - x_j is
-      // shifted by that length for the whole cell, instead of rounding it per candidate (a
-      // division and a libm round for every candidate of a seam cell: the 3D slab's search took
-      // 1.7x as long as without its periodic y). The same separation to the bit wherever it is
-      // under the radius; a candidate still over half a length away (a point outside the box)
-      // falls back to the minimum image.
-      Vec<Dim> shift = Vec<Dim>::Zero();
-      bool seam = false;
-      for (int d = 0; d < Dim; ++d) {
-        std::int64_t k = ci[d] + off[d];
-        if (box_.periodic[d]) {
-          const double len = box_.hi[d] - box_.lo[d];
-          if (k < 0) { // the cell at the upper face: its points' images lie a length below
-            k += ncell_[d];
-            shift[d] = len;
-            seam = true;
-          } else if (k >= ncell_[d]) {
-            k -= ncell_[d];
-            shift[d] = -len;
-            seam = true;
-          }
-        } else if (k < 0 || k >= ncell_[d]) {
-          inside = false;
-        }
-        cj[d] = k;
+      // Rows out of the ball's reach (their nearest distance to it) are skipped. (Cutting each
+      // run to the ball's chord at its row as well made the search slower: 3.9 against 3.1 ms
+      // at 40k in 2D, 18.6 against 17.1 in 3D.)
+      double gap2 = 0.0;
+      for (int d = 1; d < Dim; ++d) {
+        const auto k = static_cast<double>(row[d]);
+        const double gap = std::max({k - c[d], c[d] - (k + 1.0), 0.0}) - margin;
+        if (gap > 0) gap2 += gap * gap * cell_size_[d] * cell_size_[d];
       }
-      if (inside) {
-        const std::int64_t c = linear(cj);
-        for (std::int64_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-          const std::int32_t j = sorted_[s];
-          if (j == skip) continue;
-          if (seam) {
-            Vec<Dim> r = xi - sorted_position_[s];
-            r += shift;
-            if (!box_.within_half(r)) r = box_.separation(xi, sorted_position_[s]);
-            if (r.squaredNorm() < r2) f(j);
-          } else if (box_.separation(xi, sorted_position_[s]).squaredNorm() < r2) {
-            f(j);
+      if (gap2 < r2) {
+        CellIndex cell;
+        Vec<Dim> shift = Vec<Dim>::Zero();
+        bool seam = false;
+        for (int d = 1; d < Dim; ++d)
+          seam |= image(row[d], d, cell, shift);
+        std::int64_t x0 = lo[0];
+        const std::int64_t x1 = hi[0];
+        // The run, in stretches that stay on one side of a periodic x face.
+        while (x0 <= x1) {
+          const bool seam_x = image(x0, 0, cell, shift);
+          const std::int64_t last =
+              box_.periodic[0] ? std::min(x1, x0 + (ncell_[0] - 1 - cell[0])) : x1;
+          const std::int64_t first_cell = linear(cell);
+          const std::int64_t end = cell_start_[first_cell + (last - x0) + 1];
+          const bool across = seam || seam_x;
+          for (std::int64_t s = cell_start_[first_cell]; s < end; ++s) {
+            const std::int32_t j = sorted_[s];
+            if (j == skip) continue;
+            if (across) {
+              Vec<Dim> r = xi - sorted_position_[s];
+              r += shift;
+              if (!box_.within_half(r)) r = box_.separation(xi, sorted_position_[s]);
+              if (r.squaredNorm() < r2) f(j);
+            } else if (box_.separation(xi, sorted_position_[s]).squaredNorm() < r2) {
+              f(j);
+            }
           }
+          x0 = last + 1;
         }
       }
-      int d = 0;
-      while (d < Dim && ++off[d] > 1)
-        off[d++] = -1;
+      int d = 1;
+      while (d < Dim && ++row[d] > hi[d])
+        row[d] = lo[d], ++d;
       if (d == Dim) break;
     }
   }
@@ -315,6 +357,7 @@ private:
   PeriodicBox<Dim> box_;
   Vec<Dim> origin_;
   std::array<double, Dim> cell_size_{};
+  std::array<double, Dim> inverse_size_{}; // the queries' cell coordinates, margin included
   std::array<std::int64_t, Dim> ncell_{};
   std::vector<std::int64_t> cell_start_;
   std::vector<std::int64_t> cell_of_;
