@@ -706,16 +706,32 @@ private:
     }
     const WallRow<Dim> wall_row{p,       list_, pairs_, vstar, eta2_, s_.laplacian_scale,
                                 s_.rho0, dt,    v0};
-    // Row u's entries go straight into A's arrays, to a slice at most its neighbors and itself
-    // long (row_start_), so the rows fill in parallel with no allocation per row (a vector per
-    // row, grown entry by entry, was 40% of the assembly at 40k unknowns) and no second copy
-    // of the matrix (a buffer was 0.3 KiB per particle of peak memory); compacted below.
+    // Which neighbors of particle i enter its row: water rows couple to the wall unknowns;
+    // where there are none (mirrored walls, P'_w = P'_i) the pair adds nothing to the
+    // Laplacian of P'.
+    auto couples = [&](std::int64_t i, std::int32_t j) {
+      return is_fluid(j) || (is_fluid(i) && wall_unknowns);
+    };
+    // Row u's entries go straight into A's arrays, to a slice as long as its unknown
+    // neighbors and itself (row_start_, counted first), so the rows fill in parallel with no
+    // allocation per row (a vector per row, grown entry by entry, was 40% of the assembly at
+    // 40k unknowns), no second copy of the matrix (a buffer was 0.3 KiB per particle of peak
+    // memory) and, unless repeated columns are summed, no compaction after (a serial move of
+    // the whole matrix, 1 ms a step in the 40k dam break).
     row_start_.resize(static_cast<std::size_t>(nu) + 1);
     row_start_[0] = 0;
+#pragma omp parallel for schedule(static)
     for (int u = 0; u < nu; ++u) {
       const std::int64_t i = unknown_particle_[u];
-      row_start_[u + 1] = row_start_[u] + (list_.end(i) - list_.begin(i)) + 1;
+      std::int64_t length = 1;
+      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
+        const auto j = list_.index[k];
+        length += couples(i, j) && unknown_of_[j] >= 0;
+      }
+      row_start_[u + 1] = length;
     }
+    for (int u = 0; u < nu; ++u)
+      row_start_[u + 1] += row_start_[u];
     A_.resize(nu, nu);
     A_.resizeNonZeros(static_cast<Eigen::Index>(row_start_[nu]));
     int* cols = A_.innerIndexPtr();
@@ -732,9 +748,7 @@ private:
       int m = 0;
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        // Water rows couple to the wall unknowns; where there are none (mirrored walls,
-        // P'_w = P'_i) the pair adds nothing to the Laplacian of P'.
-        if (!is_fluid(j) && (!fluid_row || !wall_unknowns)) continue;
+        if (!couples(i, j)) continue;
         const double morris = s_.laplacian_scale * laplacian_weight(pairs_, i, k, eta2_);
         const double w = pair_weight(i, j, morris);
         diag += w;
@@ -814,9 +828,18 @@ private:
       }
       row_size_[u] = m;
     }
-    // Compact the slices in place (each row moves down, never past a row not yet moved).
+    // Compact the slices in place where rows were shortened (each row moves down, never past
+    // a row not yet moved).
     int* outer = A_.outerIndexPtr();
     outer[0] = 0;
+    bool shortened = false;
+#pragma omp parallel for schedule(static) reduction(|| : shortened)
+    for (int u = 0; u < nu; ++u)
+      shortened = shortened || row_size_[u] != row_start_[u + 1] - row_start_[u];
+    if (!shortened) {
+      std::copy(row_start_.begin(), row_start_.end(), outer);
+      return;
+    }
     for (int u = 0; u < nu; ++u) {
       const auto from = static_cast<std::ptrdiff_t>(row_start_[u]);
       if (from != outer[u]) {
