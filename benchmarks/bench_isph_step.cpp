@@ -187,7 +187,7 @@ BENCHMARK(dam_break_step)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 // At least 2 s of steps: a 3D AMG setup costs about 125 ms (9 V-cycles), and the default
-// half second holds 3-4 steps, one of them with a setup, where the tank sets up once in 14.
+// half second holds 3-4 steps, one of them with a setup, where the tank sets up once in 10-14.
 BENCHMARK(isph_step<3>)
     ->Apply(sizes_3d)
     ->MinTime(2.0)

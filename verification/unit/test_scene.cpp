@@ -281,6 +281,7 @@ void expect_same_scene(const seep::Scene& a, const seep::Scene& b) {
   EXPECT_EQ(a.ppe_backend, b.ppe_backend);
   EXPECT_EQ(a.ppe_tolerance, b.ppe_tolerance);
   EXPECT_EQ(a.ppe_max_iterations, b.ppe_max_iterations);
+  EXPECT_EQ(a.ppe_amg_aggressive_levels, b.ppe_amg_aggressive_levels);
   EXPECT_EQ(a.t_end, b.t_end);
   EXPECT_EQ(a.dt, b.dt);
   EXPECT_EQ(a.cfl, b.cfl);
@@ -358,6 +359,7 @@ TEST(SceneParse, Valid2DSceneGetsValuesAndDefaults) {
   EXPECT_EQ(s.ppe_backend, d.ppe_backend);
   EXPECT_EQ(s.ppe_tolerance, d.ppe_tolerance);
   EXPECT_EQ(s.ppe_max_iterations, d.ppe_max_iterations);
+  EXPECT_EQ(s.ppe_amg_aggressive_levels, d.ppe_amg_aggressive_levels);
   EXPECT_EQ(s.cfl, d.cfl);
   EXPECT_EQ(s.viscous_number, d.viscous_number);
   EXPECT_EQ(s.force_number, d.force_number);
@@ -383,6 +385,7 @@ TEST(SceneParse, Valid3DSceneGetsEveryValue) {
   EXPECT_EQ(s.wall_faces, (std::vector<std::string>{"x-", "x+", "z-"}));
   EXPECT_EQ(s.wall_layers, 2);
   EXPECT_EQ(s.gravity, (std::vector<double>{0.0, 0.0, -9.81})); // the 3D default
+  EXPECT_EQ(s.ppe_amg_aggressive_levels, 1);                    // the 3D default (0 in 2D)
   EXPECT_EQ(s.rho, 998.2);
   EXPECT_EQ(s.nu, 0.0);
   EXPECT_EQ(s.added_mass_coefficient, 0.5);
@@ -546,6 +549,13 @@ TEST(SceneErrors, SyntaxErrorNamesLineAndColumn) {
   // dx is on line 10 of kScene2D.
   EXPECT_EQ(message.rfind(kFile + ":10:", 0), 0u) << message;
   expect_message(message, {"syntax error"});
+}
+
+TEST(SceneErrors, AmgAggressiveLevelsOutOfRange) {
+  expect_error(kScene2D + "\n[ppe]\namg_aggressive_levels = 11\n",
+               {"ppe.amg_aggressive_levels", "11"});
+  expect_error(kScene2D + "\n[ppe]\namg_aggressive_levels = -1\n",
+               {"ppe.amg_aggressive_levels", "-1"});
 }
 
 TEST(SceneErrors, WrongType) {
