@@ -222,10 +222,8 @@ private:
       }
     }
     std::int64_t total = 1;
-    for (int d = 0; d < Dim; ++d) {
+    for (int d = 0; d < Dim; ++d)
       total *= ncell_[d];
-      inverse_size_[d] = 1.0 / cell_size_[d];
-    }
     cell_start_.assign(static_cast<std::size_t>(total + 1), 0);
     cell_of_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -244,10 +242,15 @@ private:
       sorted_position_[s] = x[static_cast<std::size_t>(sorted_[s])];
   }
 
+  /// Where a point lies along direction d, in cells from the origin.
+  double coordinate(double x, int d) const {
+    return (x - origin_[d]) / cell_size_[d];
+  }
+
   CellIndex cell_coords(const Vec<Dim>& p) const {
     CellIndex c;
     for (int d = 0; d < Dim; ++d) {
-      auto k = static_cast<std::int64_t>(std::floor((p[d] - origin_[d]) / cell_size_[d]));
+      auto k = static_cast<std::int64_t>(std::floor(coordinate(p[d], d)));
       if (box_.periodic[d]) k = wrapped(k, d);
       c[d] = std::clamp<std::int64_t>(k, 0, ncell_[d] - 1);
     }
@@ -278,8 +281,8 @@ private:
     std::array<double, Dim> c;
     CellIndex lo, hi;
     for (int d = 0; d < Dim; ++d) {
-      c[d] = (xi[d] - origin_[d]) * inverse_size_[d];
-      const double reach = radius_ * inverse_size_[d] + margin;
+      c[d] = coordinate(xi[d], d);
+      const double reach = radius_ / cell_size_[d] + margin;
       lo[d] = static_cast<std::int64_t>(std::floor(c[d] - reach));
       hi[d] = static_cast<std::int64_t>(std::floor(c[d] + reach));
       if (!box_.periodic[d]) {
@@ -357,7 +360,6 @@ private:
   PeriodicBox<Dim> box_;
   Vec<Dim> origin_;
   std::array<double, Dim> cell_size_{};
-  std::array<double, Dim> inverse_size_{}; // the queries' cell coordinates, margin included
   std::array<std::int64_t, Dim> ncell_{};
   std::vector<std::int64_t> cell_start_;
   std::vector<std::int64_t> cell_of_;
