@@ -19,7 +19,9 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <type_traits>
+#include <utility>
 
 namespace seep {
 namespace {
@@ -37,6 +39,27 @@ constexpr int kParallelRows = 2048;
 int sweep_blocks(int rows) {
   if (rows < kParallelRows) return 1;
   return 2 * ((rows + 2 * kBlockRows - 1) / (2 * kBlockRows));
+}
+
+// The first row of block b of a level's rows cut into `blocks`.
+int block_start(int rows, int blocks, int b) {
+  return static_cast<int>(static_cast<std::int64_t>(rows) * b / blocks);
+}
+
+// Sorts each row's entries by column (hypre's levels put the diagonal first).
+void sort_rows(CsrMatrix& M) {
+  std::vector<std::pair<int, double>> row;
+  for (int r = 0; r < M.rows; ++r) {
+    const auto first = static_cast<std::size_t>(M.start[r]);
+    const auto last = static_cast<std::size_t>(M.start[r + 1]);
+    row.clear();
+    for (std::size_t q = first; q < last; ++q)
+      row.emplace_back(M.col[q], M.value[q]);
+    std::sort(row.begin(), row.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t q = first; q < last; ++q)
+      std::tie(M.col[q], M.value[q]) = row[q - first];
+  }
 }
 
 // 1 / a_ii of a square level.
@@ -198,10 +221,6 @@ CsrMatrix transpose(const CsrMatrix& P) {
   return R;
 }
 
-CsrView view(const CsrMatrix& M, const std::vector<double>& inv_diag) {
-  return {M.rows, M.start.data(), M.col.data(), M.value.data(), inv_diag.data()};
-}
-
 // y = M x (add: y += M x).
 void multiply(const CsrView& M, const Eigen::VectorXd& x, Eigen::VectorXd& y, bool add) {
 #pragma omp parallel for schedule(static) if (M.rows >= kParallelRows)
@@ -216,32 +235,136 @@ void multiply(const CsrMatrix& M, const Eigen::VectorXd& x, Eigen::VectorXd& y, 
   multiply(CsrView{M.rows, M.start.data(), M.col.data(), M.value.data(), nullptr}, x, y, add);
 }
 
-// One Gauss-Seidel sweep over each block, forward or backward, reading the other blocks' x
-// as they were before the sweep (old): Jacobi between blocks.
-void sweep(const CsrView& A, const Eigen::VectorXd& b, Eigen::VectorXd& x, Eigen::VectorXd& old,
-           bool forward) {
+// The post-smoother: one backward Gauss-Seidel sweep over each block, reading the other
+// blocks' x as they were before the sweep (old): Jacobi between blocks. (The pre-smoother is
+// presmooth_from_zero.)
+void backward_sweep(const CsrView& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                    Eigen::VectorXd& old) {
   const int blocks = sweep_blocks(A.rows);
   if (blocks > 1) old = x;
 #pragma omp parallel for schedule(static) if (blocks > 1)
   for (int k = 0; k < blocks; ++k) {
-    const auto share = [&](int b) {
-      return static_cast<int>(static_cast<std::int64_t>(A.rows) * b / blocks);
-    };
-    const int lo = share(k), hi = share(k + 1);
-    auto relax = [&](int r) {
+    const int lo = block_start(A.rows, blocks, k), hi = block_start(A.rows, blocks, k + 1);
+    for (int r = hi - 1; r >= lo; --r) {
       double s = b[r];
       for (int q = A.start[r]; q < A.start[r + 1]; ++q) {
         const int c = A.col[q];
         s -= A.value[q] * (c >= lo && c < hi ? x[c] : old[c]);
       }
       x[r] += s * A.inv_diag[r];
-    };
-    if (forward)
-      for (int r = lo; r < hi; ++r)
-        relax(r);
-    else
-      for (int r = hi - 1; r >= lo; --r)
-        relax(r);
+    }
+  }
+}
+
+// backward_sweep, and y = A x of the x it leaves, in about one pass over A (the sweep, then
+// CG's product of A with the preconditioned residual, were two); A symmetric. Row i's sum at
+// its turn has the final x right of i within the block and the old x elsewhere: y_i is that
+// sum with x_i's change, and the changes of the rows still to come within the block, each of
+// which adds a_ji dx_j = a_ij dx_j to the rows right of it that it reads (the rows'
+// entries right of the diagonal are its column's), and after the sweep the other blocks'
+// changes, from the entries outside the block.
+void backward_sweep_with_product(const CsrView& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                                 Eigen::VectorXd& old, Eigen::VectorXd& y) {
+  const int blocks = sweep_blocks(A.rows);
+  if (blocks > 1) old = x;
+#pragma omp parallel if (blocks > 1)
+  {
+#pragma omp for schedule(static)
+    for (int k = 0; k < blocks; ++k) {
+      const int lo = block_start(A.rows, blocks, k), hi = block_start(A.rows, blocks, k + 1);
+      for (int i = hi - 1; i >= lo; --i) {
+        // s as backward_sweep forms it (the same x to the bit), sum beside it.
+        double s = b[i], sum = 0.0;
+        for (int q = A.start[i]; q < A.start[i + 1]; ++q) {
+          const int c = A.col[q];
+          const double xc = c >= lo && c < hi ? x[c] : old[c];
+          s -= A.value[q] * xc;
+          sum += A.value[q] * xc;
+        }
+        const double change = s * A.inv_diag[i];
+        x[i] += change;
+        y[i] = sum + A.value[A.diagonal[i]] * change;
+        for (int q = A.diagonal[i] + 1; q < A.upper[i]; ++q)
+          y[A.col[q]] += A.value[q] * change;
+      }
+    }
+#pragma omp for schedule(static)
+    for (int k = 0; k < blocks; ++k)
+      for (int i = block_start(A.rows, blocks, k); i < block_start(A.rows, blocks, k + 1); ++i) {
+        double s = 0.0;
+        for (int q = A.start[i]; q < A.lower[i]; ++q)
+          s += A.value[q] * (x[A.col[q]] - old[A.col[q]]);
+        for (int q = A.upper[i]; q < A.start[i + 1]; ++q)
+          s += A.value[q] * (x[A.col[q]] - old[A.col[q]]);
+        y[i] += s;
+      }
+  }
+}
+
+// Where each row of a level (rows sorted by column) meets its smoothing block and its
+// diagonal: lower[r] the first entry at or right of the block's first column, diagonal[r] the
+// diagonal's, upper[r] the first right of the block. Throws where a row is not sorted or has no
+// diagonal entry.
+void split_rows(int rows, const int* start, const int* col, std::vector<int>& lower,
+                std::vector<int>& diagonal, std::vector<int>& upper) {
+  lower.assign(static_cast<std::size_t>(rows), 0);
+  diagonal.assign(static_cast<std::size_t>(rows), -1);
+  upper.assign(static_cast<std::size_t>(rows), 0);
+  const int blocks = sweep_blocks(rows);
+  bool sorted = true;
+#pragma omp parallel for schedule(static) reduction(&& : sorted) if (blocks > 1)
+  for (int k = 0; k < blocks; ++k) {
+    const int lo = block_start(rows, blocks, k), hi = block_start(rows, blocks, k + 1);
+    for (int r = lo; r < hi; ++r) {
+      int q = start[r];
+      for (; q < start[r + 1] && col[q] < lo; ++q)
+        sorted = sorted && (q == start[r] || col[q - 1] < col[q]);
+      lower[r] = q;
+      for (; q < start[r + 1] && col[q] < hi; ++q) {
+        sorted = sorted && (q == start[r] || col[q - 1] < col[q]);
+        if (col[q] == r) diagonal[r] = q;
+      }
+      upper[r] = q;
+      for (; q < start[r + 1]; ++q)
+        sorted = sorted && (q == start[r] || col[q - 1] < col[q]);
+    }
+  }
+  if (!sorted) throw std::logic_error("AMG level: rows sorted by column, without repeats");
+  const auto missing = std::find(diagonal.begin(), diagonal.end(), -1);
+  if (missing != diagonal.end())
+    throw std::runtime_error("AMG level " + std::to_string(rows) + ": no diagonal entry in row " +
+                             std::to_string(missing - diagonal.begin()));
+}
+
+// The pre-smoother, a forward sweep from x = 0, and the residual r = b - A x it leaves, in one
+// pass over A (the sweep then the residual were two). From zero, the sweep meets zeros
+// everywhere but left of the diagonal within the block, so it reads only those entries:
+// s_i = b_i - sum_left a_ij x_j, x_i = s_i / a_ii, the sweep's x to the bit. The residual is
+// then s_i minus the other entries' sum, with x's final values (the diagonal's included).
+void presmooth_from_zero(const CsrView& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                         Eigen::VectorXd& r) {
+  const int blocks = sweep_blocks(A.rows);
+#pragma omp parallel if (blocks > 1)
+  {
+#pragma omp for schedule(static)
+    for (int k = 0; k < blocks; ++k)
+      for (int i = block_start(A.rows, blocks, k); i < block_start(A.rows, blocks, k + 1); ++i) {
+        double s = b[i];
+        for (int q = A.lower[i]; q < A.diagonal[i]; ++q)
+          s -= A.value[q] * x[A.col[q]];
+        r[i] = s;
+        x[i] = s * A.inv_diag[i];
+      }
+#pragma omp for schedule(static)
+    for (int k = 0; k < blocks; ++k)
+      for (int i = block_start(A.rows, blocks, k); i < block_start(A.rows, blocks, k + 1); ++i) {
+        double s = 0.0;
+        for (int q = A.start[i]; q < A.lower[i]; ++q)
+          s += A.value[q] * x[A.col[q]];
+        for (int q = A.diagonal[i]; q < A.start[i + 1]; ++q)
+          s += A.value[q] * x[A.col[q]];
+        r[i] -= s;
+      }
   }
 }
 
@@ -337,8 +460,13 @@ void AmgVCycle::prepare() {
   for (const CsrMatrix& P : P_)
     R_.push_back(transpose(P));
   inv_diag_.clear();
-  for (const CsrMatrix& M : A_)
+  split_.clear();
+  for (CsrMatrix& M : A_) {
+    sort_rows(M);
     inv_diag_.push_back(inverse_diagonal(M));
+    RowSplit& split = split_.emplace_back();
+    split_rows(M.rows, M.start.data(), M.col.data(), split.lower, split.diagonal, split.upper);
+  }
   // The coarsest level is a handful of rows (hypre coarsens to 9), but a sparse factorisation
   // stays cheap whatever it is.
   coarsest_.compute(to_sparse(A_.back()));
@@ -364,17 +492,21 @@ void AmgVCycle::set_finest(const SparseMatrix& A, std::vector<int> setup_row) {
       setup_row.size() != static_cast<std::size_t>(A.rows()) ||
       std::any_of(setup_row.begin(), setup_row.end(), [&](int s) { return s >= setup; }))
     throw std::logic_error("AMG finest level: a compressed square matrix, a setup row per row");
+  split_rows(static_cast<int>(A.rows()), A.outerIndexPtr(), A.innerIndexPtr(), finest_split_.lower,
+             finest_split_.diagonal, finest_split_.upper);
   finest_ = &A;
   setup_row_ = std::move(setup_row);
-  finest_inv_diag_ = A.diagonal().cwiseInverse();
   const Eigen::Index n = A.rows();
+  finest_inv_diag_.resize(n);
+  for (Eigen::Index u = 0; u < n; ++u)
+    finest_inv_diag_[u] = 1.0 / A.valuePtr()[finest_split_.diagonal[static_cast<std::size_t>(u)]];
   finest_b_.setZero(n);
   finest_x_.setZero(n);
   finest_r_.setZero(n);
   finest_old_.setZero(n);
 }
 
-void AmgVCycle::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+void AmgVCycle::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z, Eigen::VectorXd* Az) {
   if (A_.size() == 1) {
     // No coarse level: the setup's matrix solved exactly on the matched rows, Jacobi on the
     // others.
@@ -383,10 +515,14 @@ void AmgVCycle::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
     z.resize(r.size());
     for (Eigen::Index u = 0; u < r.size(); ++u)
       z[u] = setup_row_[u] >= 0 ? x_[0][setup_row_[u]] : finest_inv_diag_[u] * r[u];
+    if (Az) {
+      Az->resize(r.size());
+      multiply(finest_view(), z, *Az, false);
+    }
     return;
   }
   finest_b_ = r;
-  finest_cycle();
+  finest_cycle(Az);
   z = finest_x_;
 }
 
@@ -396,17 +532,24 @@ void AmgVCycle::inject(const Eigen::VectorXd& v, Eigen::VectorXd& onto) const {
     if (setup_row_[u] >= 0) onto[setup_row_[u]] = v[u];
 }
 
-void AmgVCycle::finest_cycle() {
+CsrView AmgVCycle::finest_view() const {
+  const SparseMatrix& A = *finest_;
+  return {static_cast<int>(A.rows()),
+          A.outerIndexPtr(),
+          A.innerIndexPtr(),
+          A.valuePtr(),
+          finest_inv_diag_.data(),
+          finest_split_.lower.data(),
+          finest_split_.diagonal.data(),
+          finest_split_.upper.data()};
+}
+
+void AmgVCycle::finest_cycle(Eigen::VectorXd* Ax) {
   // Level 0 on the matrix of set_finest, in its own rows; the setup's rows reached through
   // setup_row_ (the residual injected onto them, the correction read back from them).
-  const SparseMatrix& A = *finest_;
-  const CsrView M{static_cast<int>(A.rows()), A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(),
-                  finest_inv_diag_.data()};
+  const CsrView M = finest_view();
   Eigen::VectorXd &b = finest_b_, &x = finest_x_, &res = finest_r_;
-  x.setZero();
-  sweep(M, b, x, finest_old_, true);
-  multiply(M, x, res, false);
-  res = b - res;
+  presmooth_from_zero(M, b, x, res);
   Eigen::VectorXd& injected = r_[0]; // the setup's rows
   inject(res, injected);
   multiply(R_[0], injected, b_[1], false);
@@ -421,7 +564,12 @@ void AmgVCycle::finest_cycle() {
       c += P.value[q] * x_[1][P.col[q]];
     x[u] += c;
   }
-  sweep(M, b, x, finest_old_, false);
+  if (Ax) {
+    Ax->resize(M.rows);
+    backward_sweep_with_product(M, b, x, finest_old_, *Ax);
+  } else {
+    backward_sweep(M, b, x, finest_old_);
+  }
 }
 
 void AmgVCycle::cycle(std::size_t l) {
@@ -434,15 +582,20 @@ void AmgVCycle::cycle(std::size_t l) {
   // V(1,1): one forward sweep before the coarse correction, one backward after; the backward
   // sweep is the forward one's adjoint, so the cycle is symmetric. (Sweeping both ways at both
   // ends, as hypre's relax type 6 does, took 30% fewer iterations and 17% more CG time here.)
-  x.setZero();
-  sweep(view(A, inv_diag_[l]), b, x, old_[l], true);
+  const CsrView M{A.rows,
+                  A.start.data(),
+                  A.col.data(),
+                  A.value.data(),
+                  inv_diag_[l].data(),
+                  split_[l].lower.data(),
+                  split_[l].diagonal.data(),
+                  split_[l].upper.data()};
   Eigen::VectorXd& res = r_[l];
-  multiply(A, x, res, false);
-  res = b - res;
+  presmooth_from_zero(M, b, x, res);
   multiply(R_[l], res, b_[l + 1], false);
   cycle(l + 1);
   multiply(P_[l], x_[l + 1], x, true);
-  sweep(view(A, inv_diag_[l]), b, x, old_[l], false);
+  backward_sweep(M, b, x, old_[l]);
 }
 
 } // namespace seep

@@ -15,13 +15,19 @@
 
 namespace seep {
 
-/// A square level as the cycle reads it: compressed rows and 1 / a_ii, owned elsewhere.
+/// A square level as the cycle reads it: compressed rows and 1 / a_ii, owned elsewhere; for a
+/// level the cycle smooths (rows sorted by column), where each row's entries meet its smoothing
+/// block and its diagonal: lower, the first entry at or right of the block's first column;
+/// diagonal; upper, the first right of the block.
 struct CsrView {
   int rows = 0;
   const int* start = nullptr;
   const int* col = nullptr;
   const double* value = nullptr;
   const double* inv_diag = nullptr;
+  const int* lower = nullptr;
+  const int* diagonal = nullptr;
+  const int* upper = nullptr;
 };
 
 class AmgVCycle {
@@ -44,8 +50,9 @@ public:
 
   /// z = M^-1 r, one V(1,1)-cycle from z = 0: symmetric positive definite, as a CG
   /// preconditioner must be (the post-smoother is the pre-smoother's adjoint, the coarsest
-  /// solve exact).
-  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z);
+  /// solve exact). With Az, also A z for the finest matrix, formed by the post-smoother as it
+  /// sweeps (CG's product with z, without a pass of its own over A).
+  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z, Eigen::VectorXd* Az = nullptr);
 
   int levels() const { return static_cast<int>(A_.size()); }
   /// Rows of the matrix it was set up on.
@@ -58,15 +65,23 @@ public:
 private:
   void prepare(); // R_l, 1 / a_ii, the coarsest factorisation and the vectors, from A_ and P_
   void cycle(std::size_t level);
-  void finest_cycle();
+  void finest_cycle(Eigen::VectorXd* Ax); // Ax: A x of the cycle's x as well
+  CsrView finest_view() const;
   // v, in the finest matrix's rows, onto the setup's rows (E v; 0 where no row matched).
   void inject(const Eigen::VectorXd& v, Eigen::VectorXd& onto) const;
 
-  std::vector<CsrMatrix> A_, P_, R_;          // R_l = P_l^T
+  /// Where the rows of a smoothed level meet their blocks and diagonals (CsrView).
+  struct RowSplit {
+    std::vector<int> lower, diagonal, upper;
+  };
+
+  std::vector<CsrMatrix> A_, P_, R_;          // R_l = P_l^T; A_l's rows sorted by column
   std::vector<std::vector<double>> inv_diag_; // 1 / a_ii of A_l
+  std::vector<RowSplit> split_;               // of A_l
   std::vector<Eigen::VectorXd> b_, x_, r_, old_;
   const SparseMatrix* finest_ = nullptr; // the matrix of set_finest
   std::vector<int> setup_row_;
+  RowSplit finest_split_;
   Eigen::VectorXd finest_inv_diag_, finest_b_, finest_x_, finest_r_, finest_old_;
   Eigen::SimplicialLDLT<SparseMatrix> coarsest_;
 };

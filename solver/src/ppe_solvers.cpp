@@ -8,6 +8,7 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -20,7 +21,9 @@ namespace {
 double relative_residual(const SparseMatrix& A, const Eigen::VectorXd& b,
                          const Eigen::VectorXd& x) {
   const double nb = b.norm();
-  const double nr = (A * x - b).norm();
+  // A symmetric: its compressed columns read as rows, multiplied in parallel (A * x scatters
+  // column by column on one thread).
+  const double nr = (A.transpose() * x - b).norm();
   return nb > 0 ? nr / nb : nr;
 }
 
@@ -199,8 +202,10 @@ public:
     return n > 0 ? static_cast<double>(matched) / static_cast<double>(n) : 1.0;
   }
 
-  /// z = M^-1 r for the matrix last matched.
-  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) { cycle_.apply(r, z); }
+  /// z = M^-1 r for the matrix last matched, and A z with Az.
+  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z, Eigen::VectorXd* Az = nullptr) {
+    cycle_.apply(r, z, Az);
+  }
 
 private:
   // row_of_particle_ from the particle of each setup row.
@@ -218,26 +223,47 @@ private:
   std::vector<int> row_of_particle_; // the setup row of each particle, -1 for none
 };
 
-// The hierarchy as an Eigen preconditioner (Eigen's CG calls compute, then solve per
-// iteration); the hierarchy itself is the solver's, set before the solve.
-class AmgPreconditioner {
-public:
-  using StorageIndex = int;
-  AmgPreconditioner() = default;
-  template <class M> AmgPreconditioner& analyzePattern(const M&) { return *this; }
-  template <class M> AmgPreconditioner& factorize(const M&) { return *this; }
-  template <class M> AmgPreconditioner& compute(const M&) { return *this; }
-  Eigen::ComputationInfo info() const { return hierarchy_ ? Eigen::Success : Eigen::InvalidInput; }
-  Eigen::VectorXd solve(const Eigen::VectorXd& r) const {
-    Eigen::VectorXd z;
-    hierarchy_->apply(r, z);
-    return z;
-  }
-  void use(AmgHierarchy* hierarchy) { hierarchy_ = hierarchy; }
-
-private:
-  AmgHierarchy* hierarchy_ = nullptr;
+// Preconditioned conjugate gradients as Eigen's conjugate_gradient runs them (the same
+// iterates, stopping test and count), but with A p carried by a recurrence: each V-cycle
+// returns A z with z (its post-smoother forms it as it sweeps), so A p = A z + beta A p_old
+// costs no product of its own: a pass over A an iteration fewer. x holds the guess on entry.
+struct CgOutcome {
+  int iterations = 0;
+  bool converged = false;
 };
+CgOutcome amg_preconditioned_cg(const SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                                AmgHierarchy& M, double tolerance, int max_iterations) {
+  const double rhs2 = b.squaredNorm();
+  if (rhs2 == 0.0) {
+    x.setZero();
+    return {0, true};
+  }
+  // A symmetric: its compressed columns read as rows, multiplied in parallel.
+  Eigen::VectorXd r = b - A.transpose() * x;
+  const double threshold =
+      std::max(tolerance * tolerance * rhs2, std::numeric_limits<double>::min());
+  double r2 = r.squaredNorm();
+  if (r2 < threshold) return {0, true};
+  Eigen::VectorXd z, Az, p, Ap;
+  M.apply(r, p, &Ap);
+  double rz = r.dot(p);
+  int i = 0;
+  while (i < max_iterations) {
+    const double alpha = rz / p.dot(Ap);
+    x += alpha * p;
+    r -= alpha * Ap;
+    r2 = r.squaredNorm();
+    if (r2 < threshold) break;
+    M.apply(r, z, &Az);
+    const double rz_old = rz;
+    rz = r.dot(z);
+    const double beta = rz / rz_old;
+    p = z + beta * p;
+    Ap = Az + beta * Ap;
+    ++i;
+  }
+  return {i, std::sqrt(r2 / rhs2) <= tolerance};
+}
 
 // Conjugate gradients preconditioned by one V-cycle on a BoomerAMG hierarchy that is kept across
 // steps (the matrix changes slowly as the particles move) and set up again when it no longer
@@ -249,10 +275,8 @@ private:
 class AmgCgSolver final : public PpeSolver {
 public:
   AmgCgSolver(double tolerance, int max_iterations, AmgSettings amg)
-      : tolerance_(tolerance), amg_(amg) {
+      : tolerance_(tolerance), max_iterations_(max_iterations), amg_(amg) {
     start_hypre();
-    cg_.setTolerance(tolerance);
-    cg_.setMaxIterations(max_iterations);
   }
 
   PpeSolveReport solve(SparseMatrix& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
@@ -264,18 +288,15 @@ public:
       hierarchy_.reset(); // the old hierarchy freed before the new one is built
       hierarchy_ = std::make_unique<AmgHierarchy>(A, rows, amg_);
     }
-    cg_.preconditioner().use(hierarchy_.get());
-    cg_.compute(A);
-    const Eigen::VectorXd guess = x.size() == b.size() ? x : Eigen::VectorXd::Zero(b.size());
-    x = cg_.solveWithGuess(b, guess);
-    PpeSolveReport report{static_cast<int>(cg_.iterations()), relative_residual(A, b, x), !reused};
+    if (x.size() != b.size()) x.setZero(b.size());
+    const CgOutcome cg = amg_preconditioned_cg(A, b, x, *hierarchy_, tolerance_, max_iterations_);
+    PpeSolveReport report{cg.iterations, relative_residual(A, b, x), !reused};
     if (!reused) {
       fresh_iterations_ = report.iterations;
       excess_iterations_ = 0;
     }
     excess_iterations_ += std::max(report.iterations - fresh_iterations_, 0);
-    if (cg_.info() != Eigen::Success || !std::isfinite(report.residual) ||
-        report.residual > 10.0 * tolerance_)
+    if (!cg.converged || !std::isfinite(report.residual) || report.residual > 10.0 * tolerance_)
       throw PpeError(describe_failure(name(), A, report.iterations, report.residual, tolerance_));
     return report;
   }
@@ -303,9 +324,8 @@ public:
 
 private:
   double tolerance_;
+  int max_iterations_;
   AmgSettings amg_;
-  // Lower | Upper: Eigen multiplies the symmetric A row by row, in parallel.
-  Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper, AmgPreconditioner> cg_;
   std::unique_ptr<AmgHierarchy> hierarchy_;
   static constexpr int kSetupIterations = 9;
   int fresh_iterations_ = 1, excess_iterations_ = 0; // set up again past kSetupIterations

@@ -194,3 +194,50 @@ TEST(AmgVCycle, LeavesTheMatrixAsItWas) {
   EXPECT_THROW(seep::AmgVCycle{A}, std::runtime_error);
   EXPECT_TRUE(same(A, pruned));
 }
+
+TEST(AmgVCycle, PostSmootherFormsTheProductWithTheResult) {
+  // With Az the post-smoother also forms A z as it sweeps (CG's product, without a pass of its
+  // own): the same z to the bit, and A z to round-off, across the Gauss-Seidel blocks (27k
+  // and 22.5k rows: several) and on a later matrix with rows the setup did not have; on a
+  // matrix of one level (no coarse level: A z from a plain product) as well.
+  auto expect_product = [](seep::AmgVCycle& cycle, const seep::SparseMatrix& A) {
+    const Eigen::VectorXd r = Eigen::VectorXd::Random(A.rows());
+    Eigen::VectorXd z, Az;
+    cycle.apply(r, z, &Az);
+    EXPECT_EQ((z - apply(cycle, r)).cwiseAbs().maxCoeff(), 0.0);
+    const Eigen::VectorXd exact = A * z;
+    EXPECT_LT((Az - exact).norm(), 1e-13 * exact.norm());
+  };
+  seep::SparseMatrix A3 = laplacian_3d(30);
+  seep::AmgVCycle cycle3(A3, seep::AmgSettings{1});
+  expect_product(cycle3, A3);
+  seep::SparseMatrix A = laplacian(150);
+  seep::AmgVCycle cycle(A);
+  seep::SparseMatrix later = laplacian(150);
+  for (int k = 0; k < later.outerSize(); ++k)
+    for (seep::SparseMatrix::InnerIterator it(later, k); it; ++it)
+      if (it.row() == it.col()) it.valueRef() *= 1.0 + 0.05 * std::cos(0.11 * k);
+  std::vector<int> setup_row(static_cast<std::size_t>(later.rows()));
+  for (int u = 0; u < later.rows(); ++u)
+    setup_row[u] = u < 40 ? -1 : u;
+  cycle.set_finest(later, setup_row);
+  expect_product(cycle, later);
+  seep::SparseMatrix tiny = laplacian(1); // one row: hypre sets up no coarse level
+  seep::AmgVCycle one_level(tiny);
+  EXPECT_EQ(one_level.levels(), 1);
+  expect_product(one_level, tiny);
+}
+
+TEST(AmgVCycle, RefusesAFinestMatrixWithUnsortedRows) {
+  // The sweeps read each row's entries by where its diagonal and its block's columns stand,
+  // which takes rows sorted by column.
+  seep::SparseMatrix A = laplacian(150);
+  seep::AmgVCycle cycle(A);
+  seep::SparseMatrix unsorted = A;
+  const int first = unsorted.outerIndexPtr()[500];
+  std::swap(unsorted.innerIndexPtr()[first], unsorted.innerIndexPtr()[first + 1]);
+  std::vector<int> own(static_cast<std::size_t>(A.rows()));
+  for (int u = 0; u < A.rows(); ++u)
+    own[u] = u;
+  EXPECT_THROW(cycle.set_finest(unsorted, own), std::logic_error);
+}
