@@ -235,69 +235,68 @@ void multiply(const CsrMatrix& M, const Eigen::VectorXd& x, Eigen::VectorXd& y, 
   multiply(CsrView{M.rows, M.start.data(), M.col.data(), M.value.data(), nullptr}, x, y, add);
 }
 
-// The post-smoother: one backward Gauss-Seidel sweep over each block, reading the other
-// blocks' x as they were before the sweep (old): Jacobi between blocks. (The pre-smoother is
-// presmooth_from_zero.)
-void backward_sweep(const CsrView& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                    Eigen::VectorXd& old) {
-  const int blocks = sweep_blocks(A.rows);
-  if (blocks > 1) old = x;
-#pragma omp parallel for schedule(static) if (blocks > 1)
-  for (int k = 0; k < blocks; ++k) {
-    const int lo = block_start(A.rows, blocks, k), hi = block_start(A.rows, blocks, k + 1);
-    for (int r = hi - 1; r >= lo; --r) {
-      double s = b[r];
-      for (int q = A.start[r]; q < A.start[r + 1]; ++q) {
-        const int c = A.col[q];
-        s -= A.value[q] * (c >= lo && c < hi ? x[c] : old[c]);
-      }
-      x[r] += s * A.inv_diag[r];
-    }
-  }
+// Row i's terms at its turn in a block's sweep, read without a test per entry: the other
+// blocks' x as it was before the sweep (old), this block's as it stands. r: b_i - sum_j a_ij x_j;
+// sum: sum_j a_ij x_j, formed beside it (so that r, and the sweep, stay the same to the bit).
+struct RowSums {
+  double r, sum;
+};
+RowSums row_sums(const CsrView& A, int i, double b, const Eigen::VectorXd& x,
+                 const Eigen::VectorXd& old) {
+  double r = b, sum = 0.0;
+  auto add = [&](int q, double xq) {
+    r -= A.value[q] * xq;
+    sum += A.value[q] * xq;
+  };
+  for (int q = A.start[i]; q < A.lower[i]; ++q)
+    add(q, old[A.col[q]]);
+  for (int q = A.lower[i]; q < A.upper[i]; ++q)
+    add(q, x[A.col[q]]);
+  for (int q = A.upper[i]; q < A.start[i + 1]; ++q)
+    add(q, old[A.col[q]]);
+  return {r, sum};
 }
 
-// backward_sweep, and y = A x of the x it leaves, in about one pass over A (the sweep, then
-// CG's product of A with the preconditioned residual, were two); A symmetric. Row i's sum at
-// its turn has the final x right of i within the block and the old x elsewhere: y_i is that
-// sum with x_i's change, and the changes of the rows still to come within the block, each of
-// which adds a_ji dx_j = a_ij dx_j to the rows right of it that it reads (the rows'
-// entries right of the diagonal are its column's), and after the sweep the other blocks'
-// changes, from the entries outside the block.
-void backward_sweep_with_product(const CsrView& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                                 Eigen::VectorXd& old, Eigen::VectorXd& y) {
+// The post-smoother: one backward Gauss-Seidel sweep over each block, Jacobi between blocks
+// (each reads the others' x as it was before the sweep). With y, also y = A x of the x it
+// leaves (A symmetric), in about the same pass over A: the sweep, then CG's product of A with
+// the preconditioned residual, were two. Row i's sum at its turn has the final x right of i
+// within the block and the old x elsewhere; y_i is that sum with x_i's change, plus the
+// changes of the rows still to come within the block (each adds a_ji dx_j = a_ij dx_j to the
+// rows right of it: a row's entries right of its diagonal are its column's), plus, after the
+// sweep, the other blocks' changes through the entries outside the block. (The pre-smoother
+// is presmooth_from_zero.)
+void backward_sweep(const CsrView& A, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                    Eigen::VectorXd& old, Eigen::VectorXd* y = nullptr) {
   const int blocks = sweep_blocks(A.rows);
-  if (blocks > 1) old = x;
+  if (blocks > 1) old = x; // one block: no entry outside it, old is not read
 #pragma omp parallel if (blocks > 1)
   {
 #pragma omp for schedule(static)
     for (int k = 0; k < blocks; ++k) {
-      const int lo = block_start(A.rows, blocks, k), hi = block_start(A.rows, blocks, k + 1);
-      for (int i = hi - 1; i >= lo; --i) {
-        // s as backward_sweep forms it (the same x to the bit), sum beside it.
-        double s = b[i], sum = 0.0;
-        for (int q = A.start[i]; q < A.start[i + 1]; ++q) {
-          const int c = A.col[q];
-          const double xc = c >= lo && c < hi ? x[c] : old[c];
-          s -= A.value[q] * xc;
-          sum += A.value[q] * xc;
-        }
-        const double change = s * A.inv_diag[i];
+      const int lo = block_start(A.rows, blocks, k);
+      for (int i = block_start(A.rows, blocks, k + 1) - 1; i >= lo; --i) {
+        const RowSums sums = row_sums(A, i, b[i], x, old);
+        const double change = sums.r * A.inv_diag[i];
         x[i] += change;
-        y[i] = sum + A.value[A.diagonal[i]] * change;
+        if (!y) continue;
+        (*y)[i] = sums.sum + A.value[A.diagonal[i]] * change;
         for (int q = A.diagonal[i] + 1; q < A.upper[i]; ++q)
-          y[A.col[q]] += A.value[q] * change;
+          (*y)[A.col[q]] += A.value[q] * change;
       }
     }
+    if (y) {
 #pragma omp for schedule(static)
-    for (int k = 0; k < blocks; ++k)
-      for (int i = block_start(A.rows, blocks, k); i < block_start(A.rows, blocks, k + 1); ++i) {
-        double s = 0.0;
-        for (int q = A.start[i]; q < A.lower[i]; ++q)
-          s += A.value[q] * (x[A.col[q]] - old[A.col[q]]);
-        for (int q = A.upper[i]; q < A.start[i + 1]; ++q)
-          s += A.value[q] * (x[A.col[q]] - old[A.col[q]]);
-        y[i] += s;
-      }
+      for (int k = 0; k < blocks; ++k)
+        for (int i = block_start(A.rows, blocks, k); i < block_start(A.rows, blocks, k + 1); ++i) {
+          double s = 0.0;
+          for (int q = A.start[i]; q < A.lower[i]; ++q)
+            s += A.value[q] * (x[A.col[q]] - old[A.col[q]]);
+          for (int q = A.upper[i]; q < A.start[i + 1]; ++q)
+            s += A.value[q] * (x[A.col[q]] - old[A.col[q]]);
+          (*y)[i] += s;
+        }
+    }
   }
 }
 
@@ -564,12 +563,8 @@ void AmgVCycle::finest_cycle(Eigen::VectorXd* Ax) {
       c += P.value[q] * x_[1][P.col[q]];
     x[u] += c;
   }
-  if (Ax) {
-    Ax->resize(M.rows);
-    backward_sweep_with_product(M, b, x, finest_old_, *Ax);
-  } else {
-    backward_sweep(M, b, x, finest_old_);
-  }
+  if (Ax) Ax->resize(M.rows);
+  backward_sweep(M, b, x, finest_old_, Ax);
 }
 
 void AmgVCycle::cycle(std::size_t l) {

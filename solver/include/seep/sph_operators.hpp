@@ -198,11 +198,12 @@ double divergence(std::int64_t i, const NeighborList& list, const PairData<Dim>&
 
 /// Morris (1997) Laplacian weight: the pair coefficient w_ij >= 0 with
 /// lap f_i = -sum_j V_j w_ij (f_i - f_j), w_ij = -2 r.gradW / (r^2 + eta^2), eta = 0.1 h.
+/// (r . grad W = |r|^2 W'/|r|: the squared distance alone, without a square root.)
 template <int Dim>
-double laplacian_weight(const PairData<Dim>& pairs, std::int64_t i, std::int64_t k, double eta2) {
-  const Vec<Dim> r = pairs.r(i, k);
-  const double d = r.norm();
-  return -2.0 * r.dot(r * pairs.slope[k]) / (d * d + eta2);
+inline double laplacian_weight(const PairData<Dim>& pairs, std::int64_t i, std::int64_t k,
+                               double eta2) {
+  const double r2 = pairs.r(i, k).squaredNorm();
+  return -2.0 * pairs.slope[k] * r2 / (r2 + eta2);
 }
 
 /// Morris Laplacian of a scalar field.
