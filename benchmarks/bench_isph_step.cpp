@@ -178,7 +178,14 @@ void sizes_3d(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(isph_step<2>)->Apply(sizes_2d)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(dam_break_step)->Apply(sizes_dam_break)->Unit(benchmark::kMillisecond)->UseRealTime();
+// At least 2 s of steps: amg_cg sets its hierarchy up once in 10-20 steps of the dam break (25
+// ms at 40k), and the default half second held 19 steps with one setup or two, as the round-off
+// fell (1.5 ms a step between them).
+BENCHMARK(dam_break_step)
+    ->Apply(sizes_dam_break)
+    ->MinTime(2.0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 // The growth with a moving surface, amg_cg only and one repetition whatever the command line
 // asks: its start (the collapse to T = 0.5 at 160k particles) takes almost 4 minutes.
 BENCHMARK(dam_break_step)

@@ -144,8 +144,8 @@ public:
       mirror_.visit(
           g.particles, g.list, i,
           [&](std::int64_t k) {
-            const Vec<Dim> r = g.pairs.r(i, k); // formed once: the pairs do not store it
-            div_r -= r.dot(r * g.pairs.slope[k]);
+            // r . grad W = W'/|r| |r|^2
+            div_r -= g.pairs.slope[k] * g.pairs.r(i, k).squaredNorm();
           },
           [&](std::int64_t, const Vec<Dim>&, double d) { div_r -= d * g.kernel.derivative(d); });
       open[i] = div_r / (g.target[i] * g.n0) < threshold_;
