@@ -62,17 +62,10 @@ void sort_rows(CsrMatrix& M) {
   }
 }
 
-// 1 / a_ii of a square level.
-std::vector<double> inverse_diagonal(const CsrMatrix& c) {
-  std::vector<double> inv(static_cast<std::size_t>(c.rows), 0.0);
-  for (int r = 0; r < c.rows; ++r)
-    for (int q = c.start[r]; q < c.start[r + 1]; ++q)
-      if (c.col[q] == r) inv[r] = 1.0 / c.value[q];
-  for (int r = 0; r < c.rows; ++r)
-    if (!(inv[r] != 0.0))
-      throw std::runtime_error("AMG level " + std::to_string(c.rows) + ": zero diagonal in row " +
-                               std::to_string(r));
-  return inv;
+// 1 / a_ii of a level's rows, from each diagonal's place (split_rows).
+void invert_diagonal(int rows, const double* value, const std::vector<int>& diagonal, double* inv) {
+  for (int r = 0; r < rows; ++r)
+    inv[r] = 1.0 / value[diagonal[static_cast<std::size_t>(r)]];
 }
 
 // Whether M is whole: its row starts rising from 0 to its entries, its columns within its width.
@@ -302,9 +295,10 @@ void backward_sweep(const CsrView& A, const Eigen::VectorXd& b, Eigen::VectorXd&
 
 // Where each row of a level (rows sorted by column) meets its smoothing block and its
 // diagonal: lower[r] the first entry at or right of the block's first column, diagonal[r] the
-// diagonal's, upper[r] the first right of the block. Throws where a row is not sorted or has no
-// diagonal entry.
-void split_rows(int rows, const int* start, const int* col, std::vector<int>& lower,
+// diagonal's, upper[r] the first right of the block. Whether every row is sorted by column
+// without repeats (where not, the points mean nothing); throws where a row has no diagonal
+// entry.
+bool split_rows(int rows, const int* start, const int* col, std::vector<int>& lower,
                 std::vector<int>& diagonal, std::vector<int>& upper) {
   lower.assign(static_cast<std::size_t>(rows), 0);
   diagonal.assign(static_cast<std::size_t>(rows), -1);
@@ -328,11 +322,11 @@ void split_rows(int rows, const int* start, const int* col, std::vector<int>& lo
         sorted = sorted && (q == start[r] || col[q - 1] < col[q]);
     }
   }
-  if (!sorted) throw std::logic_error("AMG level: rows sorted by column, without repeats");
   const auto missing = std::find(diagonal.begin(), diagonal.end(), -1);
   if (missing != diagonal.end())
     throw std::runtime_error("AMG level " + std::to_string(rows) + ": no diagonal entry in row " +
                              std::to_string(missing - diagonal.begin()));
+  return sorted;
 }
 
 // The pre-smoother, a forward sweep from x = 0, and the residual r = b - A x it leaves, in one
@@ -460,11 +454,20 @@ void AmgVCycle::prepare() {
     R_.push_back(transpose(P));
   inv_diag_.clear();
   split_.clear();
-  for (CsrMatrix& M : A_) {
+  for (std::size_t l = 0; l < A_.size(); ++l) {
+    CsrMatrix& M = A_[l];
     sort_rows(M);
-    inv_diag_.push_back(inverse_diagonal(M));
     RowSplit& split = split_.emplace_back();
-    split_rows(M.rows, M.start.data(), M.col.data(), split.lower, split.diagonal, split.upper);
+    if (!split_rows(M.rows, M.start.data(), M.col.data(), split.lower, split.diagonal,
+                    split.upper)) // a checkpoint's level, damaged
+      throw std::invalid_argument("AMG hierarchy: operator " + std::to_string(l) +
+                                  " repeats a column in a row");
+    std::vector<double>& inv = inv_diag_.emplace_back(static_cast<std::size_t>(M.rows));
+    invert_diagonal(M.rows, M.value.data(), split.diagonal, inv.data());
+    for (int r = 0; r < M.rows; ++r)
+      if (!(inv[r] != 0.0))
+        throw std::runtime_error("AMG level " + std::to_string(M.rows) + ": zero diagonal in row " +
+                                 std::to_string(r));
   }
   // The coarsest level is a handful of rows (hypre coarsens to 9), but a sparse factorisation
   // stays cheap whatever it is.
@@ -491,14 +494,15 @@ void AmgVCycle::set_finest(const SparseMatrix& A, std::vector<int> setup_row) {
       setup_row.size() != static_cast<std::size_t>(A.rows()) ||
       std::any_of(setup_row.begin(), setup_row.end(), [&](int s) { return s >= setup; }))
     throw std::logic_error("AMG finest level: a compressed square matrix, a setup row per row");
-  split_rows(static_cast<int>(A.rows()), A.outerIndexPtr(), A.innerIndexPtr(), finest_split_.lower,
-             finest_split_.diagonal, finest_split_.upper);
+  const auto rows = static_cast<int>(A.rows());
+  if (!split_rows(rows, A.outerIndexPtr(), A.innerIndexPtr(), finest_split_.lower,
+                  finest_split_.diagonal, finest_split_.upper))
+    throw std::logic_error("AMG finest level: rows sorted by column, without repeats");
   finest_ = &A;
   setup_row_ = std::move(setup_row);
   const Eigen::Index n = A.rows();
   finest_inv_diag_.resize(n);
-  for (Eigen::Index u = 0; u < n; ++u)
-    finest_inv_diag_[u] = 1.0 / A.valuePtr()[finest_split_.diagonal[static_cast<std::size_t>(u)]];
+  invert_diagonal(rows, A.valuePtr(), finest_split_.diagonal, finest_inv_diag_.data());
   finest_b_.setZero(n);
   finest_x_.setZero(n);
   finest_r_.setZero(n);
@@ -531,16 +535,22 @@ void AmgVCycle::inject(const Eigen::VectorXd& v, Eigen::VectorXd& onto) const {
     if (setup_row_[u] >= 0) onto[setup_row_[u]] = v[u];
 }
 
+CsrView AmgVCycle::smoothed(int rows, const int* start, const int* col, const double* value,
+                            const double* inv_diag, const RowSplit& split) {
+  return {rows,
+          start,
+          col,
+          value,
+          inv_diag,
+          split.lower.data(),
+          split.diagonal.data(),
+          split.upper.data()};
+}
+
 CsrView AmgVCycle::finest_view() const {
   const SparseMatrix& A = *finest_;
-  return {static_cast<int>(A.rows()),
-          A.outerIndexPtr(),
-          A.innerIndexPtr(),
-          A.valuePtr(),
-          finest_inv_diag_.data(),
-          finest_split_.lower.data(),
-          finest_split_.diagonal.data(),
-          finest_split_.upper.data()};
+  return smoothed(static_cast<int>(A.rows()), A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr(),
+                  finest_inv_diag_.data(), finest_split_);
 }
 
 void AmgVCycle::finest_cycle(Eigen::VectorXd* Ax) {
@@ -577,14 +587,8 @@ void AmgVCycle::cycle(std::size_t l) {
   // V(1,1): one forward sweep before the coarse correction, one backward after; the backward
   // sweep is the forward one's adjoint, so the cycle is symmetric. (Sweeping both ways at both
   // ends, as hypre's relax type 6 does, took 30% fewer iterations and 17% more CG time here.)
-  const CsrView M{A.rows,
-                  A.start.data(),
-                  A.col.data(),
-                  A.value.data(),
-                  inv_diag_[l].data(),
-                  split_[l].lower.data(),
-                  split_[l].diagonal.data(),
-                  split_[l].upper.data()};
+  const CsrView M = smoothed(A.rows, A.start.data(), A.col.data(), A.value.data(),
+                             inv_diag_[l].data(), split_[l]);
   Eigen::VectorXd& res = r_[l];
   presmooth_from_zero(M, b, x, res);
   multiply(R_[l], res, b_[l + 1], false);

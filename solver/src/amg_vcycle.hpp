@@ -63,17 +63,20 @@ public:
   const std::vector<CsrMatrix>& interpolations() const { return P_; }
 
 private:
-  void prepare(); // R_l, 1 / a_ii, the coarsest factorisation and the vectors, from A_ and P_
-  void cycle(std::size_t level);
-  void finest_cycle(Eigen::VectorXd* Ax); // Ax: A x of the cycle's x as well
-  CsrView finest_view() const;
-  // v, in the finest matrix's rows, onto the setup's rows (E v; 0 where no row matched).
-  void inject(const Eigen::VectorXd& v, Eigen::VectorXd& onto) const;
-
   /// Where the rows of a smoothed level meet their blocks and diagonals (CsrView).
   struct RowSplit {
     std::vector<int> lower, diagonal, upper;
   };
+
+  void prepare(); // R_l, 1 / a_ii, the coarsest factorisation and the vectors, from A_ and P_
+  void cycle(std::size_t level);
+  void finest_cycle(Eigen::VectorXd* Ax); // Ax: A x of the cycle's x as well
+  // The view of a level the cycle smooths: its rows, 1 / a_ii and split points.
+  static CsrView smoothed(int rows, const int* start, const int* col, const double* value,
+                          const double* inv_diag, const RowSplit& split);
+  CsrView finest_view() const;
+  // v, in the finest matrix's rows, onto the setup's rows (E v; 0 where no row matched).
+  void inject(const Eigen::VectorXd& v, Eigen::VectorXd& onto) const;
 
   std::vector<CsrMatrix> A_, P_, R_;          // R_l = P_l^T; A_l's rows sorted by column
   std::vector<std::vector<double>> inv_diag_; // 1 / a_ii of A_l

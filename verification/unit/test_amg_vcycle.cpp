@@ -54,6 +54,23 @@ seep::SparseMatrix laplacian_3d(int m) {
   return A;
 }
 
+// A later step's matrix: laplacian(m) with its diagonal up to 5% off.
+seep::SparseMatrix later_laplacian(int m) {
+  seep::SparseMatrix later = laplacian(m);
+  for (int k = 0; k < later.outerSize(); ++k)
+    for (seep::SparseMatrix::InnerIterator it(later, k); it; ++it)
+      if (it.row() == it.col()) it.valueRef() *= 1.0 + 0.05 * std::cos(0.11 * k);
+  return later;
+}
+
+// The setup row of each of `rows` rows: its own, but none for the first `unmatched`.
+std::vector<int> rows_matched_after(Eigen::Index rows, int unmatched) {
+  std::vector<int> setup_row(static_cast<std::size_t>(rows));
+  for (int u = 0; u < rows; ++u)
+    setup_row[u] = u < unmatched ? -1 : u;
+  return setup_row;
+}
+
 // Entries of the coarse levels over those of A: the cycle's cost beyond its finest level.
 double coarse_complexity(const seep::AmgVCycle& cycle, const seep::SparseMatrix& A) {
   double entries = 0;
@@ -142,14 +159,8 @@ TEST(AmgVCycle, StaysSymmetricPositiveDefiniteOnALaterMatrix) {
   // positive definite operator, so still a CG preconditioner, and still a multigrid cycle.
   seep::SparseMatrix A = laplacian(150);
   seep::AmgVCycle cycle(A);
-  seep::SparseMatrix later = laplacian(150);
-  for (int k = 0; k < later.outerSize(); ++k)
-    for (seep::SparseMatrix::InnerIterator it(later, k); it; ++it)
-      if (it.row() == it.col()) it.valueRef() *= 1.0 + 0.05 * std::cos(0.11 * k);
-  std::vector<int> setup_row(static_cast<std::size_t>(later.rows()));
-  for (int u = 0; u < later.rows(); ++u)
-    setup_row[u] = u < 40 ? -1 : u;
-  cycle.set_finest(later, setup_row);
+  const seep::SparseMatrix later = later_laplacian(150);
+  cycle.set_finest(later, rows_matched_after(later.rows(), 40));
   expect_symmetric_positive_definite(cycle, later.rows(), 5);
   expect_multigrid_reduction(cycle, later);
 }
@@ -160,10 +171,7 @@ TEST(AmgVCycle, RebuiltFromItsLevelsIsTheSameCycle) {
   seep::AmgVCycle set_up(A);
   EXPECT_EQ(set_up.operators().front().rows, 0); // the finest level is not kept
   seep::AmgVCycle rebuilt(set_up.operators(), set_up.interpolations());
-  std::vector<int> own(static_cast<std::size_t>(A.rows()));
-  for (int u = 0; u < A.rows(); ++u)
-    own[u] = u;
-  rebuilt.set_finest(A, own);
+  rebuilt.set_finest(A, rows_matched_after(A.rows(), 0));
   const Eigen::VectorXd r = Eigen::VectorXd::Random(A.rows());
   EXPECT_EQ((apply(set_up, r) - apply(rebuilt, r)).cwiseAbs().maxCoeff(), 0.0);
   // Levels that do not fit together are refused.
@@ -174,6 +182,10 @@ TEST(AmgVCycle, RebuiltFromItsLevelsIsTheSameCycle) {
   EXPECT_THROW(seep::AmgVCycle(set_up.operators(), interpolations), std::invalid_argument);
   auto operators = set_up.operators();
   operators[2].col.back() = operators[2].cols;
+  EXPECT_THROW(seep::AmgVCycle(operators, set_up.interpolations()), std::invalid_argument);
+  // A row that names a column twice (the cycle reads its rows sorted, each column once).
+  operators = set_up.operators();
+  operators[1].col[1] = operators[1].col[0];
   EXPECT_THROW(seep::AmgVCycle(operators, set_up.interpolations()), std::invalid_argument);
 }
 
@@ -213,14 +225,8 @@ TEST(AmgVCycle, PostSmootherFormsTheProductWithTheResult) {
   expect_product(cycle3, A3);
   seep::SparseMatrix A = laplacian(150);
   seep::AmgVCycle cycle(A);
-  seep::SparseMatrix later = laplacian(150);
-  for (int k = 0; k < later.outerSize(); ++k)
-    for (seep::SparseMatrix::InnerIterator it(later, k); it; ++it)
-      if (it.row() == it.col()) it.valueRef() *= 1.0 + 0.05 * std::cos(0.11 * k);
-  std::vector<int> setup_row(static_cast<std::size_t>(later.rows()));
-  for (int u = 0; u < later.rows(); ++u)
-    setup_row[u] = u < 40 ? -1 : u;
-  cycle.set_finest(later, setup_row);
+  const seep::SparseMatrix later = later_laplacian(150);
+  cycle.set_finest(later, rows_matched_after(later.rows(), 40));
   expect_product(cycle, later);
   seep::SparseMatrix tiny = laplacian(1); // one row: hypre sets up no coarse level
   seep::AmgVCycle one_level(tiny);
@@ -236,8 +242,5 @@ TEST(AmgVCycle, RefusesAFinestMatrixWithUnsortedRows) {
   seep::SparseMatrix unsorted = A;
   const int first = unsorted.outerIndexPtr()[500];
   std::swap(unsorted.innerIndexPtr()[first], unsorted.innerIndexPtr()[first + 1]);
-  std::vector<int> own(static_cast<std::size_t>(A.rows()));
-  for (int u = 0; u < A.rows(); ++u)
-    own[u] = u;
-  EXPECT_THROW(cycle.set_finest(unsorted, own), std::logic_error);
+  EXPECT_THROW(cycle.set_finest(unsorted, rows_matched_after(A.rows(), 0)), std::logic_error);
 }
