@@ -113,7 +113,7 @@ public:
   explicit NumberDensityTest(double beta) : beta_(beta) {}
   void detect(const SurfaceGeometry<Dim>& g, std::vector<std::uint8_t>& open) const override {
     const auto n = static_cast<std::int64_t>(g.particles.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < n; ++i)
       if (g.particles.type[i] == ParticleType::fluid)
         open[i] = g.number_density[i] / (g.target[i] * g.n0) < beta_;
@@ -137,7 +137,7 @@ public:
       : threshold_(threshold), mirror_(mirror) {}
   void detect(const SurfaceGeometry<Dim>& g, std::vector<std::uint8_t>& open) const override {
     const auto n = static_cast<std::int64_t>(g.particles.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < n; ++i) {
       if (g.particles.type[i] != ParticleType::fluid) continue;
       double div_r = 0.0;
@@ -172,7 +172,7 @@ public:
   void detect(const SurfaceGeometry<Dim>& g, std::vector<std::uint8_t>& open) const override {
     const auto n = static_cast<std::int64_t>(g.particles.size());
     const double h = g.kernel.h(), far = std::sqrt(2.0) * h;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < n; ++i) {
       if (g.particles.type[i] != ParticleType::fluid) continue;
       Mat<Dim> M = Mat<Dim>::Zero();

@@ -78,7 +78,7 @@ public:
     for (std::size_t i = 0; i < n; ++i)
       if (s.surface[i] && grad_c[i].norm() > 0) normal[i] = -grad_c[i].normalized();
     std::vector<Vec<Dim>> dr(n, Vec<Dim>::Zero());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       // Not in or near pore-water lattices: there the particles are sparser on purpose. Open
       // water's kernel-averaged porosity is 1 only to rounding (a sum of normalised weights),
@@ -126,7 +126,7 @@ private:
     auto water = [&](std::int64_t j) { return p.type[j] == ParticleType::fluid; };
     const std::span<const Vec<Dim>> v(p.velocity);
     std::vector<Vec<Dim>> dv(n, Vec<Dim>::Zero());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (!water(i) || dr[i].squaredNorm() == 0) continue;
       const Mat<Dim> grad = gradient_correction_at(i, s.list, s.pairs, s.volume, water) *

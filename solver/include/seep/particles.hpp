@@ -20,6 +20,13 @@ inline bool is_boundary(ParticleType t) {
   return t != ParticleType::fluid;
 }
 
+/// The chunk in which OpenMP deals the loops over particles (or PPE rows) to threads. The
+/// boundary particles are stored after the water and do less or other work, so contiguous
+/// halves left one thread idle through much of each loop (in 3D at 40k, 18% of the second
+/// thread's time); chunks of this size deal water and walls to both threads alike, and keep
+/// each thread's reads contiguous. Per-particle work only: every result is the same.
+inline constexpr int kParticleChunk = 256;
+
 template <int Dim> struct ParticleStore {
   std::vector<Vec<Dim>> position;
   std::vector<Vec<Dim>> velocity; // Darcy velocity v_D (equals v in open water)

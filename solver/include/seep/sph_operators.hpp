@@ -66,8 +66,16 @@ public:
     j_ = list.index.data();
     kernel_ = kernel;
     h_.assign(h.begin(), h.end());
+    // The pair count drifts from step to step. Grown by a few entries, resize doubled the
+    // capacity and copied the old values beside the new (in 3D at 390k, 168 MB more of the
+    // run's peak); every value is recomputed, so the old go first, and 5% is kept in hand
+    // (reserved, not touched: no resident memory).
+    if (m > slope.capacity()) {
+      std::vector<double>().swap(slope);
+      slope.reserve(m + m / 20);
+    }
     slope.resize(m);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i)
       for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
         const double distance = r(i, k).norm();
@@ -97,7 +105,7 @@ std::vector<double> number_density(const NeighborList& list, const PairData<Dim>
                                    const Kernel<Dim>& kernel) {
   std::vector<double> n(list.size());
   const double w0 = kernel.value(0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
     double s = w0;
     for (std::int64_t k = list.begin(i); k < list.end(i); ++k)
@@ -143,7 +151,7 @@ template <int Dim>
 std::vector<Mat<Dim>> gradient_correction(const NeighborList& list, const PairData<Dim>& pairs,
                                           std::span<const double> volume) {
   std::vector<Mat<Dim>> L(list.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i)
     L[i] = gradient_correction_at(i, list, pairs, volume);
   return L;
@@ -267,7 +275,7 @@ std::vector<double> smagorinsky_viscosity(const NeighborList& list, const PairDa
                                           std::span<const Vec<Dim>> v,
                                           const std::vector<Mat<Dim>>& L, double length) {
   std::vector<double> nu_t(list.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
     const Mat<Dim> grad = L[i] * velocity_gradient_sum(i, list, pairs, volume, v);
     const Mat<Dim> strain = 0.5 * (grad + grad.transpose());
@@ -322,7 +330,7 @@ std::vector<double> least_squares_laplacian_weights(const NeighborList& list,
   constexpr int N = quadratic_fit_size<Dim>;
   using Moment = Eigen::Matrix<double, N, N>;
   std::vector<double> a(list.index.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
   for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
     double s = 0.0;
     for (std::int64_t k = list.begin(i); k < list.end(i); ++k)

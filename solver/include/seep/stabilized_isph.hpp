@@ -209,7 +209,7 @@ public:
     lattice_.assign(n, 1.0);
     const bool pore = s_.pore_velocity_advection;
     if (!porosity_.empty()) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
       for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
         if (p.type[i] == ParticleType::fluid) {
           coef_[i] = porosity_.coefficients(p.position[i]);
@@ -239,7 +239,7 @@ public:
     // wall lattice (density n_0) stands in for missing water at the pore-water density eps_W n_0.
     n_.resize(n);
     neighbors_.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       const double hi = h_.empty() ? kernel_.h() : h_[i];
       double water = kernel_.value(0.0, hi), wall = 0.0;
@@ -264,7 +264,7 @@ public:
     // (With Darcy-velocity advection one lattice spans the jump: no such band.)
     at_jump_.assign(n, 0);
     if (!porosity_.empty() && pore) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
       for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
         if (p.type[i] != ParticleType::fluid) continue;
         double lo = eps_w_[i], hi = eps_w_[i];
@@ -304,7 +304,7 @@ public:
     grad_c_.clear();
     if (surface_condition_->needs_normal() || shifting_->needs_grad_c()) {
       grad_c_.assign(n, Vec<Dim>::Zero());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
       for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i)
         if (p.type[i] == ParticleType::fluid)
           mirror_.visit(
@@ -481,7 +481,7 @@ private:
     force_.assign(n, s_.gravity);
     grad_p_old_.assign(n, Vec<Dim>::Zero());
     const GradientState<Dim> state = gradient_state(p);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
       if (body_force_) {
@@ -499,7 +499,7 @@ private:
     // so no new geometry. Forward (this step's) where there is no last one.
     const bool extrapolate = midpoint && visc_prev_.size() == n && dt_prev_ > 0.0;
     visc_now_.assign(n, Vec<Dim>::Zero());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
       visc_now_[i] = viscous(i);
@@ -592,7 +592,7 @@ private:
     const std::span<const double> P(increment_);
     walls_->set_boundary_pressures(p, increment_, list_, pairs_, theta);
     const GradientState<Dim> state = gradient_state(p);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
       const Vec<Dim> grad_p = gradient_->at(state, i, P, 1.0 - theta);
@@ -685,7 +685,7 @@ private:
     };
     div_.assign(n, 0.0);
     const bool wall_divergence = walls_->divergence_counts_walls();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (!is_fluid(i)) continue;
       // Wall neighbors as the wall model says (wall_pressure.hpp): left out where the boundary
@@ -720,7 +720,7 @@ private:
     // the whole matrix, 1 ms a step in the 40k dam break).
     row_start_.resize(static_cast<std::size_t>(nu) + 1);
     row_start_[0] = 0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (int u = 0; u < nu; ++u) {
       const std::int64_t i = unknown_particle_[u];
       std::int64_t length = 1;
@@ -732,13 +732,22 @@ private:
     }
     for (int u = 0; u < nu; ++u)
       row_start_[u + 1] += row_start_[u];
-    A_.resize(nu, nu);
-    A_.resizeNonZeros(static_cast<Eigen::Index>(row_start_[nu]));
+    A_.resize(nu, nu); // keeps the arrays: the rows are all written again
+    // A grown by a few entries was reallocated to the exact size, its old arrays freed after
+    // the new were taken, which the heap could not hand out again for the next (3D at 390k:
+    // 154 MB more of the run's peak). The old go first, and 5% is kept in hand (reserved, not
+    // touched).
+    const auto nnz = static_cast<Eigen::Index>(row_start_[nu]);
+    if (nnz > A_.data().allocatedSize()) {
+      A_.data().squeeze(); // size 0 after resize: frees the arrays
+      A_.reserve(nnz + nnz / 20);
+    }
+    A_.resizeNonZeros(nnz);
     int* cols = A_.innerIndexPtr();
     double* values = A_.valuePtr();
     row_size_.resize(static_cast<std::size_t>(nu));
     b_.resize(nu);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (int u = 0; u < nu; ++u) {
       const std::int64_t i = unknown_particle_[u];
       const bool fluid_row = is_fluid(i);
@@ -794,7 +803,7 @@ private:
     // directly and in parallel, each row sorted and its repeated columns (a neighbor met twice
     // across a small periodic box) summed, as setFromTriplets would. (setFromTriplets scatters
     // through a transposed copy: 201 ms at 160k unknowns, 14x its cost at 40k.)
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (int u = 0; u < nu; ++u) {
       int* c = cols + row_start_[u];
       double* v = values + row_start_[u];
@@ -833,7 +842,7 @@ private:
     int* outer = A_.outerIndexPtr();
     outer[0] = 0;
     bool shortened = false;
-#pragma omp parallel for schedule(static) reduction(|| : shortened)
+#pragma omp parallel for schedule(static, kParticleChunk) reduction(|| : shortened)
     for (int u = 0; u < nu; ++u)
       shortened = shortened || row_size_[u] != row_start_[u + 1] - row_start_[u];
     if (!shortened) {

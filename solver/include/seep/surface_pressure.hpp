@@ -53,7 +53,7 @@ public:
   void compute(const SurfaceState<Dim>& s, std::vector<double>& ps) const override {
     const std::size_t n = s.surface.size();
     ps.assign(n, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (!s.surface[i] || s.number_density[i] < 0.6 * s.target[i] * s.n0) continue;
       const Vec<Dim>& grad_c = s.grad_c[i];

@@ -36,7 +36,7 @@ public:
                      const PairData<Dim>& pairs) {
     const std::int64_t n = static_cast<std::int64_t>(p.size());
     side_.assign(p.size(), std::array<signed char, Dim>{});
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < n; ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
       for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {

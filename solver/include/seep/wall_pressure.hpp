@@ -149,7 +149,7 @@ private:
   void extrapolate(const ParticleStore<Dim>& p, std::vector<double>& P, const NeighborList& list,
                    const PairData<Dim>& pairs, double hydrostatic) const {
     const std::int64_t n = static_cast<std::int64_t>(p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < n; ++i) {
       if (p.type[i] == ParticleType::fluid) continue;
       double sum = 0.0, weight = 0.0;
