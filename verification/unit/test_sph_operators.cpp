@@ -110,6 +110,27 @@ template <int Dim> void laplacian_moment_normalises_quadratic() {
     EXPECT_NEAR(lap / m2, 2.0 * Dim, 1e-10);
   }
 }
+// A list a little longer than the last (the pair count drifts from step to step) is computed
+// without doubling the pairs' storage (a doubled array, with the old copied beside it, was
+// 168 MB of the 3D run's peak at 390k particles), and to the same values as fresh pairs.
+TEST(SphOperators, PairsOnALongerListKeepAFewPercentInHand) {
+  Lattice<2> lat;
+  std::vector<seep::Vec<2>> x = lat.x; // two particles more, in the middle
+  x.push_back(seep::Vec<2>(0.53, 0.61));
+  x.push_back(seep::Vec<2>(0.67, 0.49));
+  seep::CellListSearch<2> search(lat.kernel.support(), lat.box);
+  const seep::NeighborList longer = search.build(x);
+  const std::size_t m = longer.index.size();
+  ASSERT_GT(m, lat.list.index.size());
+  ASSERT_LT(m, lat.list.index.size() + lat.list.index.size() / 20);
+  lat.pairs.compute(longer, x, lat.box, lat.kernel);
+  EXPECT_EQ(lat.pairs.slope.size(), m);
+  EXPECT_LE(lat.pairs.slope.capacity(), m + m / 20);
+  seep::PairData<2> fresh;
+  fresh.compute(longer, x, lat.box, lat.kernel);
+  EXPECT_EQ(lat.pairs.slope, fresh.slope);
+}
+
 TEST(SphOperators, LatticeLaplacianMomentNormalisesQuadratic2D) {
   laplacian_moment_normalises_quadratic<2>();
   EXPECT_NEAR(
