@@ -12,10 +12,12 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <optional>
 #include <span>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -48,18 +50,23 @@ public:
   /// W_ij of entry k, formed where it is read, as r is: a stored W took 8 bytes a pair (in 3D,
   /// 54 pairs a particle, a sixth of a run's peak memory), and the few sums that read it are
   /// not slower for the square root and the polynomial (docs/performance.md).
-  double w(std::int64_t i, std::int64_t k) const {
+  double w(std::int64_t i, std::int64_t k) const { return w_at(i, k, distance(i, k)); }
+  /// W_ij of entry k at its distance d (where d is at hand).
+  double w_at(std::int64_t i, std::int64_t k, double d) const {
     // At the kernel's own h, its one-length form: the same number, without two divisions.
-    return h_.empty() ? kernel_->value(distance(i, k))
-                      : kernel_->value(distance(i, k), smoothing(i, k));
+    return h_.empty() ? kernel_->value(d) : kernel_->value(d, smoothing(i, k));
   }
 
   /// With per-particle smoothing lengths h (variable resolution), each pair uses
   /// h_ij = (h_i + h_j)/2, which keeps W_ij = W_ji; empty h: the kernel's own h. The pairs
   /// read list's entries until they are computed again: list must outlive them unchanged.
+  /// row(i, d), where given, is called after particle i's pairs with d[k - list.begin(i)]
+  /// the distance of its entry k: the sums that read only W and the distance are formed in
+  /// the same pass (a pass of their own formed r and its root again for every pair).
+  template <class Row = std::nullptr_t>
   void compute(const NeighborList& list, const std::vector<Vec<Dim>>& x,
                const PeriodicBox<Dim>& box, const Kernel<Dim>& kernel,
-               std::span<const double> h = {}) {
+               std::span<const double> h = {}, Row&& row = nullptr) {
     const std::size_t m = list.index.size();
     x_ = x;
     box_ = box;
@@ -75,14 +82,24 @@ public:
       slope.reserve(m + m / 20);
     }
     slope.resize(m);
-#pragma omp parallel for schedule(static, kParticleChunk)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i)
-      for (std::int64_t k = list.begin(i); k < list.end(i); ++k) {
-        const double distance = r(i, k).norm();
-        const double dw =
-            h_.empty() ? kernel.derivative(distance) : kernel.derivative(distance, smoothing(i, k));
-        slope[k] = distance > 0 ? dw / distance : 0.0;
+    constexpr bool rows = !std::is_same_v<std::decay_t<Row>, std::nullptr_t>;
+#pragma omp parallel
+    {
+      std::vector<double> d; // this thread's distances of one list (rows only)
+#pragma omp for schedule(static, kParticleChunk)
+      for (std::int64_t i = 0; i < static_cast<std::int64_t>(list.size()); ++i) {
+        const std::int64_t begin = list.begin(i);
+        if constexpr (rows) d.resize(static_cast<std::size_t>(list.end(i) - begin));
+        for (std::int64_t k = begin; k < list.end(i); ++k) {
+          const double distance = r(i, k).norm();
+          const double dw = h_.empty() ? kernel.derivative(distance)
+                                       : kernel.derivative(distance, smoothing(i, k));
+          slope[k] = distance > 0 ? dw / distance : 0.0;
+          if constexpr (rows) d[static_cast<std::size_t>(k - begin)] = distance;
+        }
+        if constexpr (rows) row(i, std::span<const double>(d));
       }
+    }
   }
 
 private:
@@ -221,11 +238,13 @@ double divergence(std::int64_t i, const NeighborList& list, const PairData<Dim>&
 /// Morris (1997) Laplacian weight: the pair coefficient w_ij >= 0 with
 /// lap f_i = -sum_j V_j w_ij (f_i - f_j), w_ij = -2 r.gradW / (r^2 + eta^2), eta = 0.1 h.
 /// (r . grad W = |r|^2 W'/|r|: the squared distance alone, without a square root.)
+inline double morris_weight(double slope, double r2, double eta2) {
+  return -2.0 * slope * r2 / (r2 + eta2);
+}
 template <int Dim>
 inline double laplacian_weight(const PairData<Dim>& pairs, std::int64_t i, std::int64_t k,
                                double eta2) {
-  const double r2 = pairs.r(i, k).squaredNorm();
-  return -2.0 * pairs.slope[k] * r2 / (r2 + eta2);
+  return morris_weight(pairs.slope[k], pairs.r(i, k).squaredNorm(), eta2);
 }
 
 /// Morris Laplacian of a scalar field.

@@ -234,31 +234,33 @@ public:
       });
     }
     auto t1 = clock::now();
-    pairs_.compute(list_, p.position, search_.box(), kernel_, h_);
     // n_i = W(0) + sum over water of W_ij + eps_W,i * sum over boundary of W(r_ij, h_i): the
     // wall lattice (density n_0) stands in for missing water at the pore-water density eps_W n_0.
+    // Summed in the pairs' own pass, from their distances.
     n_.resize(n);
     neighbors_.resize(n);
-#pragma omp parallel for schedule(static, kParticleChunk)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+    auto density = [&](std::int64_t i, std::span<const double> d) {
       const double hi = h_.empty() ? kernel_.h() : h_[i];
       double water = kernel_.value(0.0, hi), wall = 0.0;
       int count = 0;
-      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
+      const std::int64_t begin = list_.begin(i);
+      for (std::int64_t k = begin; k < list_.end(i); ++k) {
+        const double distance = d[static_cast<std::size_t>(k - begin)];
         if (p.type[list_.index[k]] == ParticleType::fluid) {
-          const double w = pairs_.w(i, k);
+          const double w = pairs_.w_at(i, k, distance);
           water += w;
           count += w > 0;
         } else {
           // The wall stands in for water at i's own resolution: kernel at h_i, not h_ij.
-          const double w = kernel_.value(pairs_.distance(i, k), hi);
+          const double w = kernel_.value(distance, hi);
           wall += w;
           count += w > 0;
         }
       }
       n_[i] = water + target_[i] * wall;
       neighbors_[i] = count;
-    }
+    };
+    pairs_.compute(list_, p.position, search_.box(), kernel_, h_, density);
     // A particle is at a porosity jump when the kernel-averaged porosities of its water
     // neighbors differ: there two particle lattices meet and n_i is no measure of compression.
     // (With Darcy-velocity advection one lattice spans the jump: no such band.)
@@ -683,27 +685,7 @@ private:
       const double volume = 0.5 * v0 * (1.0 / lattice_[i] + 1.0 / lattice_[j]);
       return volume * w * 2.0 * k_[i] * k_[j] / (k_[i] + k_[j]);
     };
-    div_.assign(n, 0.0);
     const bool wall_divergence = walls_->divergence_counts_walls();
-#pragma omp parallel for schedule(static, kParticleChunk)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      if (!is_fluid(i)) continue;
-      // Wall neighbors as the wall model says (wall_pressure.hpp): left out where the boundary
-      // rows carry the wall's flux, counted at rest where the walls are mirrored.
-      // Corrected: trace(L_i sum_j V_j grad W_ij (v*_j - v*_i)^T), exact for linear fields on
-      // any arrangement; the plain sum reads a strained lattice's anisotropy as divergence.
-      double div = 0.0;
-      Mat<Dim> grad = Mat<Dim>::Zero();
-      for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
-        const auto j = list_.index[k];
-        if (!is_fluid(j) && !wall_divergence) continue;
-        if (s_.corrected_divergence)
-          grad += volume_[j] * pairs_.grad_w(i, k) * (vstar[j] - vstar[i]).transpose();
-        else
-          div += volume_[j] * (vstar[j] - vstar[i]).dot(pairs_.grad_w(i, k));
-      }
-      div_[i] = s_.corrected_divergence ? (correction_[i] * grad).trace() : div;
-    }
     const WallRow<Dim> wall_row{p,       list_, pairs_, vstar, eta2_, s_.laplacian_scale,
                                 s_.rho0, dt,    v0};
     // Which neighbors of particle i enter its row: water rows couple to the wall unknowns;
@@ -755,10 +737,29 @@ private:
       int* row_col = cols + row_start_[u];
       double* row_value = values + row_start_[u];
       int m = 0;
+      // A water row's div v*', in the same pass as its entries (a pass of its own, over every
+      // water particle, formed each r_ij again). Wall neighbors as the wall model says
+      // (wall_pressure.hpp): left out where the boundary rows carry the wall's flux, counted
+      // at rest where the walls are mirrored. Corrected: trace(L_i sum_j V_j grad W_ij
+      // (v*_j - v*_i)^T), exact for linear fields on any arrangement; the plain sum reads a
+      // strained lattice's anisotropy as divergence.
+      double div = 0.0;
+      Mat<Dim> grad = Mat<Dim>::Zero();
+      bool near_surface = false; // a surface particle in the support (read where asked)
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
+        near_surface = near_surface || surface_[j] != 0;
+        const Vec<Dim> r = pairs_.r(i, k);
+        if (fluid_row && (is_fluid(j) || wall_divergence)) {
+          const Vec<Dim> grad_w = r * pairs_.slope[k];
+          if (s_.corrected_divergence)
+            grad += volume_[j] * grad_w * (vstar[j] - vstar[i]).transpose();
+          else
+            div += volume_[j] * (vstar[j] - vstar[i]).dot(grad_w);
+        }
         if (!couples(i, j)) continue;
-        const double morris = s_.laplacian_scale * laplacian_weight(pairs_, i, k, eta2_);
+        const double morris =
+            s_.laplacian_scale * morris_weight(pairs_.slope[k], r.squaredNorm(), eta2_);
         const double w = pair_weight(i, j, morris);
         diag += w;
         if (unknown_of_[j] >= 0) {
@@ -768,17 +769,13 @@ private:
           known += w * (surface_pressure_[j] - hydro_[j] - s_.pressure_theta * p.pressure[j]);
       }
       if (fluid_row) {
-        const double div = div_[i];
+        if (s_.corrected_divergence) div = (correction_[i] * grad).trace();
         // At a porosity jump the alpha term fed a growing flow in still water (docs/method.md,
         // section 10): there only the divergence condition holds the water. Next to the free
         // surface the near-surface rule (near_surface_density.hpp) decides.
         std::optional<double> deficit = target_[i] * s_.rho0 - p.density[i];
-        if (near_surface_->reads_surface()) {
-          bool near_surface = false;
-          for (std::int64_t k = list_.begin(i); k < list_.end(i) && !near_surface; ++k)
-            near_surface = surface_[list_.index[k]] != 0;
-          if (near_surface) deficit = near_surface_->deficit(*deficit);
-        }
+        if (near_surface_->reads_surface() && near_surface)
+          deficit = near_surface_->deficit(*deficit);
         const bool masked = (at_jump_[i] && !s_.alpha_at_jumps) || !deficit;
         const double alpha = masked ? 0.0 : s_.alpha;
         const double tau = s_.density_relaxation_dt > 0 ? s_.density_relaxation_dt : dt;
@@ -892,7 +889,7 @@ private:
   std::vector<std::uint8_t> surface_, at_jump_;
   std::vector<int> neighbors_;
   std::vector<Vec<Dim>> vstar_, vdyn_, grad_c_;
-  std::vector<double> hydro_, increment_, surface_pressure_, div_;
+  std::vector<double> hydro_, increment_, surface_pressure_;
   std::vector<Vec<Dim>> velocity_old_, force_, grad_p_old_, visc_now_, visc_prev_;
   double dt_prev_ = 0.0;
   std::optional<LatticeRemesher<Dim>> remesher_;
