@@ -479,31 +479,29 @@ private:
       }
       return visc;
     };
-    // Body force: at x^n, or (midpoint scheme) at the step's middle, x^n + dt v^n / 2.
-    force_.assign(n, s_.gravity);
-    grad_p_old_.assign(n, Vec<Dim>::Zero());
+    // Midpoint scheme: the viscous force at t^(n+1/2), extrapolated along each particle's path
+    // from this step's and the last step's (Adams-Bashforth 2 for variable steps); Lagrangian,
+    // so no new geometry. Forward (this step's) where there is no last one.
+    const bool extrapolate = midpoint && visc_prev_.size() == n && dt_prev_ > 0.0;
+    visc_now_.assign(n, Vec<Dim>::Zero());
     const GradientState<Dim> state = gradient_state(p);
+    // One pass: the body force, theta grad P^n and the viscous term of particle i read its
+    // neighbors while they are in cache (two passes read them twice).
 #pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
+      // Body force: at x^n, or (midpoint scheme) at the step's middle, x^n + dt v^n / 2.
+      Vec<Dim> force = s_.gravity;
       if (body_force_) {
         Vec<Dim> x = p.position[i];
         if (midpoint) {
           x += 0.5 * dt * p.velocity[i] / (s_.pore_velocity_advection ? coef_[i].eps : 1.0);
           search_.box().wrap(x);
         }
-        force_[i] += body_force_(x);
+        force += body_force_(x);
       }
-      if (theta > 0.0) grad_p_old_[i] = predictor_gradient_.at(state, i, P_old, 1.0);
-    }
-    // Midpoint scheme: the viscous force at t^(n+1/2), extrapolated along each particle's path
-    // from this step's and the last step's (Adams-Bashforth 2 for variable steps); Lagrangian,
-    // so no new geometry. Forward (this step's) where there is no last one.
-    const bool extrapolate = midpoint && visc_prev_.size() == n && dt_prev_ > 0.0;
-    visc_now_.assign(n, Vec<Dim>::Zero());
-#pragma omp parallel for schedule(static, kParticleChunk)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
-      if (p.type[i] != ParticleType::fluid) continue;
+      const Vec<Dim> grad_p_old =
+          theta > 0.0 ? predictor_gradient_.at(state, i, P_old, 1.0) : Vec<Dim>::Zero();
       visc_now_[i] = viscous(i);
       const Vec<Dim> visc =
           extrapolate
@@ -512,7 +510,7 @@ private:
       const auto& c = coef_[i];
       const Vec<Dim>& v = p.velocity[i];
       const double drag = (c.eps / c.cr) * (c.a + c.b * v.norm());
-      const Vec<Dim> accel = (force_[i] + visc) / c.cr; // (eps/Cr)(g/eps + (nu/eps) lap v)
+      const Vec<Dim> accel = (force + visc) / c.cr; // (eps/Cr)(g/eps + (nu/eps) lap v)
       double d = 0.0;
       if (s_.implicit_drag) {
         d = dt * drag;
@@ -522,7 +520,7 @@ private:
       }
       // The corrector's pressure term carries the same factor: v = v* - dt k grad P / rho.
       k_[i] = 1.0 / (c.cr * (1.0 + d));
-      vstar_[i] -= theta * dt * k_[i] / s_.rho0 * grad_p_old_[i];
+      vstar_[i] -= theta * dt * k_[i] / s_.rho0 * grad_p_old;
     }
     if (midpoint) {
       visc_prev_.swap(visc_now_);
@@ -890,7 +888,7 @@ private:
   std::vector<int> neighbors_;
   std::vector<Vec<Dim>> vstar_, vdyn_, grad_c_;
   std::vector<double> hydro_, increment_, surface_pressure_;
-  std::vector<Vec<Dim>> velocity_old_, force_, grad_p_old_, visc_now_, visc_prev_;
+  std::vector<Vec<Dim>> velocity_old_, visc_now_, visc_prev_;
   double dt_prev_ = 0.0;
   std::optional<LatticeRemesher<Dim>> remesher_;
   int remesh_interval_ = 0;
