@@ -485,8 +485,8 @@ private:
     const bool extrapolate = midpoint && visc_prev_.size() == n && dt_prev_ > 0.0;
     visc_now_.assign(n, Vec<Dim>::Zero());
     const GradientState<Dim> state = gradient_state(p);
-    // One pass: the body force, theta grad P^n and the viscous term of particle i read its
-    // neighbors while they are in cache (two passes read them twice).
+    // One pass: the body force, theta grad P^n and the viscous term of particle i, formed
+    // together, need no per-particle arrays between two passes (48 bytes a particle in 3D).
 #pragma omp parallel for schedule(static, kParticleChunk)
     for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
       if (p.type[i] != ParticleType::fluid) continue;
