@@ -483,7 +483,7 @@ private:
     // from this step's and the last step's (Adams-Bashforth 2 for variable steps); Lagrangian,
     // so no new geometry. Forward (this step's) where there is no last one.
     const bool extrapolate = midpoint && visc_prev_.size() == n && dt_prev_ > 0.0;
-    visc_now_.assign(n, Vec<Dim>::Zero());
+    if (midpoint) visc_now_.assign(n, Vec<Dim>::Zero()); // the next step's last one
     const GradientState<Dim> state = gradient_state(p);
     // One pass: the body force, theta grad P^n and the viscous term of particle i, formed
     // together, need no per-particle arrays between two passes (48 bytes a particle in 3D).
@@ -502,11 +502,10 @@ private:
       }
       const Vec<Dim> grad_p_old =
           theta > 0.0 ? predictor_gradient_.at(state, i, P_old, 1.0) : Vec<Dim>::Zero();
-      visc_now_[i] = viscous(i);
+      const Vec<Dim> visc_n = viscous(i);
+      if (midpoint) visc_now_[i] = visc_n;
       const Vec<Dim> visc =
-          extrapolate
-              ? Vec<Dim>(visc_now_[i] + 0.5 * dt / dt_prev_ * (visc_now_[i] - visc_prev_[i]))
-              : visc_now_[i];
+          extrapolate ? Vec<Dim>(visc_n + 0.5 * dt / dt_prev_ * (visc_n - visc_prev_[i])) : visc_n;
       const auto& c = coef_[i];
       const Vec<Dim>& v = p.velocity[i];
       const double drag = (c.eps / c.cr) * (c.a + c.b * v.norm());
@@ -684,6 +683,7 @@ private:
       return volume * w * 2.0 * k_[i] * k_[j] / (k_[i] + k_[j]);
     };
     const bool wall_divergence = walls_->divergence_counts_walls();
+    const bool reads_surface = near_surface_->reads_surface();
     const WallRow<Dim> wall_row{p,       list_, pairs_, vstar, eta2_, s_.laplacian_scale,
                                 s_.rho0, dt,    v0};
     // Which neighbors of particle i enter its row: water rows couple to the wall unknowns;
@@ -746,16 +746,19 @@ private:
       bool near_surface = false; // a surface particle in the support (read where asked)
       for (std::int64_t k = list_.begin(i); k < list_.end(i); ++k) {
         const auto j = list_.index[k];
-        near_surface = near_surface || surface_[j] != 0;
+        if (fluid_row && reads_surface) near_surface = near_surface || surface_[j] != 0;
+        const bool divergent = fluid_row && (is_fluid(j) || wall_divergence);
+        const bool coupled = couples(i, j);
+        if (!divergent && !coupled) continue; // r_ij not formed for a pair that enters neither
         const Vec<Dim> r = pairs_.r(i, k);
-        if (fluid_row && (is_fluid(j) || wall_divergence)) {
+        if (divergent) {
           const Vec<Dim> grad_w = r * pairs_.slope[k];
           if (s_.corrected_divergence)
             grad += volume_[j] * grad_w * (vstar[j] - vstar[i]).transpose();
           else
             div += volume_[j] * (vstar[j] - vstar[i]).dot(grad_w);
         }
-        if (!couples(i, j)) continue;
+        if (!coupled) continue;
         const double morris =
             s_.laplacian_scale * morris_weight(pairs_.slope[k], r.squaredNorm(), eta2_);
         const double w = pair_weight(i, j, morris);
@@ -772,8 +775,7 @@ private:
         // section 10): there only the divergence condition holds the water. Next to the free
         // surface the near-surface rule (near_surface_density.hpp) decides.
         std::optional<double> deficit = target_[i] * s_.rho0 - p.density[i];
-        if (near_surface_->reads_surface() && near_surface)
-          deficit = near_surface_->deficit(*deficit);
+        if (near_surface) deficit = near_surface_->deficit(*deficit);
         const bool masked = (at_jump_[i] && !s_.alpha_at_jumps) || !deficit;
         const double alpha = masked ? 0.0 : s_.alpha;
         const double tau = s_.density_relaxation_dt > 0 ? s_.density_relaxation_dt : dt;
